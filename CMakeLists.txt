@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(socnav VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  # asserts stay on (see STYLE.md: invariants by assertion)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO} -O2")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(SOCNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SOCNAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 QUIET)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# our own code is warning-free; third-party headers are included as SYSTEM
+add_library(socnav_warnings INTERFACE)
+target_compile_options(socnav_warnings INTERFACE -Wall -Wextra -Werror)
+
+include(cmake/socnav_module.cmake)
+
+add_subdirectory(src/core)
+add_subdirectory(src/sim)
+add_subdirectory(src/expert)
+add_subdirectory(src/eval)
+add_subdirectory(apps/socnav)
+
+if(SOCNAV_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SOCNAV_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

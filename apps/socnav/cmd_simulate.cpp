@@ -1,0 +1,34 @@
+#include <spdlog/spdlog.h>
+
+#include "commands.h"
+#include "socnav/eval/trajectory_io.h"
+#include "socnav/expert/social_force_expert.h"
+#include "socnav/sim/episode.h"
+
+namespace socnav::app {
+
+void add_simulate_command(CLI::App& app, const GlobalOptions& global) {
+  struct Options {
+    std::string scenario, out, sim_config = "paper", platform;
+    std::uint64_t seed = 0;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("simulate", "run one episode with the social-force expert driving the robot");
+  cmd->add_option("--scenario", opts->scenario, "scenario name (see `socnav scenarios`) or YAML file")->required();
+  cmd->add_option("--seed", opts->seed, "episode seed")->required();
+  cmd->add_option("--out", opts->out, "trajectory JSON file to write")->required();
+  cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
+  cmd->add_option("--platform", opts->platform, "robot platform preset (default: the scenario's)");
+  cmd->callback([opts, &global] {
+    sim::World world(sim::load_world_spec({global.configs_dir}, opts->scenario, opts->sim_config, opts->platform));
+    const expert::SocialForceExpert expert;
+    sim::Trajectory trajectory;
+    const sim::EpisodeSummary s = sim::run_episode(
+        world, opts->seed, [&](const sim::World& w) { return expert.command(w); }, &trajectory);
+    eval::write_trajectory(opts->out, trajectory);
+    spdlog::info("{} seed {}: {} after {:.1f} s, {} collisions, min-dist {:.2f} m -> {}", trajectory.scenario,
+                 opts->seed, sim::to_string(s.outcome), s.travel_time_s, s.collisions, s.min_dist_m, opts->out);
+  });
+}
+
+}  // namespace socnav::app

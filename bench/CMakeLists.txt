@@ -1,0 +1,3 @@
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE socnav::sim socnav::expert benchmark::benchmark socnav_warnings)
+target_compile_definitions(sim_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

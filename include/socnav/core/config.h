@@ -1,0 +1,74 @@
+#pragma once
+/// @file
+/// Reading configuration files. YAML is parsed here and nowhere else; modules read
+/// their `XConfig` structs through `ConfigNode`, whose every accessor checks type and
+/// range and throws `socnav::Error` naming the file, the key and the allowed range:
+///   configs/sim/paper.yaml: social_force.k_soc = -1 is outside the allowed range [0, 1000]
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace socnav {
+
+/// A closed interval; a scenario draws uniformly from it (lo == hi is a fixed value).
+struct Interval {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+class ConfigNode {
+ public:
+  /// Parses a YAML file whose top level is a map.
+  static ConfigNode load_file(const std::string& path);
+  /// Parses YAML text; `origin` names it in errors (tests, embedded presets).
+  static ConfigNode parse(const std::string& text, const std::string& origin);
+
+  ~ConfigNode();
+  ConfigNode(const ConfigNode&);
+  ConfigNode& operator=(const ConfigNode&);
+
+  const std::string& file() const;
+  /// Dotted key path of this node inside its file ("" for the top level).
+  const std::string& path() const;
+
+  bool has(const std::string& key) const;
+  ConfigNode child(const std::string& key) const;
+  /// Elements of a list-valued key (each element a map); an absent key is an empty list.
+  std::vector<ConfigNode> children(const std::string& key) const;
+
+  double number(const std::string& key, double lo, double hi) const;
+  double number(const std::string& key, double lo, double hi, double fallback) const;
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi) const;
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) const;
+  bool boolean(const std::string& key) const;
+  bool boolean(const std::string& key, bool fallback) const;
+  std::string text(const std::string& key) const;
+  std::string text(const std::string& key, const std::string& fallback) const;
+  /// A text that must be one of `allowed`.
+  std::string choice(const std::string& key, const std::vector<std::string>& allowed) const;
+  std::string choice(const std::string& key, const std::vector<std::string>& allowed,
+                     const std::string& fallback) const;
+  /// A fixed-length list of numbers, each within [lo, hi].
+  std::vector<double> numbers(const std::string& key, std::size_t count, double lo, double hi) const;
+  /// A list of rows, each a list of `columns` numbers within [lo, hi]; absent is empty.
+  std::vector<std::vector<double>> number_rows(const std::string& key, std::size_t columns, double lo,
+                                               double hi) const;
+  std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi) const;
+  /// A number `v` (the interval [v, v]) or a pair `[lo, hi]` with lo <= hi, within [min, max].
+  Interval interval(const std::string& key, double min, double max) const;
+  Interval interval(const std::string& key, double min, double max, Interval fallback) const;
+
+  /// Throws naming the first key of this map that no accessor has read: catches typos.
+  void reject_unknown_keys() const;
+  /// Throws an error about `key` of this node with the given reason.
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
+
+ private:
+  struct Impl;
+  explicit ConfigNode(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace socnav

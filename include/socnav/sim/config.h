@@ -1,0 +1,157 @@
+#pragma once
+/// @file
+/// The constant description of a simulation (MuJoCo's "model"): pedestrian dynamics,
+/// the robot platform and the scenario. Loaded from YAML and validated on load; every
+/// error names the file, the key and the allowed range.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "socnav/core/config.h"
+#include "socnav/sim/social_force.h"
+
+namespace socnav::sim {
+
+/// How pedestrians (and the social-force expert) turn forces into motion.
+struct PedestrianDynamics {
+  double k_soc = 6.0;
+  double k_des = 2.0;
+  double k_obs = 0.0;
+  ObstacleForceParams obstacle;
+  /// v <- v * velocity_retention + a * dt, per integration substep.
+  double velocity_retention = 0.8;
+  /// The heading turns toward the velocity by at most this rate, degrees per second.
+  double max_turn_rate_dps = 100.0;
+  /// A pedestrian this close to its target swaps target and start and walks back.
+  double target_switch_radius_m = 0.7;
+};
+
+/// Group cohesion (Moussaid et al. 2010, as in pedsim): members farther from the group's
+/// centre of mass than (size - 1) / 2 * spacing are pulled back; members closer to each
+/// other than the spacing are pushed apart.
+struct GroupDynamics {
+  double k_coherence = 1.5;
+  double k_repulsion = 1.5;
+  /// The pull and push grow linearly over this distance beyond their thresholds.
+  double ramp_m = 0.5;
+};
+
+enum class CollisionPolicy { EndEpisode, Count };
+
+struct EpisodeRules {
+  double goal_radius_m = 0.3;
+  CollisionPolicy on_collision = CollisionPolicy::EndEpisode;
+};
+
+struct SimConfig {
+  SocialForceParams social_force;
+  PedestrianDynamics dynamics;
+  GroupDynamics groups;
+  EpisodeRules episode;
+  /// One `World::step`, seconds.
+  double control_dt_s = 0.1;
+  /// Force integration substeps per control step.
+  int substeps = 1;
+
+  double integration_dt_s() const { return control_dt_s / substeps; }
+};
+
+/// Depth camera mounting on an agent (used by the sensors module).
+struct CameraMount {
+  double height_m = 1.0;
+  double forward_offset_m = 0.0;
+  double pitch_deg = 0.0;
+};
+
+/// A differential-drive robot platform.
+struct PlatformSpec {
+  std::string name = "sim_agent";
+  double max_speed_mps = 1.2;
+  double max_turn_rate_rps = 3.0;
+  double max_accel_mps2 = 2.0;
+  double max_angular_accel_rps2 = 10.0;
+  /// Footprint radius for collisions, metres.
+  double radius_m = 0.25;
+  /// Body height (how other agents' cameras see it), metres.
+  double height_m = 1.0;
+  /// The controller turns at heading_gain * heading error, 1/s, before the limits.
+  double heading_gain_per_s = 5.0;
+  CameraMount camera;
+};
+
+/// A pose drawn uniformly from intervals.
+struct PoseSampler {
+  Interval x, y, heading_deg;
+};
+struct PointSampler {
+  Interval x, y;
+};
+
+struct PedestrianSpawn {
+  PoseSampler start;
+  PointSampler goal;
+  Interval speed_mps{1.2, 1.2};
+  double radius_m = 0.25;
+};
+
+/// A group walking side by side: members on a line across the walking direction.
+struct GroupSpawn {
+  int size = 2;
+  /// Centre-to-centre distance between neighbouring members.
+  Interval spacing_m{0.7, 0.7};
+  /// Pose of the group's centre.
+  PoseSampler start;
+  PointSampler goal;
+  Interval speed_mps{1.2, 1.2};
+  double radius_m = 0.25;
+};
+
+struct RobotSpawn {
+  std::string platform = "sim_agent";
+  PoseSampler start;
+  PointSampler goal;
+};
+
+struct ScenarioSpec {
+  std::string name;
+  std::string description;
+  std::vector<Segment> walls;
+  RobotSpawn robot;
+  std::vector<PedestrianSpawn> pedestrians;
+  std::vector<GroupSpawn> groups;
+  double timeout_s = 30.0;
+  /// Fixed seeds of the scenario's test episodes.
+  std::vector<std::uint64_t> test_seeds;
+};
+
+/// Everything a World is built from.
+struct WorldSpec {
+  SimConfig sim;
+  PlatformSpec platform;
+  ScenarioSpec scenario;
+};
+
+SimConfig load_sim_config(const std::string& path);
+SimConfig parse_sim_config(const ConfigNode& root);
+PlatformSpec load_platform(const std::string& path);
+ScenarioSpec load_scenario(const std::string& path);
+ScenarioSpec parse_scenario(const ConfigNode& root);
+
+/// Where the YAML files live: `<root>/sim`, `<root>/platforms`, `<root>/scenarios`.
+struct ConfigPaths {
+  std::string root;
+
+  /// A scenario name ("passing") or a path to a YAML file.
+  std::string scenario(const std::string& name_or_path) const;
+  std::string platform(const std::string& name_or_path) const;
+  std::string sim(const std::string& name_or_path) const;
+  /// Names of the scenarios in `<root>/scenarios`, in the paper's order (a) to (f) first.
+  std::vector<std::string> scenario_names() const;
+};
+
+/// Loads a scenario, the platform it names (or `platform_override`) and the sim config.
+WorldSpec load_world_spec(const ConfigPaths& paths, const std::string& scenario,
+                          const std::string& sim_config = "paper", const std::string& platform_override = "");
+
+}  // namespace socnav::sim

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// Running one episode and recording it: the one episode loop that the expert, the
+/// learned policies and the evaluation all use.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "socnav/sim/world.h"
+
+namespace socnav::sim {
+
+/// Chooses the robot's command from the current world.
+using Controller = std::function<VelocityCommand(const World&)>;
+
+struct EpisodeSummary {
+  EpisodeOutcome outcome = EpisodeOutcome::Running;
+  int collisions = 0;
+  double travel_time_s = 0.0;
+  double min_dist_m = 0.0;
+  int steps = 0;
+};
+
+/// A recorded episode: the state of every agent at t = 0 and after each step.
+struct Trajectory {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  double dt_s = 0.0;
+  std::string platform;
+  std::vector<Segment> walls;
+  std::vector<double> t_s;
+  std::vector<std::vector<AgentState>> frames;
+  EpisodeSummary summary;
+};
+
+/// Resets `world` with `seed` and steps it with `controller` until the episode ends.
+/// When `trajectory` is given, every frame is recorded into it.
+EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& controller,
+                           Trajectory* trajectory = nullptr);
+
+EpisodeSummary summarise(const WorldState& state);
+
+}  // namespace socnav::sim

@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// The state the simulator exposes: agents, commands, episode outcomes.
+
+#include <string>
+
+#include "socnav/core/geometry.h"
+
+namespace socnav::sim {
+
+enum class AgentKind { Robot, Pedestrian };
+
+/// One agent (the robot or a pedestrian) as the world shows it. SI units, world frame.
+struct AgentState {
+  int id = 0;
+  AgentKind kind = AgentKind::Pedestrian;
+  Vec2 position = Vec2::Zero();
+  Vec2 velocity = Vec2::Zero();
+  /// Facing direction, radians; the social force's field of view is centred on it.
+  double heading = 0.0;
+  Vec2 goal = Vec2::Zero();
+  /// Where a pedestrian walks back to when it reaches its goal.
+  Vec2 start = Vec2::Zero();
+  double radius_m = 0.25;
+  double preferred_speed_mps = 1.2;
+  /// Group index, or -1 for an agent walking alone.
+  int group = -1;
+};
+
+/// The policy-facing command: a planar velocity in the robot's own frame, m/s
+/// (x forward, y left). The platform controller turns it into (v, omega).
+struct VelocityCommand {
+  double forward_mps = 0.0;
+  double left_mps = 0.0;
+};
+
+enum class EpisodeOutcome {
+  Running,
+  ReachedGoal,
+  Timeout,
+  Collision,
+  /// A state went non-finite (NaN or inf); the episode stops instead of propagating it.
+  NumericalError,
+};
+
+const char* to_string(EpisodeOutcome outcome);
+const char* to_string(AgentKind kind);
+
+}  // namespace socnav::sim

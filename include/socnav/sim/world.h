@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// The simulated world: walls, pedestrians under the social force model, and one
+/// differential-drive robot driven by `VelocityCommand`s. Built once from a `WorldSpec`;
+/// `reset` and `step` touch only preallocated state. Worlds share nothing, so many can
+/// step in parallel threads.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "socnav/sim/config.h"
+#include "socnav/sim/types.h"
+
+namespace socnav::sim {
+
+/// The full changing state of a world (MuJoCo's "data").
+struct WorldState {
+  double t_s = 0.0;
+  int step = 0;
+  /// agents[0] is the robot; pedestrians follow, with ids 1..N.
+  std::vector<AgentState> agents;
+  /// Robot's current forward speed and turn rate (the unicycle's state).
+  double robot_speed_mps = 0.0;
+  double robot_turn_rate_rps = 0.0;
+
+  EpisodeOutcome outcome = EpisodeOutcome::Running;
+  /// Contacts begun so far (robot-pedestrian and robot-wall).
+  int collisions = 0;
+  /// True while the robot touches a pedestrian or a wall.
+  bool in_contact = false;
+  /// Closest centre-to-centre robot-pedestrian distance so far, metres.
+  double min_dist_m = 0.0;
+  /// Time at which the robot reached its goal (or the episode ended), seconds.
+  double travel_time_s = 0.0;
+
+  const AgentState& robot() const { return agents.front(); }
+  bool done() const { return outcome != EpisodeOutcome::Running; }
+};
+
+class World {
+ public:
+  explicit World(WorldSpec spec);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  /// Draws a new start from the scenario's intervals; the same seed gives the same start.
+  const WorldState& reset(std::uint64_t seed);
+
+  /// Advances one control period (`sim.control_dt_s`) with the robot commanded by
+  /// `command`; a finished episode does not move.
+  const WorldState& step(const VelocityCommand& command);
+
+  const WorldState& state() const;
+  const WorldSpec& spec() const;
+  const SocialForceModel& model() const;
+
+  /// Acceleration the social force model gives agent `index` in the current state,
+  /// as if it were a pedestrian (desired, social, obstacle and group terms with their
+  /// factors). For the robot (index 0) this is what the social-force expert follows.
+  Vec2 pedestrian_acceleration(std::size_t index) const;
+
+  /// Velocity agent `index` would reach after one control period under the social force
+  /// model, with the rest of the scene frozen, clamped to its preferred speed.
+  Vec2 social_force_velocity(std::size_t index) const;
+
+  /// Places agents by hand (tests, tools); sizes and kinds must match the scenario.
+  void set_agents(const std::vector<AgentState>& agents);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace socnav::sim

@@ -1,0 +1,4 @@
+socnav_module(core
+  SOURCES config.cpp io.cpp rng.cpp
+  DEPENDS Eigen3::Eigen
+  PRIVATE_DEPENDS yaml-cpp)

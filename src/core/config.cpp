@@ -1,0 +1,276 @@
+#include "socnav/core/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "socnav/core/error.h"
+
+namespace socnav {
+
+struct ConfigNode::Impl {
+  std::string file;
+  std::string path;
+  YAML::Node node;
+  // keys read so far, shared by copies of the same node
+  std::shared_ptr<std::set<std::string>> read_keys = std::make_shared<std::set<std::string>>();
+};
+
+namespace {
+
+std::string join_key(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+template <typename T>
+std::string format_value(const T& v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+void require_map(const YAML::Node& node, const std::string& file) {
+  if (!node.IsMap()) throw Error(file + ": expected a map of keys at the top level");
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ConfigNode::~ConfigNode() = default;
+ConfigNode::ConfigNode(const ConfigNode& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
+ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
+  impl_ = std::make_unique<Impl>(*other.impl_);
+  return *this;
+}
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  YAML::Node node;
+  try {
+    node = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw Error(path + ": cannot open the file");
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  require_map(node, path);
+  return ConfigNode(std::make_unique<Impl>(Impl{path, "", node}));
+}
+
+ConfigNode ConfigNode::parse(const std::string& text, const std::string& origin) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(origin + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  require_map(node, origin);
+  return ConfigNode(std::make_unique<Impl>(Impl{origin, "", node}));
+}
+
+const std::string& ConfigNode::file() const { return impl_->file; }
+const std::string& ConfigNode::path() const { return impl_->path; }
+
+void ConfigNode::fail(const std::string& key, const std::string& reason) const {
+  throw Error(impl_->file + ": " + join_key(impl_->path, key) + " " + reason);
+}
+
+bool ConfigNode::has(const std::string& key) const {
+  impl_->read_keys->insert(key);
+  return bool(impl_->node[key]);
+}
+
+namespace {
+
+YAML::Node required(const ConfigNode& self, const YAML::Node& node, const std::string& key) {
+  YAML::Node value = node[key];
+  if (!value) self.fail(key, "is missing");
+  return value;
+}
+
+template <typename T>
+T scalar_as(const ConfigNode& self, const YAML::Node& value, const std::string& key, const char* what) {
+  if (!value.IsScalar()) self.fail(key, std::string("must be ") + what);
+  try {
+    return value.as<T>();
+  } catch (const YAML::Exception&) {
+    self.fail(key, "= '" + value.Scalar() + "' is not " + what);
+  }
+}
+
+double checked_number(const ConfigNode& self, const YAML::Node& value, const std::string& key, double lo,
+                      double hi) {
+  const double v = scalar_as<double>(self, value, key, "a number");
+  if (!std::isfinite(v) || v < lo || v > hi) {
+    self.fail(key, "= " + value.Scalar() + " is outside the allowed range [" + format_value(lo) + ", " +
+                       format_value(hi) + "]");
+  }
+  return v;
+}
+
+}  // namespace
+
+ConfigNode ConfigNode::child(const std::string& key) const {
+  impl_->read_keys->insert(key);
+  YAML::Node value = required(*this, impl_->node, key);
+  if (!value.IsMap()) fail(key, "must be a map of keys");
+  auto impl = std::make_unique<Impl>();
+  impl->file = impl_->file;
+  impl->path = join_key(impl_->path, key);
+  impl->node = value;
+  return ConfigNode(std::move(impl));
+}
+
+std::vector<ConfigNode> ConfigNode::children(const std::string& key) const {
+  impl_->read_keys->insert(key);
+  std::vector<ConfigNode> out;
+  YAML::Node value = impl_->node[key];
+  if (!value) return out;
+  if (!value.IsSequence()) fail(key, "must be a list");
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string item_key = key + "[" + std::to_string(i) + "]";
+    if (!value[i].IsMap()) fail(item_key, "must be a map of keys");
+    auto impl = std::make_unique<Impl>();
+    impl->file = impl_->file;
+    impl->path = join_key(impl_->path, item_key);
+    impl->node = value[i];
+    out.push_back(ConfigNode(std::move(impl)));
+  }
+  return out;
+}
+
+double ConfigNode::number(const std::string& key, double lo, double hi) const {
+  impl_->read_keys->insert(key);
+  return checked_number(*this, required(*this, impl_->node, key), key, lo, hi);
+}
+
+double ConfigNode::number(const std::string& key, double lo, double hi, double fallback) const {
+  return has(key) ? number(key, lo, hi) : fallback;
+}
+
+std::int64_t ConfigNode::integer(const std::string& key, std::int64_t lo, std::int64_t hi) const {
+  impl_->read_keys->insert(key);
+  const YAML::Node value = required(*this, impl_->node, key);
+  const auto v = scalar_as<std::int64_t>(*this, value, key, "an integer");
+  if (v < lo || v > hi) {
+    fail(key, "= " + value.Scalar() + " is outside the allowed range [" + format_value(lo) + ", " +
+                  format_value(hi) + "]");
+  }
+  return v;
+}
+
+std::int64_t ConfigNode::integer(const std::string& key, std::int64_t lo, std::int64_t hi,
+                                 std::int64_t fallback) const {
+  return has(key) ? integer(key, lo, hi) : fallback;
+}
+
+bool ConfigNode::boolean(const std::string& key) const {
+  impl_->read_keys->insert(key);
+  return scalar_as<bool>(*this, required(*this, impl_->node, key), key, "true or false");
+}
+
+bool ConfigNode::boolean(const std::string& key, bool fallback) const {
+  return has(key) ? boolean(key) : fallback;
+}
+
+std::string ConfigNode::text(const std::string& key) const {
+  impl_->read_keys->insert(key);
+  return scalar_as<std::string>(*this, required(*this, impl_->node, key), key, "a text");
+}
+
+std::string ConfigNode::text(const std::string& key, const std::string& fallback) const {
+  return has(key) ? text(key) : fallback;
+}
+
+std::string ConfigNode::choice(const std::string& key, const std::vector<std::string>& allowed) const {
+  const std::string v = text(key);
+  for (const auto& a : allowed) {
+    if (a == v) return v;
+  }
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  fail(key, "= '" + v + "' is not one of: " + list);
+}
+
+std::string ConfigNode::choice(const std::string& key, const std::vector<std::string>& allowed,
+                               const std::string& fallback) const {
+  return has(key) ? choice(key, allowed) : fallback;
+}
+
+std::vector<double> ConfigNode::numbers(const std::string& key, std::size_t count, double lo, double hi) const {
+  impl_->read_keys->insert(key);
+  const YAML::Node value = required(*this, impl_->node, key);
+  if (!value.IsSequence() || value.size() != count) {
+    fail(key, "must be a list of " + std::to_string(count) + " numbers");
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    out.push_back(checked_number(*this, value[i], key + "[" + std::to_string(i) + "]", lo, hi));
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> ConfigNode::number_rows(const std::string& key, std::size_t columns, double lo,
+                                                         double hi) const {
+  impl_->read_keys->insert(key);
+  std::vector<std::vector<double>> rows;
+  const YAML::Node value = impl_->node[key];
+  if (!value) return rows;
+  if (!value.IsSequence()) fail(key, "must be a list of rows of " + std::to_string(columns) + " numbers");
+  for (std::size_t r = 0; r < value.size(); ++r) {
+    const std::string row_key = key + "[" + std::to_string(r) + "]";
+    if (!value[r].IsSequence() || value[r].size() != columns) {
+      fail(row_key, "must be a list of " + std::to_string(columns) + " numbers");
+    }
+    std::vector<double> row;
+    for (std::size_t c = 0; c < columns; ++c) {
+      row.push_back(checked_number(*this, value[r][c], row_key + "[" + std::to_string(c) + "]", lo, hi));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::vector<std::int64_t> ConfigNode::integers(const std::string& key, std::int64_t lo, std::int64_t hi) const {
+  impl_->read_keys->insert(key);
+  const YAML::Node value = required(*this, impl_->node, key);
+  if (!value.IsSequence()) fail(key, "must be a list of integers");
+  std::vector<std::int64_t> out;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string item_key = key + "[" + std::to_string(i) + "]";
+    const auto v = scalar_as<std::int64_t>(*this, value[i], item_key, "an integer");
+    if (v < lo || v > hi) {
+      fail(item_key, "= " + value[i].Scalar() + " is outside the allowed range [" + format_value(lo) + ", " +
+                         format_value(hi) + "]");
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+Interval ConfigNode::interval(const std::string& key, double min, double max) const {
+  impl_->read_keys->insert(key);
+  const YAML::Node value = required(*this, impl_->node, key);
+  if (value.IsScalar()) {
+    const double v = number(key, min, max);
+    return {v, v};
+  }
+  if (!value.IsSequence() || value.size() != 2) fail(key, "must be a number or a pair [lo, hi]");
+  const std::vector<double> pair = numbers(key, 2, min, max);
+  if (pair[0] > pair[1]) fail(key, "= [" + format_value(pair[0]) + ", " + format_value(pair[1]) + "] has lo > hi");
+  return {pair[0], pair[1]};
+}
+
+Interval ConfigNode::interval(const std::string& key, double min, double max, Interval fallback) const {
+  return has(key) ? interval(key, min, max) : fallback;
+}
+
+void ConfigNode::reject_unknown_keys() const {
+  for (const auto& entry : impl_->node) {
+    const std::string key = entry.first.as<std::string>();
+    if (!impl_->read_keys->count(key)) fail(key, "is not a known key here (a typo?)");
+  }
+}
+
+}  // namespace socnav

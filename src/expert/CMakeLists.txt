@@ -1,0 +1,3 @@
+socnav_module(expert
+  SOURCES social_force_expert.cpp
+  DEPENDS socnav::sim)

@@ -1,0 +1,219 @@
+#include <algorithm>
+#include <filesystem>
+
+#include "socnav/core/error.h"
+#include "socnav/sim/config.h"
+
+namespace socnav::sim {
+namespace {
+
+constexpr double kBig = 1e6;
+
+SocialForceParams parse_social_force(const ConfigNode& n) {
+  SocialForceParams p;
+  p.lambda = n.number("lambda", 0.0, 100.0);
+  p.gamma = n.number("gamma", 1e-3, 100.0);
+  p.n = n.number("n", 0.0, 100.0);
+  p.n_prime = n.number("n_prime", 0.0, 100.0);
+  p.neighbour_range_m = n.number("neighbour_range_m", 0.0, 100.0);
+  p.fov_deg = n.number("fov_deg", 1.0, 360.0);
+  p.dodge_right = n.boolean("dodge_right");
+  n.reject_unknown_keys();
+  return p;
+}
+
+PedestrianDynamics parse_dynamics(const ConfigNode& n) {
+  PedestrianDynamics d;
+  d.k_soc = n.number("k_soc", 0.0, 1000.0);
+  d.k_des = n.number("k_des", 0.0, 1000.0);
+  d.k_obs = n.number("k_obs", 0.0, 1000.0);
+  d.obstacle.sigma_m = n.number("obstacle_sigma_m", 1e-3, 10.0, d.obstacle.sigma_m);
+  d.obstacle.range_m = n.number("obstacle_range_m", 0.0, 100.0, d.obstacle.range_m);
+  d.velocity_retention = n.number("velocity_retention", 0.0, 1.0);
+  d.max_turn_rate_dps = n.number("max_turn_rate_dps", 1.0, 100000.0);
+  d.target_switch_radius_m = n.number("target_switch_radius_m", 0.0, 100.0);
+  n.reject_unknown_keys();
+  return d;
+}
+
+GroupDynamics parse_groups(const ConfigNode& n) {
+  GroupDynamics g;
+  g.k_coherence = n.number("k_coherence", 0.0, 1000.0);
+  g.k_repulsion = n.number("k_repulsion", 0.0, 1000.0);
+  g.ramp_m = n.number("ramp_m", 1e-3, 10.0);
+  n.reject_unknown_keys();
+  return g;
+}
+
+EpisodeRules parse_episode(const ConfigNode& n) {
+  EpisodeRules e;
+  e.goal_radius_m = n.number("goal_radius_m", 0.01, 10.0);
+  e.on_collision = n.choice("on_collision", {"end", "count"}) == "end" ? CollisionPolicy::EndEpisode
+                                                                       : CollisionPolicy::Count;
+  n.reject_unknown_keys();
+  return e;
+}
+
+Interval angle_interval(const ConfigNode& n, const std::string& key) {
+  return n.interval(key, -720.0, 720.0, Interval{0.0, 0.0});
+}
+
+PoseSampler parse_pose(const ConfigNode& n) {
+  PoseSampler p;
+  p.x = n.interval("x", -kBig, kBig);
+  p.y = n.interval("y", -kBig, kBig);
+  p.heading_deg = angle_interval(n, "heading_deg");
+  n.reject_unknown_keys();
+  return p;
+}
+
+PointSampler parse_point(const ConfigNode& n) {
+  PointSampler p;
+  p.x = n.interval("x", -kBig, kBig);
+  p.y = n.interval("y", -kBig, kBig);
+  n.reject_unknown_keys();
+  return p;
+}
+
+Segment parse_wall(const ConfigNode& layout, std::size_t i, const std::vector<double>& xy) {
+  Segment s{Vec2(xy[0], xy[1]), Vec2(xy[2], xy[3])};
+  if ((s.b - s.a).norm() < 1e-9) layout.fail("walls[" + std::to_string(i) + "]", "has zero length");
+  return s;
+}
+
+}  // namespace
+
+SimConfig parse_sim_config(const ConfigNode& root) {
+  SimConfig c;
+  c.social_force = parse_social_force(root.child("social_force"));
+  c.dynamics = parse_dynamics(root.child("dynamics"));
+  c.groups = parse_groups(root.child("groups"));
+  c.episode = parse_episode(root.child("episode"));
+  const ConfigNode timing = root.child("timing");
+  c.control_dt_s = timing.number("control_dt_s", 0.01, 1.0);
+  c.substeps = static_cast<int>(timing.integer("substeps", 1, 100));
+  timing.reject_unknown_keys();
+  root.reject_unknown_keys();
+  return c;
+}
+
+SimConfig load_sim_config(const std::string& path) { return parse_sim_config(ConfigNode::load_file(path)); }
+
+PlatformSpec load_platform(const std::string& path) {
+  const ConfigNode n = ConfigNode::load_file(path);
+  PlatformSpec p;
+  p.name = n.text("name");
+  p.max_speed_mps = n.number("max_speed_mps", 0.01, 10.0);
+  p.max_turn_rate_rps = n.number("max_turn_rate_rps", 0.01, 50.0);
+  p.max_accel_mps2 = n.number("max_accel_mps2", 0.01, 100.0);
+  p.max_angular_accel_rps2 = n.number("max_angular_accel_rps2", 0.01, 1000.0);
+  p.radius_m = n.number("radius_m", 0.01, 5.0);
+  p.height_m = n.number("height_m", 0.05, 5.0);
+  p.heading_gain_per_s = n.number("heading_gain_per_s", 0.01, 100.0);
+  const ConfigNode cam = n.child("camera");
+  p.camera.height_m = cam.number("height_m", 0.01, 5.0);
+  p.camera.forward_offset_m = cam.number("forward_offset_m", -5.0, 5.0);
+  p.camera.pitch_deg = cam.number("pitch_deg", -89.0, 89.0);
+  cam.reject_unknown_keys();
+  n.reject_unknown_keys();
+  return p;
+}
+
+ScenarioSpec parse_scenario(const ConfigNode& root) {
+  ScenarioSpec s;
+  s.name = root.text("name");
+  s.description = root.text("description");
+  root.text("label", "");
+  s.timeout_s = root.number("timeout_s", 0.1, 3600.0);
+  // each wall a row [x0, y0, x1, y1]
+  const ConfigNode layout = root.child("layout");
+  const auto rows = layout.number_rows("walls", 4, -kBig, kBig);
+  for (std::size_t i = 0; i < rows.size(); ++i) s.walls.push_back(parse_wall(layout, i, rows[i]));
+  layout.reject_unknown_keys();
+
+  const ConfigNode robot = root.child("robot");
+  s.robot.platform = robot.text("platform");
+  s.robot.start = parse_pose(robot.child("start"));
+  s.robot.goal = parse_point(robot.child("goal"));
+  robot.reject_unknown_keys();
+
+  for (const ConfigNode& p : root.children("pedestrians")) {
+    PedestrianSpawn spawn;
+    spawn.start = parse_pose(p.child("start"));
+    spawn.goal = parse_point(p.child("goal"));
+    spawn.speed_mps = p.interval("speed_mps", 0.05, 5.0);
+    spawn.radius_m = p.number("radius_m", 0.05, 2.0, spawn.radius_m);
+    p.reject_unknown_keys();
+    s.pedestrians.push_back(spawn);
+  }
+  for (const ConfigNode& g : root.children("groups")) {
+    GroupSpawn spawn;
+    spawn.size = static_cast<int>(g.integer("size", 2, 10));
+    spawn.spacing_m = g.interval("spacing_m", 0.1, 10.0);
+    spawn.start = parse_pose(g.child("start"));
+    spawn.goal = parse_point(g.child("goal"));
+    spawn.speed_mps = g.interval("speed_mps", 0.05, 5.0);
+    spawn.radius_m = g.number("radius_m", 0.05, 2.0, spawn.radius_m);
+    if (spawn.spacing_m.lo < 2.0 * spawn.radius_m) {
+      g.fail("spacing_m", "must be at least twice radius_m (members would overlap)");
+    }
+    g.reject_unknown_keys();
+    s.groups.push_back(spawn);
+  }
+  for (const auto seed : root.integers("test_seeds", 0, std::int64_t(1) << 62)) {
+    s.test_seeds.push_back(static_cast<std::uint64_t>(seed));
+  }
+  if (s.test_seeds.empty()) root.fail("test_seeds", "must list at least one seed");
+  root.reject_unknown_keys();
+  return s;
+}
+
+ScenarioSpec load_scenario(const std::string& path) { return parse_scenario(ConfigNode::load_file(path)); }
+
+namespace {
+
+std::string resolve(const std::string& root, const std::string& folder, const std::string& name_or_path,
+                    const std::string& what) {
+  namespace fs = std::filesystem;
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       fs::path(name_or_path).extension() == ".yaml";
+  const std::string path = is_path ? name_or_path : root + "/" + folder + "/" + name_or_path + ".yaml";
+  if (!fs::exists(path)) {
+    throw Error("unknown " + what + " '" + name_or_path + "': no file " + path);
+  }
+  return path;
+}
+
+}  // namespace
+
+std::string ConfigPaths::scenario(const std::string& n) const { return resolve(root, "scenarios", n, "scenario"); }
+std::string ConfigPaths::platform(const std::string& n) const { return resolve(root, "platforms", n, "platform"); }
+std::string ConfigPaths::sim(const std::string& n) const { return resolve(root, "sim", n, "sim config"); }
+
+std::vector<std::string> ConfigPaths::scenario_names() const {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(root) / "scenarios";
+  if (!fs::is_directory(dir)) throw Error("no scenario folder " + dir.string());
+  std::vector<std::pair<std::string, std::string>> labelled;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const ConfigNode n = ConfigNode::load_file(entry.path().string());
+    labelled.emplace_back(n.text("label", "~"), entry.path().stem().string());
+  }
+  std::sort(labelled.begin(), labelled.end());
+  std::vector<std::string> names;
+  for (const auto& [label, name] : labelled) names.push_back(name);
+  return names;
+}
+
+WorldSpec load_world_spec(const ConfigPaths& paths, const std::string& scenario, const std::string& sim_config,
+                          const std::string& platform_override) {
+  WorldSpec spec;
+  spec.scenario = load_scenario(paths.scenario(scenario));
+  spec.sim = load_sim_config(paths.sim(sim_config));
+  spec.platform = load_platform(paths.platform(platform_override.empty() ? spec.scenario.robot.platform
+                                                                         : platform_override));
+  return spec;
+}
+
+}  // namespace socnav::sim

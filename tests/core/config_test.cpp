@@ -1,0 +1,74 @@
+#include "socnav/core/config.h"
+
+#include <gtest/gtest.h>
+
+#include "socnav/core/error.h"
+
+namespace socnav {
+namespace {
+
+// The error text a user sees, or "" when nothing was thrown.
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, OutOfRangeNamesFileKeyAndRange) {
+  const ConfigNode root = ConfigNode::parse("dynamics:\n  k_soc: -1\n", "sim.yaml");
+  const std::string msg = error_of([&] { root.child("dynamics").number("k_soc", 0.0, 1000.0); });
+  EXPECT_EQ(msg, "sim.yaml: dynamics.k_soc = -1 is outside the allowed range [0, 1000]");
+}
+
+TEST(Config, MissingKeyAndWrongTypeAreNamed) {
+  const ConfigNode root = ConfigNode::parse("a: hello\n", "x.yaml");
+  EXPECT_EQ(error_of([&] { root.number("b", 0, 1); }), "x.yaml: b is missing");
+  EXPECT_EQ(error_of([&] { root.number("a", 0, 1); }), "x.yaml: a = 'hello' is not a number");
+}
+
+TEST(Config, UnknownKeyIsRejectedAsTypo) {
+  const ConfigNode root = ConfigNode::parse("k_soc: 1\nk_sco: 2\n", "x.yaml");
+  root.number("k_soc", 0, 10);
+  EXPECT_EQ(error_of([&] { root.reject_unknown_keys(); }), "x.yaml: k_sco is not a known key here (a typo?)");
+}
+
+TEST(Config, MalformedYamlGivesLine) {
+  const std::string msg = error_of([] { ConfigNode::parse("a: [1, 2\nb: 3\n", "bad.yaml"); });
+  EXPECT_NE(msg.find("bad.yaml: malformed YAML at line"), std::string::npos) << msg;
+}
+
+TEST(Config, MissingFileIsNamed) {
+  EXPECT_EQ(error_of([] { ConfigNode::load_file("/nonexistent/x.yaml"); }),
+            "/nonexistent/x.yaml: cannot open the file");
+}
+
+TEST(Config, IntervalTakesScalarOrOrderedPair) {
+  const ConfigNode root = ConfigNode::parse("a: 2.5\nb: [1, 3]\nc: [3, 1]\n", "x.yaml");
+  EXPECT_DOUBLE_EQ(root.interval("a", 0, 10).lo, 2.5);
+  EXPECT_DOUBLE_EQ(root.interval("a", 0, 10).hi, 2.5);
+  EXPECT_DOUBLE_EQ(root.interval("b", 0, 10).lo, 1.0);
+  EXPECT_DOUBLE_EQ(root.interval("b", 0, 10).hi, 3.0);
+  EXPECT_EQ(error_of([&] { root.interval("c", 0, 10); }), "x.yaml: c = [3, 1] has lo > hi");
+}
+
+TEST(Config, NestedListsNameTheirIndex) {
+  const ConfigNode root = ConfigNode::parse("items:\n  - {v: 1}\n  - {v: 7}\nrows: [[1, 2], [3]]\n", "x.yaml");
+  const auto items = root.children("items");
+  ASSERT_EQ(items.size(), 2u);
+  EXPECT_EQ(error_of([&] { items[1].number("v", 0, 5); }),
+            "x.yaml: items[1].v = 7 is outside the allowed range [0, 5]");
+  EXPECT_EQ(error_of([&] { root.number_rows("rows", 2, 0, 10); }), "x.yaml: rows[1] must be a list of 2 numbers");
+}
+
+TEST(Config, ChoiceListsTheAllowedValues) {
+  const ConfigNode root = ConfigNode::parse("on_collision: stop\n", "x.yaml");
+  EXPECT_EQ(error_of([&] { root.choice("on_collision", {"end", "count"}); }),
+            "x.yaml: on_collision = 'stop' is not one of: end, count");
+}
+
+}  // namespace
+}  // namespace socnav
