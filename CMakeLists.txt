@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(socnav VERSION 0.1.0 LANGUAGES CXX)
+project(socnav VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +28,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 QUIET)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 # our own code is warning-free; third-party headers are included as SYSTEM
 add_library(socnav_warnings INTERFACE)
@@ -37,6 +38,7 @@ include(cmake/socnav_module.cmake)
 
 add_subdirectory(src/core)
 add_subdirectory(src/sim)
+add_subdirectory(src/sensors)
 add_subdirectory(src/expert)
 add_subdirectory(src/eval)
 add_subdirectory(apps/socnav)

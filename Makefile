@@ -24,6 +24,7 @@ demo: build
 
 bench: build
 	@$(BUILD)/bench/sim_bench
+	@$(BUILD)/bench/sensor_bench
 
 clean:
 	rm -rf $(BUILD)

@@ -1,3 +1,7 @@
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE socnav::sim socnav::expert benchmark::benchmark socnav_warnings)
 target_compile_definitions(sim_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+add_executable(sensor_bench sensor_bench.cpp)
+target_link_libraries(sensor_bench PRIVATE socnav::sensors benchmark::benchmark socnav_warnings)
+target_compile_definitions(sensor_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

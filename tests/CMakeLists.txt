@@ -6,7 +6,7 @@ function(socnav_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main socnav_warnings)
   target_compile_definitions(${name} PRIVATE
-    SOCNAV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    SOCNAV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
     SOCNAV_BINARY="$<TARGET_FILE:socnav>")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
@@ -17,6 +17,9 @@ socnav_test(core_test SOURCES core/config_test.cpp core/geometry_test.cpp core/i
 socnav_test(sim_test SOURCES sim/social_force_test.cpp sim/world_test.cpp sim/pedestrian_test.cpp
                              sim/scenario_test.cpp
             LIBS socnav::sim socnav::expert nlohmann_json::nlohmann_json Threads::Threads)
+socnav_test(sensors_test SOURCES sensors/camera_test.cpp sensors/scene_test.cpp
+            LIBS socnav::sensors opencv_imgcodecs opencv_core)
+target_include_directories(sensors_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 socnav_test(app_test SOURCES app/cli_test.cpp app/trajectory_test.cpp
             LIBS socnav::eval socnav::expert nlohmann_json::nlohmann_json)
 add_dependencies(app_test socnav)

@@ -13,5 +13,6 @@ struct GlobalOptions {
 void add_scenarios_command(CLI::App& app, const GlobalOptions& global);
 void add_simulate_command(CLI::App& app, const GlobalOptions& global);
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
+void add_render_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace socnav::app

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add_scenarios_command(app, global);
   add_simulate_command(app, global);
   add_demo_command(app, global);
+  add_render_command(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

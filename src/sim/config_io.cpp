@@ -186,9 +186,12 @@ std::string resolve(const std::string& root, const std::string& folder, const st
 
 }  // namespace
 
-std::string ConfigPaths::scenario(const std::string& n) const { return resolve(root, "scenarios", n, "scenario"); }
-std::string ConfigPaths::platform(const std::string& n) const { return resolve(root, "platforms", n, "platform"); }
-std::string ConfigPaths::sim(const std::string& n) const { return resolve(root, "sim", n, "sim config"); }
+std::string ConfigPaths::resolve(const std::string& folder, const std::string& n) const {
+  return sim::resolve(root, folder, n, folder + " preset");
+}
+std::string ConfigPaths::scenario(const std::string& n) const { return sim::resolve(root, "scenarios", n, "scenario"); }
+std::string ConfigPaths::platform(const std::string& n) const { return sim::resolve(root, "platforms", n, "platform"); }
+std::string ConfigPaths::sim(const std::string& n) const { return sim::resolve(root, "sim", n, "sim config"); }
 
 std::vector<std::string> ConfigPaths::scenario_names() const {
   namespace fs = std::filesystem;

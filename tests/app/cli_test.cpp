@@ -89,6 +89,36 @@ TEST(Cli, MissingFlagIsExitTwo) {
   EXPECT_EQ(socnav("simulate --scenario passing").exit_code, 2);
 }
 
+TEST(Cli, RenderWritesDepthVisualisationAndRgbPngs) {
+  const fs::path dir = scratch("render");
+  const std::string prefix = (dir / "frame").string();
+  const CommandRun r = socnav("render --scenario group_crossing --seed 6001 --step 30 --out " + prefix);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string depth = socnav::read_file(prefix + "_depth.png");
+  // PNG header: IHDR width 80, height 50, bit depth 16, grey
+  ASSERT_GT(depth.size(), 26u);
+  EXPECT_EQ(std::uint8_t(depth[19]), 80);
+  EXPECT_EQ(std::uint8_t(depth[23]), 50);
+  EXPECT_EQ(std::uint8_t(depth[24]), 16);
+  EXPECT_EQ(std::uint8_t(depth[25]), 0);
+  const std::string rgb = socnav::read_file(prefix + "_rgb.png");
+  EXPECT_EQ(std::uint8_t(rgb[24]), 8);
+  EXPECT_EQ(std::uint8_t(rgb[25]), 2);  // truecolour
+  EXPECT_TRUE(fs::exists(prefix + "_depth_vis.png"));
+}
+
+TEST(Cli, RenderRejectsBadAgentAndBadCameraConfig) {
+  const fs::path dir = scratch("render_bad");
+  expect_one_line_error(socnav("render --scenario passing --seed 1 --step 0 --agent 7 --out " + (dir / "x").string()),
+                        "--agent 7: this scenario has agents 0 to 1");
+  std::string text = socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/sensors/paper.yaml");
+  text.replace(text.find("width_px: 80"), 12, "width_px: 0");
+  socnav::write_file_atomically((dir / "cam.yaml").string(), text);
+  expect_one_line_error(socnav("render --scenario passing --seed 1 --step 0 --sensor-config " +
+                               (dir / "cam.yaml").string() + " --out " + (dir / "x").string()),
+                        "cam.yaml: camera.width_px = 0 is outside the allowed range [1, 8192]");
+}
+
 TEST(Cli, DemoWritesTableTrajectoriesAndFigure) {
   const fs::path dir = scratch("demo");
   const CommandRun r = socnav("demo --out " + dir.string());

@@ -146,6 +146,8 @@ struct ConfigPaths {
   std::string scenario(const std::string& name_or_path) const;
   std::string platform(const std::string& name_or_path) const;
   std::string sim(const std::string& name_or_path) const;
+  /// Any preset: `<root>/<folder>/<name>.yaml`, or `name_or_path` itself when it is a path.
+  std::string resolve(const std::string& folder, const std::string& name_or_path) const;
   /// Names of the scenarios in `<root>/scenarios`, in the paper's order (a) to (f) first.
   std::vector<std::string> scenario_names() const;
 };

@@ -1,0 +1,78 @@
+// Depth (and depth + RGB) rendering of a six-pedestrian corridor scene from the robot's
+// camera at 80 x 50, 160 x 100 and 400 x 250, one thread. Target (issue 3): at least
+// 5,000 depth frames/s at 80 x 50, cost proportional to the pixel count.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "socnav/sensors/camera.h"
+#include "socnav/sim/world.h"
+
+namespace {
+
+using namespace socnav;
+
+const sim::ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
+
+/// The passing corridor with six walkers 1-3.5 m in front of the robot, three toward it
+/// and three with it, so that every frame shows people, walls and floor.
+sim::World six_pedestrians() {
+  sim::WorldSpec spec = sim::load_world_spec(kPaths, "passing");
+  spec.scenario.pedestrians.clear();
+  for (int i = 0; i < 6; ++i) {
+    sim::PedestrianSpawn p;
+    const double x = -3.5 + 0.45 * i, y = -1.2 + 0.48 * i;
+    const bool toward = i % 2 == 0;
+    p.start = {{x, x}, {y, y}, {toward ? 180.0 : 0.0, toward ? 180.0 : 0.0}};
+    p.goal = {{toward ? -8.0 : 8.0, toward ? -8.0 : 8.0}, {y, y}};
+    p.speed_mps = {1.0, 1.0};
+    spec.scenario.pedestrians.push_back(p);
+  }
+  spec.scenario.robot.start = {{-5, -5}, {0, 0}, {0, 0}};
+  return sim::World(spec);
+}
+
+void render(benchmark::State& state, bool with_rgb) {
+  sim::World world = six_pedestrians();
+  const sensors::SensorConfig sensor = sensors::load_sensor_config(kPaths.resolve("sensors", "paper"));
+  sensors::CameraConfig config = sensor.camera;
+  config.width_px = int(state.range(0));
+  config.height_px = int(state.range(1));
+  sensors::DepthCamera camera(config);
+  sensors::Scene scene;
+  sensors::build_scene(world.spec(), world.state(), sensor.style, scene);
+  const sensors::CameraPose pose = sensors::mounted_pose(world.state().robot(), world.spec().platform.camera);
+  std::vector<float> depth;
+  std::vector<std::uint8_t> rgb;
+  for (auto _ : state) {
+    camera.render(scene, pose, depth, with_rgb ? &rgb : nullptr);
+    benchmark::DoNotOptimize(depth.data());
+  }
+  const double pixels = double(config.width_px) * config.height_px;
+  state.SetItemsProcessed(state.iterations());
+  state.counters["ns_per_pixel"] =
+      benchmark::Counter(double(state.iterations()) * pixels, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["primitives"] = double(scene.primitives().size());
+}
+
+void BM_Depth(benchmark::State& state) { render(state, false); }
+void BM_DepthAndRgb(benchmark::State& state) { render(state, true); }
+
+void BM_BuildScene(benchmark::State& state) {
+  sim::World world = six_pedestrians();
+  sensors::Scene scene;
+  const sensors::SceneStyle style;
+  for (auto _ : state) {
+    sensors::build_scene(world.spec(), world.state(), style, scene);
+    benchmark::DoNotOptimize(scene.primitives().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+}  // namespace
+
+BENCHMARK(BM_Depth)->Args({80, 50})->Args({160, 100})->Args({400, 250});
+BENCHMARK(BM_DepthAndRgb)->Args({80, 50})->Args({160, 100})->Args({400, 250});
+BENCHMARK(BM_BuildScene);
+BENCHMARK_MAIN();

@@ -1,0 +1,43 @@
+#include "socnav/core/error.h"
+#include "socnav/sensors/camera.h"
+
+namespace socnav::sensors {
+
+CameraConfig parse_camera_config(const ConfigNode& n) {
+  CameraConfig c;
+  c.width_px = int(n.integer("width_px", 1, 8192));
+  c.height_px = int(n.integer("height_px", 1, 8192));
+  c.hfov_deg = n.number("hfov_deg", 1e-6, 179.999999);
+  c.near_m = n.number("near_m", 1e-4, 10.0);
+  c.far_m = n.number("far_m", 0.1, 1000.0);
+  if (c.far_m <= c.near_m) n.fail("far_m", "must be greater than near_m");
+  if (n.has("noise")) {
+    const ConfigNode z = n.child("noise");
+    c.noise.enabled = z.boolean("enabled");
+    c.noise.sigma_base_m = z.number("sigma_base_m", 0.0, 1.0);
+    c.noise.sigma_per_m2 = z.number("sigma_per_m2", 0.0, 1.0);
+    c.noise.dropout_probability = z.number("dropout_probability", 0.0, 1.0);
+    c.noise.quantisation_m = z.number("quantisation_m", 0.0, 1.0);
+    z.reject_unknown_keys();
+  }
+  n.reject_unknown_keys();
+  return c;
+}
+
+SensorConfig load_sensor_config(const std::string& path) {
+  const ConfigNode root = ConfigNode::load_file(path);
+  SensorConfig s;
+  s.camera = parse_camera_config(root.child("camera"));
+  const ConfigNode scene = root.child("scene");
+  s.style.wall_height_m = scene.number("wall_height_m", 0.1, 100.0);
+  scene.reject_unknown_keys();
+  const ConfigNode mount = root.child("pedestrian_mount");
+  s.pedestrian_mount.height_m = mount.number("height_m", 0.01, 5.0);
+  s.pedestrian_mount.forward_offset_m = mount.number("forward_offset_m", -5.0, 5.0);
+  s.pedestrian_mount.pitch_deg = mount.number("pitch_deg", -89.0, 89.0);
+  mount.reject_unknown_keys();
+  root.reject_unknown_keys();
+  return s;
+}
+
+}  // namespace socnav::sensors
