@@ -29,6 +29,7 @@ find_package(CLI11 QUIET)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Torch REQUIRED)
 
 # our own code is warning-free; third-party headers are included as SYSTEM
 add_library(socnav_warnings INTERFACE)
@@ -36,10 +37,20 @@ target_compile_options(socnav_warnings INTERFACE -Wall -Wextra -Werror)
 
 include(cmake/socnav_module.cmake)
 
+# recorded in the data sets socnav writes, so that a file says what made it
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE SOCNAV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SOCNAV_GIT_COMMIT)
+  set(SOCNAV_GIT_COMMIT "unknown")
+endif()
+
 add_subdirectory(src/core)
 add_subdirectory(src/sim)
+add_subdirectory(src/data)
 add_subdirectory(src/sensors)
 add_subdirectory(src/expert)
+add_subdirectory(src/collect)
+add_subdirectory(src/learn)
 add_subdirectory(src/eval)
 add_subdirectory(apps/socnav)
 

@@ -25,6 +25,8 @@ demo: build
 bench: build
 	@$(BUILD)/bench/sim_bench
 	@$(BUILD)/bench/sensor_bench
+	@$(BUILD)/bench/collect_bench
+	@$(BUILD)/bench/learn_bench
 
 clean:
 	rm -rf $(BUILD)

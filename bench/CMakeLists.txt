@@ -5,3 +5,10 @@ target_compile_definitions(sim_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURC
 add_executable(sensor_bench sensor_bench.cpp)
 target_link_libraries(sensor_bench PRIVATE socnav::sensors benchmark::benchmark socnav_warnings)
 target_compile_definitions(sensor_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+add_executable(collect_bench collect_bench.cpp)
+target_link_libraries(collect_bench PRIVATE socnav::collect benchmark::benchmark socnav_warnings)
+target_compile_definitions(collect_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+add_executable(learn_bench learn_bench.cpp)
+target_link_libraries(learn_bench PRIVATE socnav::learn benchmark::benchmark socnav_warnings)

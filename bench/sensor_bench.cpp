@@ -51,8 +51,8 @@ void render(benchmark::State& state, bool with_rgb) {
   }
   const double pixels = double(config.width_px) * config.height_px;
   state.SetItemsProcessed(state.iterations());
-  state.counters["ns_per_pixel"] =
-      benchmark::Counter(double(state.iterations()) * pixels, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_pixel"] = benchmark::Counter(double(state.iterations()) * pixels,
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["primitives"] = double(scene.primitives().size());
 }
 

@@ -101,10 +101,9 @@ void BM_ExpertCommand(benchmark::State& state) {
 }
 
 const int kRegistered = [] {
-  for (const char* name : {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between",
-                           "group_crossing"}) {
-    benchmark::RegisterBenchmark((std::string("BM_ScenarioStep/") + name).c_str(), BM_ScenarioStep,
-                                 std::string(name));
+  for (const char* name :
+       {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing"}) {
+    benchmark::RegisterBenchmark((std::string("BM_ScenarioStep/") + name).c_str(), BM_ScenarioStep, std::string(name));
   }
   return 0;
 }();

@@ -18,7 +18,9 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
   auto* cmd = app.add_subcommand("render", "render what an agent's camera sees at one step of an expert episode");
   cmd->add_option("--scenario", opts->scenario, "scenario name or YAML file")->required();
   cmd->add_option("--seed", opts->seed, "episode seed")->required();
-  cmd->add_option("--step", opts->step, "control step to render (0 = the start)")->required()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--step", opts->step, "control step to render (0 = the start)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", opts->out, "output prefix: PREFIX_depth.png, PREFIX_depth_vis.png, PREFIX_rgb.png")
       ->required();
   cmd->add_option("--agent", opts->agent, "whose camera: 0 is the robot, 1.. the pedestrians")->capture_default_str();
@@ -44,8 +46,8 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
                   std::to_string(agents.size() - 1));
     }
     const sim::AgentState& who = agents[opts->agent];
-    const sim::CameraMount& mount = who.kind == sim::AgentKind::Robot ? world.spec().platform.camera
-                                                                      : sensor.pedestrian_mount;
+    const sim::CameraMount& mount =
+        who.kind == sim::AgentKind::Robot ? world.spec().platform.camera : sensor.pedestrian_mount;
     sensors::Scene scene;
     sensors::build_scene(world.spec(), world.state(), sensor.style, scene);
     std::vector<float> depth;

@@ -10,9 +10,19 @@ struct GlobalOptions {
   std::string configs_dir;
 };
 
+/// The work behind `socnav collect` and `socnav train-bc`, which the demo runs too.
+void collect_dataset(const GlobalOptions& global, const std::string& config_path, const std::string& out, bool resume,
+                     int threads);
+void train_behavior_cloning(const std::string& config_path, const std::string& data, const std::string& out,
+                            bool resume);
+
 void add_scenarios_command(CLI::App& app, const GlobalOptions& global);
 void add_simulate_command(CLI::App& app, const GlobalOptions& global);
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
 void add_render_command(CLI::App& app, const GlobalOptions& global);
+void add_collect_command(CLI::App& app, const GlobalOptions& global);
+void add_dataset_command(CLI::App& app, const GlobalOptions& global);
+void add_train_bc_command(CLI::App& app, const GlobalOptions& global);
+void add_model_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace socnav::app

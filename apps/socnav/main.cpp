@@ -1,3 +1,4 @@
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
@@ -9,6 +10,11 @@
 
 int main(int argc, char** argv) {
   using namespace socnav::app;
+  // LibTorch allocates and frees its activation buffers on every training step; by
+  // default glibc hands such blocks back to the kernel and faults them in again, which
+  // tripled the time of a behavior cloning epoch here (8.7 s against 2.6 s). Keep them.
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
   CLI::App app{"socnav: socially compliant navigation from raw depth, by imitation of the social force model"};
   app.require_subcommand(1);
   GlobalOptions global;
@@ -20,6 +26,10 @@ int main(int argc, char** argv) {
   add_simulate_command(app, global);
   add_demo_command(app, global);
   add_render_command(app, global);
+  add_collect_command(app, global);
+  add_dataset_command(app, global);
+  add_train_bc_command(app, global);
+  add_model_command(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -20,9 +20,7 @@ struct ConfigNode::Impl {
 
 namespace {
 
-std::string join_key(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
+std::string join_key(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 template <typename T>
 std::string format_value(const T& v) {
@@ -99,8 +97,7 @@ T scalar_as(const ConfigNode& self, const YAML::Node& value, const std::string& 
   }
 }
 
-double checked_number(const ConfigNode& self, const YAML::Node& value, const std::string& key, double lo,
-                      double hi) {
+double checked_number(const ConfigNode& self, const YAML::Node& value, const std::string& key, double lo, double hi) {
   const double v = scalar_as<double>(self, value, key, "a number");
   if (!std::isfinite(v) || v < lo || v > hi) {
     self.fail(key, "= " + value.Scalar() + " is outside the allowed range [" + format_value(lo) + ", " +
@@ -154,8 +151,8 @@ std::int64_t ConfigNode::integer(const std::string& key, std::int64_t lo, std::i
   const YAML::Node value = required(*this, impl_->node, key);
   const auto v = scalar_as<std::int64_t>(*this, value, key, "an integer");
   if (v < lo || v > hi) {
-    fail(key, "= " + value.Scalar() + " is outside the allowed range [" + format_value(lo) + ", " +
-                  format_value(hi) + "]");
+    fail(key,
+         "= " + value.Scalar() + " is outside the allowed range [" + format_value(lo) + ", " + format_value(hi) + "]");
   }
   return v;
 }
@@ -170,9 +167,7 @@ bool ConfigNode::boolean(const std::string& key) const {
   return scalar_as<bool>(*this, required(*this, impl_->node, key), key, "true or false");
 }
 
-bool ConfigNode::boolean(const std::string& key, bool fallback) const {
-  return has(key) ? boolean(key) : fallback;
-}
+bool ConfigNode::boolean(const std::string& key, bool fallback) const { return has(key) ? boolean(key) : fallback; }
 
 std::string ConfigNode::text(const std::string& key) const {
   impl_->read_keys->insert(key);
@@ -230,6 +225,18 @@ std::vector<std::vector<double>> ConfigNode::number_rows(const std::string& key,
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+std::vector<std::string> ConfigNode::texts(const std::string& key) const {
+  impl_->read_keys->insert(key);
+  std::vector<std::string> out;
+  const YAML::Node value = impl_->node[key];
+  if (!value) return out;
+  if (!value.IsSequence()) fail(key, "must be a list of texts");
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    out.push_back(scalar_as<std::string>(*this, value[i], key + "[" + std::to_string(i) + "]", "a text"));
+  }
+  return out;
 }
 
 std::vector<std::int64_t> ConfigNode::integers(const std::string& key, std::int64_t lo, std::int64_t hi) const {

@@ -1,4 +1,4 @@
 socnav_module(eval
-  SOURCES trajectory_figure.cpp trajectory_io.cpp
+  SOURCES line_plot.cpp trajectory_figure.cpp trajectory_io.cpp
   DEPENDS socnav::sim
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json PkgConfig::CAIRO)

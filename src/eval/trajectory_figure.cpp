@@ -52,8 +52,8 @@ View fit_view(const FigurePanel& panel, double x0, double y0) {
   return v;
 }
 
-void draw_path(cairo_t* cr, const View& v, const sim::Trajectory& t, std::size_t agent, double r, double g,
-               double b, double alpha) {
+void draw_path(cairo_t* cr, const View& v, const sim::Trajectory& t, std::size_t agent, double r, double g, double b,
+               double alpha) {
   const std::size_t n = t.frames.size();
   if (n < 2) return;
   cairo_set_source_rgba(cr, r, g, b, alpha);
@@ -126,8 +126,8 @@ void write_trajectory_figure(const std::string& path, const std::vector<FigurePa
   if (panels.empty()) throw Error(path + ": a figure needs at least one panel");
   columns = std::max(1, std::min(columns, int(panels.size())));
   const int rows = (int(panels.size()) + columns - 1) / columns;
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, columns * kPanelWidthPx,
-                                                        rows * kPanelHeightPx);
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, columns * kPanelWidthPx, rows * kPanelHeightPx);
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
   cairo_paint(cr);

@@ -125,7 +125,8 @@ Local localise(const Primitive& p, const Frame& f) {
       l.axes[0] = f.rotate(Vec3(c, s, 0));
       l.axes[1] = f.rotate(Vec3(-s, c, 0));
       l.axes[2] = f.rotate(Vec3(0, 0, 1));
-      const V3 extent = l.axes[0].cwiseAbs() * l.b.x() + l.axes[1].cwiseAbs() * l.b.y() + l.axes[2].cwiseAbs() * l.b.z();
+      const V3 extent =
+          l.axes[0].cwiseAbs() * l.b.x() + l.axes[1].cwiseAbs() * l.b.y() + l.axes[2].cwiseAbs() * l.b.z();
       l.lo = l.a - extent;
       l.hi = l.a + extent;
       break;
@@ -147,11 +148,16 @@ Local localise(const Primitive& p, const Frame& f) {
 
 float intersect(const Local& l, const V3& d, V3* normal) {
   switch (l.kind) {
-    case PrimitiveKind::Sphere: return detail::sphere(d, l.a, l.radius, normal);
-    case PrimitiveKind::Capsule: return detail::capsule(d, l.a, l.b, l.radius, normal);
-    case PrimitiveKind::Cylinder: return detail::cylinder(d, l.a, l.b, l.radius, normal);
-    case PrimitiveKind::Box: return detail::box(d, l.a, l.axes, l.b, normal);
-    case PrimitiveKind::Wall: return detail::parallelogram(d, l.a, l.u, l.v, l.n, l.uu, l.vv, normal);
+    case PrimitiveKind::Sphere:
+      return detail::sphere(d, l.a, l.radius, normal);
+    case PrimitiveKind::Capsule:
+      return detail::capsule(d, l.a, l.b, l.radius, normal);
+    case PrimitiveKind::Cylinder:
+      return detail::cylinder(d, l.a, l.b, l.radius, normal);
+    case PrimitiveKind::Box:
+      return detail::box(d, l.a, l.axes, l.b, normal);
+    case PrimitiveKind::Wall:
+      return detail::parallelogram(d, l.a, l.u, l.v, l.n, l.uu, l.vv, normal);
   }
   return -1.0f;
 }

@@ -12,8 +12,8 @@ namespace {
 
 void check_size(const std::string& path, std::size_t have, int width, int height, int channels) {
   if (width <= 0 || height <= 0 || have != std::size_t(width) * height * channels) {
-    throw Error(path + ": image buffer of " + std::to_string(have) + " values does not match " +
-                std::to_string(width) + " x " + std::to_string(height) + " x " + std::to_string(channels));
+    throw Error(path + ": image buffer of " + std::to_string(have) + " values does not match " + std::to_string(width) +
+                " x " + std::to_string(height) + " x " + std::to_string(channels));
   }
 }
 

@@ -10,12 +10,24 @@ Colour pedestrian_colour(int id) {
   const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
   double r = 0, g = 0, b = 0;
   switch (int(h)) {
-    case 0: r = 1, g = x; break;
-    case 1: r = x, g = 1; break;
-    case 2: g = 1, b = x; break;
-    case 3: g = x, b = 1; break;
-    case 4: r = x, b = 1; break;
-    default: r = 1, b = x; break;
+    case 0:
+      r = 1, g = x;
+      break;
+    case 1:
+      r = x, g = 1;
+      break;
+    case 2:
+      g = 1, b = x;
+      break;
+    case 3:
+      g = x, b = 1;
+      break;
+    case 4:
+      r = x, b = 1;
+      break;
+    default:
+      r = 1, b = x;
+      break;
   }
   auto byte = [](double v) { return std::uint8_t(std::lround(40 + 215 * v)); };
   return {byte(r), byte(g), byte(b)};
@@ -35,8 +47,7 @@ void add_walls(const sim::WorldSpec& spec, const SceneStyle& style, Scene& scene
   }
 }
 
-void add_part(Scene& scene, PrimitiveKind kind, const Vec3& a, const Vec3& b, double radius, Colour colour,
-              int owner) {
+void add_part(Scene& scene, PrimitiveKind kind, const Vec3& a, const Vec3& b, double radius, Colour colour, int owner) {
   Primitive p;
   p.kind = kind;
   p.a = a;
@@ -77,8 +88,7 @@ void add_pedestrian(const sim::AgentState& a, double t_s, const BodyModel& m, Sc
   add_part(scene, PrimitiveKind::Sphere, base + m.head_centre_m * up, Vec3::Zero(), m.head_radius_m, colour, a.id);
 }
 
-void add_robot(const sim::AgentState& r, const sim::PlatformSpec& platform, const SceneStyle& style,
-               Scene& scene) {
+void add_robot(const sim::AgentState& r, const sim::PlatformSpec& platform, const SceneStyle& style, Scene& scene) {
   // the largest square inside the footprint circle
   const double half = platform.radius_m / std::sqrt(2.0);
   Primitive p;

@@ -48,8 +48,8 @@ GroupDynamics parse_groups(const ConfigNode& n) {
 EpisodeRules parse_episode(const ConfigNode& n) {
   EpisodeRules e;
   e.goal_radius_m = n.number("goal_radius_m", 0.01, 10.0);
-  e.on_collision = n.choice("on_collision", {"end", "count"}) == "end" ? CollisionPolicy::EndEpisode
-                                                                       : CollisionPolicy::Count;
+  e.on_collision =
+      n.choice("on_collision", {"end", "count"}) == "end" ? CollisionPolicy::EndEpisode : CollisionPolicy::Count;
   n.reject_unknown_keys();
   return e;
 }
@@ -175,8 +175,7 @@ namespace {
 std::string resolve(const std::string& root, const std::string& folder, const std::string& name_or_path,
                     const std::string& what) {
   namespace fs = std::filesystem;
-  const bool is_path = name_or_path.find('/') != std::string::npos ||
-                       fs::path(name_or_path).extension() == ".yaml";
+  const bool is_path = name_or_path.find('/') != std::string::npos || fs::path(name_or_path).extension() == ".yaml";
   const std::string path = is_path ? name_or_path : root + "/" + folder + "/" + name_or_path + ".yaml";
   if (!fs::exists(path)) {
     throw Error("unknown " + what + " '" + name_or_path + "': no file " + path);
@@ -214,8 +213,8 @@ WorldSpec load_world_spec(const ConfigPaths& paths, const std::string& scenario,
   WorldSpec spec;
   spec.scenario = load_scenario(paths.scenario(scenario));
   spec.sim = load_sim_config(paths.sim(sim_config));
-  spec.platform = load_platform(paths.platform(platform_override.empty() ? spec.scenario.robot.platform
-                                                                         : platform_override));
+  spec.platform =
+      load_platform(paths.platform(platform_override.empty() ? spec.scenario.robot.platform : platform_override));
   return spec;
 }
 

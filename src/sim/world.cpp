@@ -146,8 +146,8 @@ struct World::Impl {
     const PlatformSpec& p = spec.platform;
     WorldState& s = state;
     s.robot_speed_mps += std::clamp(v_des - s.robot_speed_mps, -p.max_accel_mps2 * dt, p.max_accel_mps2 * dt);
-    s.robot_turn_rate_rps += std::clamp(omega_des - s.robot_turn_rate_rps, -p.max_angular_accel_rps2 * dt,
-                                        p.max_angular_accel_rps2 * dt);
+    s.robot_turn_rate_rps +=
+        std::clamp(omega_des - s.robot_turn_rate_rps, -p.max_angular_accel_rps2 * dt, p.max_angular_accel_rps2 * dt);
     AgentState& r = s.agents[0];
     r.heading = wrap_angle(r.heading + s.robot_turn_rate_rps * dt);
     bodies[0].facing = unit_from_angle(r.heading);
@@ -192,8 +192,8 @@ struct World::Impl {
 void World::Impl::place_agents(Rng& rng) {
   const ScenarioSpec& sc = spec.scenario;
   std::size_t next = 0;
-  auto place = [&](AgentKind kind, const Vec2& pos, double heading, const Vec2& goal, double speed,
-                   double radius, int group) {
+  auto place = [&](AgentKind kind, const Vec2& pos, double heading, const Vec2& goal, double speed, double radius,
+                   int group) {
     AgentState& a = state.agents[next];
     a.id = int(next++);
     a.kind = kind;
@@ -287,8 +287,8 @@ const WorldState& World::step(const VelocityCommand& command) {
   const double u_norm = std::isfinite(u.norm()) ? u.norm() : 0.0;
   const double heading_error = u_norm > 1e-9 ? std::atan2(u.y(), u.x()) : 0.0;
   const double v_des = std::clamp(u_norm * std::max(0.0, std::cos(heading_error)), 0.0, platform.max_speed_mps);
-  const double omega_des = std::clamp(platform.heading_gain_per_s * heading_error, -platform.max_turn_rate_rps,
-                                      platform.max_turn_rate_rps);
+  const double omega_des =
+      std::clamp(platform.heading_gain_per_s * heading_error, -platform.max_turn_rate_rps, platform.max_turn_rate_rps);
 
   for (int k = 0; k < cfg.substeps && !s.done(); ++k) {
     // forces from the state at the start of the substep (bodies), then move everyone
@@ -341,11 +341,16 @@ void World::set_agents(const std::vector<AgentState>& agents) {
 
 const char* to_string(EpisodeOutcome outcome) {
   switch (outcome) {
-    case EpisodeOutcome::Running: return "running";
-    case EpisodeOutcome::ReachedGoal: return "reached_goal";
-    case EpisodeOutcome::Timeout: return "timeout";
-    case EpisodeOutcome::Collision: return "collision";
-    case EpisodeOutcome::NumericalError: return "numerical_error";
+    case EpisodeOutcome::Running:
+      return "running";
+    case EpisodeOutcome::ReachedGoal:
+      return "reached_goal";
+    case EpisodeOutcome::Timeout:
+      return "timeout";
+    case EpisodeOutcome::Collision:
+      return "collision";
+    case EpisodeOutcome::NumericalError:
+      return "numerical_error";
   }
   return "unknown";
 }

@@ -62,16 +62,15 @@ void expect_one_line_error(const CommandRun& r, const std::string& fragment) {
 }
 
 TEST(Cli, UnknownScenarioIsOneLineAndExitTwo) {
-  expect_one_line_error(socnav("simulate --scenario nowhere --seed 1 --out /tmp/x.json"),
-                        "unknown scenario 'nowhere'");
+  expect_one_line_error(socnav("simulate --scenario nowhere --seed 1 --out /tmp/x.json"), "unknown scenario 'nowhere'");
 }
 
 TEST(Cli, MalformedYamlIsOneLineAndExitTwo) {
   const fs::path dir = scratch("malformed");
   socnav::write_file_atomically((dir / "broken.yaml").string(), "name: [unclosed\n");
-  expect_one_line_error(socnav("simulate --scenario " + (dir / "broken.yaml").string() + " --seed 1 --out " +
-                               (dir / "x.json").string()),
-                        "broken.yaml: malformed YAML at line");
+  expect_one_line_error(
+      socnav("simulate --scenario " + (dir / "broken.yaml").string() + " --seed 1 --out " + (dir / "x.json").string()),
+      "broken.yaml: malformed YAML at line");
 }
 
 TEST(Cli, OutOfRangeParameterIsOneLineAndExitTwo) {
@@ -85,9 +84,7 @@ TEST(Cli, OutOfRangeParameterIsOneLineAndExitTwo) {
   EXPECT_FALSE(fs::exists(dir / "x.json"));
 }
 
-TEST(Cli, MissingFlagIsExitTwo) {
-  EXPECT_EQ(socnav("simulate --scenario passing").exit_code, 2);
-}
+TEST(Cli, MissingFlagIsExitTwo) { EXPECT_EQ(socnav("simulate --scenario passing").exit_code, 2); }
 
 TEST(Cli, RenderWritesDepthVisualisationAndRgbPngs) {
   const fs::path dir = scratch("render");
@@ -121,10 +118,10 @@ TEST(Cli, RenderRejectsBadAgentAndBadCameraConfig) {
 
 TEST(Cli, DemoWritesTableTrajectoriesAndFigure) {
   const fs::path dir = scratch("demo");
-  const CommandRun r = socnav("demo --out " + dir.string());
+  const CommandRun r = socnav("demo --expert-only --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* name : {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between",
-                           "group_crossing"}) {
+  for (const char* name :
+       {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing"}) {
     EXPECT_NE(r.output.find(std::string(name) + " "), std::string::npos) << name;
   }
   EXPECT_NE(r.output.find("10/10"), std::string::npos);

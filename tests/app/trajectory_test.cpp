@@ -17,7 +17,8 @@ sim::Trajectory expert_episode(const std::string& scenario, std::uint64_t seed) 
   sim::World world(sim::load_world_spec({SOCNAV_CONFIGS_DIR}, scenario));
   const expert::SocialForceExpert expert;
   sim::Trajectory t;
-  sim::run_episode(world, seed, [&](const sim::World& w) { return expert.command(w); }, &t);
+  sim::run_episode(
+      world, seed, [&](const sim::World& w) { return expert.command(w); }, &t);
   return t;
 }
 

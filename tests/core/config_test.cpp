@@ -66,7 +66,9 @@ TEST(Config, NestedListsNameTheirIndex) {
 
 TEST(Config, ChoiceListsTheAllowedValues) {
   const ConfigNode root = ConfigNode::parse("on_collision: stop\n", "x.yaml");
-  EXPECT_EQ(error_of([&] { root.choice("on_collision", {"end", "count"}); }),
+  EXPECT_EQ(error_of([&] {
+              root.choice("on_collision", {"end", "count"});
+            }),
             "x.yaml: on_collision = 'stop' is not one of: end, count");
 }
 

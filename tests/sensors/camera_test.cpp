@@ -118,8 +118,8 @@ TEST(DepthCamera, FloorDepthsFollowHeightAndPitch) {
         const double down = std::sin(theta) - ray_b(cam, v) * std::cos(theta);
         const double z = down > 0 ? h / down : 0.0;
         const double expected = (z >= 0.05 && z <= 3.5) ? z : 0.0;
-        ASSERT_NEAR(at(depth, cam, u, v), expected, 2e-5 * std::max(1.0, expected)) << pitch_deg << ": " << u << ", "
-                                                                                      << v;
+        ASSERT_NEAR(at(depth, cam, u, v), expected, 2e-5 * std::max(1.0, expected))
+            << pitch_deg << ": " << u << ", " << v;
         floor_pixels += expected > 0;
       }
     }
@@ -150,9 +150,9 @@ TEST(DepthCamera, NothingOutsideTheFieldOfViewOrBeyondRange) {
   std::vector<float> floor_only, depth;
   cam.render(Scene{}, at_height(1.0), floor_only);
   Scene scene;
-  scene.add(cylinder(-2.0, 0.0, 0.3));                                        // behind
+  scene.add(cylinder(-2.0, 0.0, 0.3));                                                        // behind
   scene.add(cylinder(2.0 * std::cos(deg_to_rad(40)), 2.0 * std::sin(deg_to_rad(40)), 0.05));  // 40 deg left
-  scene.add(wall(3.6, -10, 3.6, 10));                                         // beyond 3.5 m
+  scene.add(wall(3.6, -10, 3.6, 10));                                                         // beyond 3.5 m
   cam.render(scene, at_height(1.0), depth);
   EXPECT_EQ(depth, floor_only);
   // the same wall at 3.4 m is seen; the 3.5 m limit cuts the floor in front of it too

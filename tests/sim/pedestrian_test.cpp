@@ -112,7 +112,8 @@ TEST(Pedestrian, GroupMembersStayTogether) {
     const expert::SocialForceExpert expert;
     for (const std::uint64_t seed : world.spec().scenario.test_seeds) {
       Trajectory t;
-      run_episode(world, seed, [&](const World& w) { return expert.command(w); }, &t);
+      run_episode(
+          world, seed, [&](const World& w) { return expert.command(w); }, &t);
       const GroupSpawn& g = world.spec().scenario.groups[0];
       const double limit = 0.5 * (g.size - 1) * g.spacing_m.hi + 0.5;
       for (const auto& frame : t.frames) {
@@ -141,8 +142,8 @@ TEST(Pedestrian, CrowdForcesMatchBruteForceSum) {
   WorldSpec spec = open_floor(Vec2(0, 0));
   Rng rng(3);
   for (int i = 0; i < 300; ++i) {
-    add_walker(spec, Vec2(rng.uniform(-20, 20), rng.uniform(-20, 20)),
-               Vec2(rng.uniform(-20, 20), rng.uniform(-20, 20)), rng.uniform(0.5, 1.5));
+    add_walker(spec, Vec2(rng.uniform(-20, 20), rng.uniform(-20, 20)), Vec2(rng.uniform(-20, 20), rng.uniform(-20, 20)),
+               rng.uniform(0.5, 1.5));
   }
   World world(spec);
   for (int k = 0; k < 5; ++k) world.step(kStandStill);
@@ -153,9 +154,9 @@ TEST(Pedestrian, CrowdForcesMatchBruteForceSum) {
   for (std::size_t i = 1; i < agents.size(); ++i) {
     std::vector<Body> others = all;
     others.erase(others.begin() + long(i));
-    const Vec2 expected = d.k_soc * world.model().social_force(all[i], others) +
-                          d.k_des * SocialForceModel::desired_force(agents[i].position, agents[i].goal,
-                                                                    agents[i].preferred_speed_mps);
+    const Vec2 expected =
+        d.k_soc * world.model().social_force(all[i], others) +
+        d.k_des * SocialForceModel::desired_force(agents[i].position, agents[i].goal, agents[i].preferred_speed_mps);
     const Vec2 got = world.pedestrian_acceleration(i);
     ASSERT_NEAR(got.x(), expected.x(), 1e-12) << i;
     ASSERT_NEAR(got.y(), expected.y(), 1e-12) << i;

@@ -14,8 +14,8 @@ namespace {
 const ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
 
 TEST(Scenarios, SixInThePapersOrderWithTenTestSeeds) {
-  const std::vector<std::string> expected{"passing",           "overtaking",            "crossing",
-                                          "group_passing_out", "group_passing_between", "group_crossing"};
+  const std::vector<std::string> expected{
+      "passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing"};
   ASSERT_EQ(kPaths.scenario_names(), expected);
   for (const auto& name : expected) {
     const ScenarioSpec s = load_scenario(kPaths.scenario(name));
@@ -86,9 +86,10 @@ TEST(Scenarios, BadFilesGiveClearErrors) {
   std::string zero_wall = kMinimal;
   zero_wall.replace(zero_wall.find("[[0, 0, 1, 0]]"), 14, "[[1, 1, 1, 1]]");
   EXPECT_EQ(error_of_scenario(zero_wall), "bad.yaml: layout.walls[0] has zero length");
-  std::string slow = std::string(kMinimal) +
-                     "pedestrians:\n  - {start: {x: 1, y: 1}, goal: {x: 2, y: 2}, speed_mps: [0.5, 9]}\n";
-  EXPECT_EQ(error_of_scenario(slow), "bad.yaml: pedestrians[0].speed_mps[1] = 9 is outside the allowed range [0.05, 5]");
+  std::string slow =
+      std::string(kMinimal) + "pedestrians:\n  - {start: {x: 1, y: 1}, goal: {x: 2, y: 2}, speed_mps: [0.5, 9]}\n";
+  EXPECT_EQ(error_of_scenario(slow),
+            "bad.yaml: pedestrians[0].speed_mps[1] = 9 is outside the allowed range [0.05, 5]");
 }
 
 TEST(Scenarios, SimConfigRangeErrorNamesFileAndKey) {

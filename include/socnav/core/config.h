@@ -53,8 +53,9 @@ class ConfigNode {
   /// A fixed-length list of numbers, each within [lo, hi].
   std::vector<double> numbers(const std::string& key, std::size_t count, double lo, double hi) const;
   /// A list of rows, each a list of `columns` numbers within [lo, hi]; absent is empty.
-  std::vector<std::vector<double>> number_rows(const std::string& key, std::size_t columns, double lo,
-                                               double hi) const;
+  std::vector<std::vector<double>> number_rows(const std::string& key, std::size_t columns, double lo, double hi) const;
+  /// A list of texts; an absent key is an empty list.
+  std::vector<std::string> texts(const std::string& key) const;
   std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi) const;
   /// A number `v` (the interval [v, v]) or a pair `[lo, hi]` with lo <= hi, within [min, max].
   Interval interval(const std::string& key, double min, double max) const;

@@ -4,10 +4,9 @@
 /// coordinates (x, y as in the simulator, z up, metres). `build_scene` turns the
 /// simulator's state into one; tests and tools can add primitives by hand.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "socnav/sim/world.h"
 

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Collecting the expert data set: randomized episodes of every scenario, the
+/// social-force expert driving the robot, each recorded frame rendered from the robot's
+/// camera and from pedestrians' cameras and labelled by the expert, written to one HDF5
+/// file. Episodes run in parallel; the file's content depends only on the configuration,
+/// never on the thread count or on interruptions (a resumed run equals an uninterrupted one).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "socnav/sim/config.h"
+
+namespace socnav::collect {
+
+struct CollectConfig {
+  /// Scenario names (or files); the data set's `scenario` column indexes this list.
+  std::vector<std::string> scenarios;
+  std::string sim_config = "paper";
+  std::string sensor_config = "paper";
+  /// Robot platform preset; empty: each scenario's own.
+  std::string platform;
+  /// Seeds every episode: episode k runs with seed Rng::derive(seed, k).
+  std::uint64_t seed = 2018;
+  /// Pairs in total, and how many of them are held out for evaluation (by episode).
+  std::int64_t pairs = 10000;
+  std::int64_t eval_pairs = 2000;
+  /// Within a scenario, every n-th episode goes to the evaluation split while it has room.
+  int eval_every_episodes = 5;
+  /// Record every n-th control step.
+  int record_every_steps = 1;
+  /// Pedestrians whose cameras record in each episode, besides the robot's.
+  int pedestrian_perspectives = 1;
+  /// Worker threads simulating and rendering episodes.
+  int threads = 2;
+  /// The YAML text the config came from (stored in the data set).
+  std::string source;
+};
+
+/// Reads configs/collect/*.yaml; errors name the file and key.
+CollectConfig load_collect_config(const std::string& path);
+
+struct Progress {
+  std::int64_t pairs = 0;
+  std::int64_t target = 0;
+  std::int64_t episodes = 0;
+  double elapsed_s = 0.0;
+};
+
+struct CollectOptions {
+  /// Continue the `.partial` file an interrupted run left.
+  bool resume = false;
+  /// Called after every written episode.
+  std::function<void(const Progress&)> on_progress;
+  /// Polled after every written episode; returning true stops the run, leaving a
+  /// `.partial` file that a run with `resume` continues.
+  std::function<bool()> should_stop;
+};
+
+struct CollectSummary {
+  bool complete = false;
+  std::int64_t pairs = 0;
+  std::int64_t episodes = 0;
+  double seconds = 0.0;
+  /// Pairs per scenario (in `CollectConfig::scenarios` order) and split.
+  std::vector<std::int64_t> train_pairs, eval_pairs;
+};
+
+/// Collects the data set into `out_path` (written as `out_path.partial`, renamed when
+/// complete). Throws socnav::Error on bad configuration or I/O failure.
+CollectSummary collect(const CollectConfig& config, const sim::ConfigPaths& paths, const std::string& out_path,
+                       const CollectOptions& options = {});
+
+}  // namespace socnav::collect

@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// Line plots with shaded +- one standard deviation bands (Cairo PNG), e.g. the paper's
+/// Fig. 6 of training losses per epoch.
+
+#include <string>
+#include <vector>
+
+namespace socnav::eval {
+
+struct Series {
+  std::string name;
+  double r = 0, g = 0, b = 0;
+  std::vector<double> x, mean;
+  /// Empty for no band.
+  std::vector<double> std;
+};
+
+struct PlotPanel {
+  std::string title, x_label, y_label;
+  bool log_y = false;
+  std::vector<Series> series;
+};
+
+/// Writes the panels side by side as one PNG, atomically.
+void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels);
+
+}  // namespace socnav::eval

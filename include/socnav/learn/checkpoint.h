@@ -1,0 +1,43 @@
+#pragma once
+/// @file
+/// Checkpoints of the generator: parameters, optimizer state and what made them
+/// (configuration text, data set fingerprint, epoch, loss history), in one file written
+/// atomically. Loading validates the format and the model's shape and throws
+/// socnav::Error on a corrupt, foreign or mismatched file.
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "socnav/learn/generator.h"
+
+namespace socnav::learn {
+
+struct CheckpointMeta {
+  std::string kind = "bc";  ///< what trained it
+  std::int64_t epoch = 0;
+  std::string config;  ///< the training config's YAML text
+  std::string data_fingerprint;
+  GeneratorConfig model;
+  /// Rows of numbers the trainer keeps (its loss history).
+  std::vector<std::vector<double>> history;
+  double best_eval = 0.0;
+  std::int64_t best_epoch = 0;
+};
+
+void save_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
+                     const CheckpointMeta& meta);
+
+/// Reads only the metadata (the model's size among it).
+CheckpointMeta read_checkpoint_meta(const std::string& path);
+
+/// Loads parameters (and the optimizer's state when given) into `model`, which must have
+/// the checkpoint's shape; returns the metadata.
+CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer);
+
+/// A new generator built and loaded from a checkpoint.
+Generator load_generator(const std::string& path);
+
+}  // namespace socnav::learn

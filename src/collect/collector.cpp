@@ -1,0 +1,352 @@
+#include "socnav/collect/collector.h"
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "socnav/core/error.h"
+#include "socnav/core/io.h"
+#include "socnav/core/rng.h"
+#include "socnav/data/dataset.h"
+#include "socnav/expert/social_force_expert.h"
+#include "socnav/sensors/camera.h"
+
+namespace socnav::collect {
+namespace {
+
+/// One planned episode: the k-th of the run, scenarios taken in turn.
+struct Planned {
+  std::int64_t k = 0;
+  int scenario = 0;
+  std::uint64_t seed = 0;
+};
+
+/// What every worker needs, loaded once.
+struct Setup {
+  std::vector<sim::WorldSpec> worlds;
+  sensors::SensorConfig sensor;
+  data::Attributes attributes;
+};
+
+Planned plan(const CollectConfig& c, const Setup& setup, std::int64_t k) {
+  Planned p{k, int(k % std::int64_t(c.scenarios.size())), Rng::derive(c.seed, std::uint64_t(k))};
+  // never train on an episode the evaluation will use
+  const auto& test = setup.worlds[p.scenario].scenario.test_seeds;
+  while (std::find(test.begin(), test.end(), p.seed) != test.end()) p.seed = Rng::derive(p.seed, 1);
+  return p;
+}
+
+/// Which split an episode goes to, and how many of its pairs fit the quotas.
+class Quotas {
+ public:
+  Quotas(const CollectConfig& c) : config_(c) {
+    const std::int64_t s = std::int64_t(c.scenarios.size());
+    const std::int64_t train = c.pairs - c.eval_pairs;
+    for (std::int64_t i = 0; i < s; ++i) {
+      train_left_.push_back(train / s + (i < train % s));
+      eval_left_.push_back(c.eval_pairs / s + (i < c.eval_pairs % s));
+    }
+    train_done_.assign(std::size_t(s), 0);
+    eval_done_.assign(std::size_t(s), 0);
+  }
+
+  struct Decision {
+    data::Split split = data::Split::Train;
+    std::int64_t take = 0;
+  };
+
+  Decision decide(const Planned& p, std::int64_t frames) const {
+    const std::int64_t ordinal = p.k / std::int64_t(config_.scenarios.size());
+    const bool prefer_eval = ordinal % config_.eval_every_episodes == config_.eval_every_episodes - 1;
+    data::Split split = prefer_eval ? data::Split::Eval : data::Split::Train;
+    if (left(p.scenario, split) == 0) split = prefer_eval ? data::Split::Train : data::Split::Eval;
+    return {split, std::min(frames, left(p.scenario, split))};
+  }
+
+  void take(const Planned& p, const Decision& d) {
+    auto& left = d.split == data::Split::Eval ? eval_left_ : train_left_;
+    auto& done = d.split == data::Split::Eval ? eval_done_ : train_done_;
+    left[p.scenario] -= d.take;
+    done[p.scenario] += d.take;
+  }
+
+  bool full() const {
+    for (std::size_t s = 0; s < train_left_.size(); ++s) {
+      if (train_left_[s] > 0 || eval_left_[s] > 0) return false;
+    }
+    return true;
+  }
+
+  const std::vector<std::int64_t>& train_done() const { return train_done_; }
+  const std::vector<std::int64_t>& eval_done() const { return eval_done_; }
+
+ private:
+  std::int64_t left(int scenario, data::Split split) const {
+    return (split == data::Split::Eval ? eval_left_ : train_left_)[std::size_t(scenario)];
+  }
+
+  const CollectConfig& config_;
+  std::vector<std::int64_t> train_left_, eval_left_, train_done_, eval_done_;
+};
+
+/// A worker's own simulators and camera.
+class Recorder {
+ public:
+  Recorder(const CollectConfig& c, const Setup& setup) : config_(c), setup_(setup), camera_(setup.sensor.camera) {
+    for (const sim::WorldSpec& spec : setup.worlds) worlds_.emplace_back(spec);
+    perception_ = {setup.sensor.camera.hfov_deg, setup.sensor.camera.far_m};
+  }
+
+  /// The episode's recorded pairs; without `render` only their labels (to count them).
+  std::vector<data::Sample> record(const Planned& p, bool render) {
+    sim::World& world = worlds_[std::size_t(p.scenario)];
+    world.reset(p.seed);
+    const std::vector<std::size_t> who = recording_agents(world, p.seed);
+    std::vector<data::Sample> samples;
+    for (int step = 0; !world.state().done(); ++step) {
+      if (step % config_.record_every_steps == 0) {
+        if (render) sensors::build_scene(world.spec(), world.state(), setup_.sensor.style, scene_);
+        for (std::size_t i = 0; i < who.size(); ++i) samples.push_back(frame(world, p, step, who[i], i, render));
+      }
+      world.step(expert_.command(world));
+    }
+    return samples;
+  }
+
+ private:
+  // the robot, and a seeded choice of pedestrians
+  std::vector<std::size_t> recording_agents(const sim::World& world, std::uint64_t seed) const {
+    std::vector<std::size_t> pedestrians;
+    for (std::size_t i = 1; i < world.state().agents.size(); ++i) pedestrians.push_back(i);
+    Rng rng(Rng::derive(seed, 7));
+    const std::size_t m = std::min(pedestrians.size(), std::size_t(config_.pedestrian_perspectives));
+    for (std::size_t i = 0; i < m; ++i) std::swap(pedestrians[i], pedestrians[i + rng.below(pedestrians.size() - i)]);
+    std::vector<std::size_t> who{0};
+    who.insert(who.end(), pedestrians.begin(), pedestrians.begin() + long(m));
+    return who;
+  }
+
+  data::Sample frame(const sim::World& world, const Planned& p, int step, std::size_t agent, std::size_t slot,
+                     bool render) {
+    const sim::AgentState& a = world.state().agents[agent];
+    const expert::FrameLabels l = expert_.label(world, agent, perception_);
+    data::Sample s;
+    auto f2 = [](const Vec2& v) { return std::array<float, 2>{float(v.x()), float(v.y())}; };
+    s.desired_force = f2(l.desired_force);
+    s.social_force = f2(l.social_force);
+    s.action = f2(l.action);
+    s.velocity = f2(l.velocity);
+    s.position = f2(a.position);
+    s.heading = float(a.heading);
+    s.scenario = p.scenario;
+    s.episode = std::int32_t(p.k);
+    s.step = step;
+    s.perspective = agent == 0 ? data::Perspective::Robot : data::Perspective::Pedestrian;
+    if (render) {
+      const sim::CameraMount& mount = agent == 0 ? world.spec().platform.camera : setup_.sensor.pedestrian_mount;
+      Rng noise(Rng::derive(p.seed, 1000003ull + std::uint64_t(step) * 64 + slot));
+      camera_.render(scene_, sensors::mounted_pose(a, mount), s.depth, &s.rgb, &noise);
+    }
+    return s;
+  }
+
+  const CollectConfig& config_;
+  const Setup& setup_;
+  std::vector<sim::World> worlds_;
+  sensors::DepthCamera camera_;
+  sensors::Scene scene_;
+  expert::SocialForceExpert expert_;
+  expert::Perception perception_;
+};
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ",") + s;
+  return out;
+}
+
+Setup load_setup(const CollectConfig& c, const sim::ConfigPaths& paths) {
+  Setup setup;
+  const std::string sensor_path = paths.resolve("sensors", c.sensor_config);
+  setup.sensor = sensors::load_sensor_config(sensor_path);
+  data::Attributes& at = setup.attributes;
+  at["collect_config"] = c.source;
+  at["scenario_names"] = join(c.scenarios);
+  at["seed"] = std::to_string(c.seed);
+  at["sim_config"] = read_file(paths.sim(c.sim_config));
+  at["sensor_config"] = read_file(sensor_path);
+  at["software"] = std::string("socnav ") + SOCNAV_VERSION + " (git " + SOCNAV_GIT_COMMIT + ")";
+  at["labels"] =
+      "vectors in the recording agent's frame (x forward, y left); action = next social-force velocity / the "
+      "agent's top speed; social_force before k_soc, from agents inside the camera's field of view and range";
+  for (const std::string& name : c.scenarios) {
+    setup.worlds.push_back(sim::load_world_spec(paths, name, c.sim_config, c.platform));
+    at["scenario." + name] = read_file(paths.scenario(name));
+    const std::string platform = setup.worlds.back().platform.name;
+    at["platform." + platform] =
+        read_file(paths.platform(c.platform.empty() ? setup.worlds.back().scenario.robot.platform : c.platform));
+  }
+  return setup;
+}
+
+/// Episodes recorded by worker threads, handed to the writer in plan order.
+class EpisodeQueue {
+ public:
+  EpisodeQueue(std::int64_t first, std::int64_t window) : next_(first), wanted_(first), window_(window) {}
+
+  /// The next episode index to record, or -1 once stopped; waits while too far ahead.
+  std::int64_t claim() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    space_.wait(lock, [&] { return stopped_ || next_ < wanted_ + window_; });
+    return stopped_ ? -1 : next_++;
+  }
+
+  void put(std::int64_t k, std::vector<data::Sample> samples) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_[k] = std::move(samples);
+    ready_.notify_all();
+  }
+
+  void fail(std::exception_ptr e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = e;
+    stopped_ = true;
+    ready_.notify_all();
+    space_.notify_all();
+  }
+
+  /// The samples of episode `wanted`, in order; rethrows a worker's error.
+  std::vector<data::Sample> take() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [&] { return error_ || done_.count(wanted_); });
+    if (error_) std::rethrow_exception(error_);
+    std::vector<data::Sample> samples = std::move(done_[wanted_]);
+    done_.erase(wanted_++);
+    space_.notify_all();
+    return samples;
+  }
+
+  void stop() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopped_ = true;
+    space_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ready_, space_;
+  std::map<std::int64_t, std::vector<data::Sample>> done_;
+  std::int64_t next_, wanted_, window_;
+  bool stopped_ = false;
+  std::exception_ptr error_;
+};
+
+/// Replays the plan over the episodes a partial file already holds; returns where to go on.
+std::int64_t replay(const CollectConfig& c, const Setup& setup, const data::DatasetWriter& writer, Quotas& quotas,
+                    CollectSummary& summary) {
+  const std::vector<std::int32_t>& done = writer.completed_episodes();
+  Recorder counter(c, setup);
+  std::int64_t k = 0;
+  for (std::size_t written = 0; written < done.size(); ++k) {
+    const Planned p = plan(c, setup, k);
+    const Quotas::Decision d = quotas.decide(p, std::int64_t(counter.record(p, false).size()));
+    if (d.take == 0) continue;
+    if (done[written] != k) {
+      throw Error("the partial data set holds episode " + std::to_string(done[written]) + " where this configuration " +
+                  "plans episode " + std::to_string(k) + ": it was made differently; delete it to start over");
+    }
+    quotas.take(p, d);
+    summary.pairs += d.take;
+    ++summary.episodes;
+    ++written;
+  }
+  return k;
+}
+
+}  // namespace
+
+CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, const std::string& out_path,
+                       const CollectOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Setup setup = load_setup(c, paths);
+  const data::DatasetShape shape{setup.sensor.camera.height_px, setup.sensor.camera.width_px};
+  data::DatasetWriter writer = options.resume ? data::DatasetWriter::resume(out_path, shape, setup.attributes)
+                                              : data::DatasetWriter(out_path, shape, setup.attributes);
+  Quotas quotas(c);
+  CollectSummary summary;
+  const std::int64_t first = options.resume ? replay(c, setup, writer, quotas, summary) : 0;
+
+  EpisodeQueue queue(first, 4 * std::int64_t(c.threads));
+  std::vector<std::thread> workers;
+  for (int t = 0; t < c.threads; ++t) {
+    workers.emplace_back([&] {
+      try {
+        Recorder recorder(c, setup);
+        for (std::int64_t k = queue.claim(); k >= 0; k = queue.claim())
+          queue.put(k, recorder.record(plan(c, setup, k), true));
+      } catch (...) {
+        queue.fail(std::current_exception());
+      }
+    });
+  }
+  auto finish_workers = [&] {
+    queue.stop();
+    for (auto& w : workers) w.join();
+  };
+  try {
+    bool stopped = false;
+    for (std::int64_t k = first; !quotas.full() && !stopped; ++k) {
+      const Planned p = plan(c, setup, k);
+      std::vector<data::Sample> samples = queue.take();
+      const Quotas::Decision d = quotas.decide(p, std::int64_t(samples.size()));
+      if (d.take == 0) continue;
+      for (std::int64_t i = 0; i < d.take; ++i) {
+        samples[std::size_t(i)].split = d.split;
+        writer.append(samples[std::size_t(i)]);
+      }
+      writer.end_episode();
+      quotas.take(p, d);
+      summary.pairs += d.take;
+      ++summary.episodes;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (options.on_progress) options.on_progress({summary.pairs, c.pairs, summary.episodes, elapsed});
+      stopped = options.should_stop && options.should_stop();
+    }
+  } catch (...) {
+    finish_workers();
+    throw;
+  }
+  finish_workers();
+  summary.complete = quotas.full();
+  summary.train_pairs = quotas.train_done();
+  summary.eval_pairs = quotas.eval_done();
+  if (summary.complete) writer.finish({{"complete", "true"}});
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+CollectConfig load_collect_config(const std::string& path) {
+  const ConfigNode n = ConfigNode::load_file(path);
+  CollectConfig c;
+  c.source = read_file(path);
+  c.scenarios = n.texts("scenarios");
+  if (c.scenarios.empty()) n.fail("scenarios", "must list at least one scenario");
+  c.sim_config = n.text("sim_config", c.sim_config);
+  c.sensor_config = n.text("sensor_config", c.sensor_config);
+  c.platform = n.text("platform", c.platform);
+  c.seed = std::uint64_t(n.integer("seed", 0, std::int64_t(1) << 62));
+  c.pairs = n.integer("pairs", 1, 100000000);
+  c.eval_pairs = n.integer("eval_pairs", 0, c.pairs - 1);
+  c.eval_every_episodes = int(n.integer("eval_every_episodes", 2, 1000));
+  c.record_every_steps = int(n.integer("record_every_steps", 1, 1000));
+  c.pedestrian_perspectives = int(n.integer("pedestrian_perspectives", 0, 100));
+  c.threads = int(n.integer("threads", 1, 256));
+  n.reject_unknown_keys();
+  return c;
+}
+
+}  // namespace socnav::collect

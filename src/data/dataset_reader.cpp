@@ -1,0 +1,138 @@
+// Reading the expert data set (layout at the top of dataset_writer.cpp). Every HDF5
+// exception becomes a one-line socnav::Error naming the file; HDF5's own error printing
+// is off. A reader is not for concurrent use: it keeps one scratch buffer for batches.
+
+#include <cassert>
+#include <cstring>
+
+#include "layout.h"
+#include "socnav/core/error.h"
+#include "socnav/data/dataset.h"
+
+namespace socnav::data {
+
+using namespace detail;
+
+struct DatasetReader::Impl {
+  std::string path;
+  // declared before the datasets, so they are closed first
+  H5::H5File file;
+  std::array<H5::DataSet, kColumnCount> datasets;
+  DatasetShape shape;
+  Attributes attributes;
+  std::int64_t size = 0;
+  // one contiguous batch of one column; kept so batches do not allocate
+  mutable std::vector<unsigned char> scratch;
+
+  ~Impl() {
+    try {
+      for (H5::DataSet& ds : datasets) ds.close();
+      file.close();
+    } catch (...) {
+      // nothing to save in a read-only file
+    }
+  }
+
+  void check_range(std::int64_t first, std::int64_t count) const;
+  /// Rows [first, first + count) of `column` into `out`, in one hyperslab read.
+  void read_rows(Column column, std::int64_t first, std::int64_t count, void* out) const;
+};
+
+void DatasetReader::Impl::check_range(std::int64_t first, std::int64_t count) const {
+  if (first < 0 || count < 0 || first > size - count) {
+    fail(path, "pairs [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                   ") are outside the data set's [0, " + std::to_string(size) + ")");
+  }
+}
+
+void DatasetReader::Impl::read_rows(Column column, std::int64_t first, std::int64_t count, void* out) const {
+  if (count == 0) return;
+  try {
+    detail::read_rows(datasets[column], column, shape, hsize_t(first), hsize_t(count), out);
+  } catch (const H5::Exception&) {
+    fail(path, "cannot read pairs [" + std::to_string(first) + ", " + std::to_string(first + count) + ") of '" +
+                   kColumns[column].name + "': the file is truncated or corrupt" + hdf5_detail());
+  }
+}
+
+DatasetReader::DatasetReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.path = path;
+  H5::Exception::dontPrint();
+  m.file = open_file(path, H5F_ACC_RDONLY);
+  try {
+    FileInfo info = validate(m.file, path);
+    m.datasets = info.datasets;
+    m.shape = info.shape;
+    m.attributes = std::move(info.attributes);
+    m.size = info.rows[kDepth];
+    for (int c = 1; c < kColumnCount; ++c) {
+      if (info.rows[c] != m.size) {
+        fail(path, "dataset '" + std::string(kColumns[c].name) + "' has " + std::to_string(info.rows[c]) +
+                       " pairs but 'depth' has " + std::to_string(m.size));
+      }
+    }
+    if (info.committed && *info.committed != m.size) {
+      fail(path, "the datasets have " + std::to_string(m.size) + " pairs but 'committed' says " +
+                     std::to_string(*info.committed) + " (an unfinished write?)");
+    }
+  } catch (const H5::Exception&) {
+    fail(path, "cannot read the file's structure: it is truncated or corrupt" + hdf5_detail());
+  }
+}
+
+DatasetReader::~DatasetReader() = default;
+DatasetReader::DatasetReader(DatasetReader&&) noexcept = default;
+DatasetReader& DatasetReader::operator=(DatasetReader&&) noexcept = default;
+
+std::int64_t DatasetReader::size() const { return impl_->size; }
+DatasetShape DatasetReader::shape() const { return impl_->shape; }
+const Attributes& DatasetReader::attributes() const { return impl_->attributes; }
+
+void DatasetReader::read(std::int64_t index, Sample& out) const {
+  assert(impl_ && "use of a moved-from DatasetReader");
+  const Impl& m = *impl_;
+  m.check_range(index, 1);
+  size_images(out, m.shape);
+  for (int c = 0; c < kColumnCount; ++c) m.read_rows(Column(c), index, 1, field(out, Column(c)));
+}
+
+void DatasetReader::read_range(std::int64_t first, std::int64_t count, std::vector<Sample>& out) const {
+  assert(impl_ && "use of a moved-from DatasetReader");
+  const Impl& m = *impl_;
+  m.check_range(first, count);
+  out.resize(std::size_t(count));
+  for (Sample& s : out) size_images(s, m.shape);
+  for (int c = 0; c < kColumnCount; ++c) {
+    const std::size_t bytes = row_bytes(Column(c), m.shape);
+    m.scratch.resize(std::size_t(count) * bytes);
+    m.read_rows(Column(c), first, count, m.scratch.data());
+    for (std::size_t i = 0; i < out.size(); ++i) std::memcpy(field(out[i], Column(c)), &m.scratch[i * bytes], bytes);
+  }
+}
+
+DatasetReader::Columns DatasetReader::columns() const {
+  assert(impl_ && "use of a moved-from DatasetReader");
+  const Impl& m = *impl_;
+  const auto n = std::size_t(m.size);
+  Columns out;
+  // each column straight into its vector, one read each
+  const auto read_into = [&](Column column, auto& v) {
+    v.resize(n);
+    m.read_rows(column, 0, m.size, v.data());
+  };
+  read_into(kDesiredForce, out.desired_force);
+  read_into(kSocialForce, out.social_force);
+  read_into(kAction, out.action);
+  read_into(kVelocity, out.velocity);
+  read_into(kPosition, out.position);
+  read_into(kHeading, out.heading);
+  read_into(kScenario, out.scenario);
+  read_into(kEpisode, out.episode);
+  read_into(kStep, out.step);
+  read_into(kPerspective, out.perspective);
+  read_into(kSplit, out.split);
+  return out;
+}
+
+}  // namespace socnav::data

@@ -1,0 +1,6 @@
+socnav_module(learn
+  SOURCES batch_stream.cpp behavior_cloning.cpp checkpoint.cpp generator.cpp model_info.cpp
+  DEPENDS socnav::core ${TORCH_LIBRARIES}
+  PRIVATE_DEPENDS socnav::data)
+# LibTorch's headers are not warning-free under -Wextra
+target_include_directories(socnav_learn SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})

@@ -1,0 +1,170 @@
+#include "socnav/learn/checkpoint.h"
+
+#include <filesystem>
+
+#include "socnav/core/error.h"
+#include "socnav/core/io.h"
+
+namespace socnav::learn {
+namespace {
+
+constexpr const char* kFormat = "socnav-checkpoint";
+constexpr std::int64_t kVersion = 1;
+
+std::string read_string(torch::serialize::InputArchive& a, const std::string& key, const std::string& path) {
+  c10::IValue v;
+  if (!a.try_read(key, v) || !v.isString()) throw Error(path + ": checkpoint has no '" + key + "' entry");
+  return v.toStringRef();
+}
+
+std::int64_t read_int(torch::serialize::InputArchive& a, const std::string& key, const std::string& path) {
+  c10::IValue v;
+  if (!a.try_read(key, v) || !v.isInt()) throw Error(path + ": checkpoint has no '" + key + "' entry");
+  return v.toInt();
+}
+
+double read_double(torch::serialize::InputArchive& a, const std::string& key, const std::string& path) {
+  c10::IValue v;
+  if (!a.try_read(key, v) || !v.isDouble()) throw Error(path + ": checkpoint has no '" + key + "' entry");
+  return v.toDouble();
+}
+
+torch::serialize::InputArchive open_archive(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error(path + ": no such checkpoint");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error&) {
+    throw Error(path + ": not a readable checkpoint (truncated, corrupt or another format)");
+  }
+  return archive;
+}
+
+CheckpointMeta read_meta(torch::serialize::InputArchive& a, const std::string& path) {
+  c10::IValue format;
+  if (!a.try_read("format", format) || !format.isString() || format.toStringRef() != kFormat) {
+    throw Error(path + ": not a socnav checkpoint");
+  }
+  const std::int64_t version = read_int(a, "version", path);
+  if (version != kVersion) {
+    throw Error(path + ": checkpoint format version " + std::to_string(version) + ", this socnav reads version " +
+                std::to_string(kVersion));
+  }
+  CheckpointMeta m;
+  m.kind = read_string(a, "kind", path);
+  m.epoch = read_int(a, "epoch", path);
+  m.config = read_string(a, "config", path);
+  m.data_fingerprint = read_string(a, "data_fingerprint", path);
+  m.best_eval = read_double(a, "best_eval", path);
+  m.best_epoch = read_int(a, "best_epoch", path);
+  m.model.height_px = int(read_int(a, "model/height_px", path));
+  m.model.width_px = int(read_int(a, "model/width_px", path));
+  m.model.stem_channels = int(read_int(a, "model/stem_channels", path));
+  m.model.stream_channels = int(read_int(a, "model/stream_channels", path));
+  m.model.hidden = int(read_int(a, "model/hidden", path));
+  m.model.max_depth_m = read_double(a, "model/max_depth_m", path);
+  m.model.initial_log_std = read_double(a, "model/initial_log_std", path);
+  torch::Tensor history;
+  if (a.try_read("history", history) && history.numel() > 0) {
+    const torch::Tensor h = history.to(torch::kDouble).contiguous();
+    for (std::int64_t r = 0; r < h.size(0); ++r) {
+      const double* row = h[r].data_ptr<double>();
+      m.history.emplace_back(row, row + h.size(1));
+    }
+  }
+  return m;
+}
+
+bool same_shape(const GeneratorConfig& a, const GeneratorConfig& b) {
+  return a.height_px == b.height_px && a.width_px == b.width_px && a.stem_channels == b.stem_channels &&
+         a.stream_channels == b.stream_channels && a.hidden == b.hidden;
+}
+
+}  // namespace
+
+void save_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
+                     const CheckpointMeta& meta) {
+  torch::serialize::OutputArchive archive;
+  archive.write("format", c10::IValue(std::string(kFormat)));
+  archive.write("version", c10::IValue(kVersion));
+  archive.write("kind", c10::IValue(meta.kind));
+  archive.write("epoch", c10::IValue(meta.epoch));
+  archive.write("config", c10::IValue(meta.config));
+  archive.write("data_fingerprint", c10::IValue(meta.data_fingerprint));
+  archive.write("best_eval", c10::IValue(meta.best_eval));
+  archive.write("best_epoch", c10::IValue(meta.best_epoch));
+  const GeneratorConfig& g = model->config();
+  archive.write("model/height_px", c10::IValue(std::int64_t(g.height_px)));
+  archive.write("model/width_px", c10::IValue(std::int64_t(g.width_px)));
+  archive.write("model/stem_channels", c10::IValue(std::int64_t(g.stem_channels)));
+  archive.write("model/stream_channels", c10::IValue(std::int64_t(g.stream_channels)));
+  archive.write("model/hidden", c10::IValue(std::int64_t(g.hidden)));
+  archive.write("model/max_depth_m", c10::IValue(g.max_depth_m));
+  archive.write("model/initial_log_std", c10::IValue(g.initial_log_std));
+  if (!meta.history.empty()) {
+    const auto cols = std::int64_t(meta.history.front().size());
+    torch::Tensor h = torch::empty({std::int64_t(meta.history.size()), cols}, torch::kDouble);
+    for (std::size_t r = 0; r < meta.history.size(); ++r) {
+      std::copy(meta.history[r].begin(), meta.history[r].end(), h[std::int64_t(r)].data_ptr<double>());
+    }
+    archive.write("history", h);
+  }
+  torch::serialize::OutputArchive model_archive;
+  model->save(model_archive);
+  archive.write("model", model_archive);
+  if (optimizer) {
+    torch::serialize::OutputArchive optimizer_archive;
+    optimizer->save(optimizer_archive);
+    archive.write("optimizer", optimizer_archive);
+  }
+  replace_file_atomically(path, [&](const std::string& tmp) {
+    try {
+      archive.save_to(tmp);
+    } catch (const c10::Error& e) {
+      throw Error(path + ": cannot write checkpoint: " + e.what_without_backtrace());
+    }
+  });
+}
+
+CheckpointMeta read_checkpoint_meta(const std::string& path) {
+  torch::serialize::InputArchive archive = open_archive(path);
+  return read_meta(archive, path);
+}
+
+CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer) {
+  torch::serialize::InputArchive archive = open_archive(path);
+  const CheckpointMeta meta = read_meta(archive, path);
+  if (!same_shape(meta.model, model->config())) {
+    throw Error(path + ": checkpoint holds a model for " + std::to_string(meta.model.width_px) + " x " +
+                std::to_string(meta.model.height_px) + " images with " + std::to_string(meta.model.stream_channels) +
+                " stream channels and " + std::to_string(meta.model.hidden) + " hidden units, not the one configured");
+  }
+  // LibTorch's load replaces tensors whatever their shape: check every shape ourselves
+  std::vector<std::vector<std::int64_t>> shapes;
+  for (const auto& p : model->parameters()) shapes.push_back(p.sizes().vec());
+  try {
+    torch::serialize::InputArchive model_archive;
+    if (!archive.try_read("model", model_archive)) throw Error(path + ": checkpoint has no model");
+    model->load(model_archive);
+    if (optimizer) {
+      torch::serialize::InputArchive optimizer_archive;
+      if (!archive.try_read("optimizer", optimizer_archive)) throw Error(path + ": checkpoint has no optimizer state");
+      optimizer->load(optimizer_archive);
+    }
+  } catch (const c10::Error& e) {
+    throw Error(path + ": checkpoint does not fit the model: " + e.what_without_backtrace());
+  }
+  const auto params = model->parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    if (params[i].sizes().vec() != shapes[i]) throw Error(path + ": checkpoint parameter shapes do not fit the model");
+  }
+  return meta;
+}
+
+Generator load_generator(const std::string& path) {
+  Generator model(read_checkpoint_meta(path).model);
+  load_checkpoint(path, model, nullptr);
+  return model;
+}
+
+}  // namespace socnav::learn

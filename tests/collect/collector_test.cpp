@@ -1,0 +1,155 @@
+// Collecting a small data set: quotas, splits by episode, determinism across thread
+// counts, and interrupt-and-resume.
+
+#include "socnav/collect/collector.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "socnav/core/error.h"
+#include "socnav/data/dataset.h"
+
+namespace socnav::collect {
+namespace {
+
+namespace fs = std::filesystem;
+
+const sim::ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
+
+CollectConfig small(int threads = 2) {
+  CollectConfig c;
+  c.scenarios = {"passing", "group_passing_out", "group_crossing"};
+  c.pairs = 300;
+  c.eval_pairs = 60;
+  c.eval_every_episodes = 2;
+  c.record_every_steps = 3;
+  c.threads = threads;
+  c.source = "test config";
+  return c;
+}
+
+std::string temp_path(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("socnav_collect_" + name + ".h5");
+  fs::remove(p);
+  fs::remove(p.string() + ".partial");
+  return p.string();
+}
+
+void expect_same_data(const std::string& a_path, const std::string& b_path) {
+  const data::DatasetReader a(a_path), b(b_path);
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<data::Sample> sa, sb;
+  a.read_range(0, a.size(), sa);
+  b.read_range(0, b.size(), sb);
+  for (std::int64_t i = 0; i < a.size(); ++i) {
+    const data::Sample &x = sa[std::size_t(i)], &y = sb[std::size_t(i)];
+    ASSERT_EQ(x.depth, y.depth) << i;
+    ASSERT_EQ(x.rgb, y.rgb) << i;
+    ASSERT_EQ(x.action, y.action) << i;
+    ASSERT_EQ(x.social_force, y.social_force) << i;
+    ASSERT_EQ(x.desired_force, y.desired_force) << i;
+    ASSERT_EQ(x.velocity, y.velocity) << i;
+    ASSERT_EQ(x.episode, y.episode) << i;
+    ASSERT_EQ(x.step, y.step) << i;
+    ASSERT_EQ(x.split, y.split) << i;
+    ASSERT_EQ(x.perspective, y.perspective) << i;
+  }
+}
+
+TEST(Collect, QuotasPerScenarioAndSplitByWholeEpisodes) {
+  const std::string path = temp_path("quotas");
+  const CollectSummary s = collect(small(), kPaths, path);
+  ASSERT_TRUE(s.complete);
+  EXPECT_EQ(s.pairs, 300);
+  EXPECT_FALSE(fs::exists(path + ".partial"));
+  const data::DatasetReader reader(path);
+  ASSERT_EQ(reader.size(), 300);
+  EXPECT_EQ(reader.shape().width, 80);
+  EXPECT_EQ(reader.shape().height, 50);
+  EXPECT_EQ(reader.attributes().at("scenario_names"), "passing,group_passing_out,group_crossing");
+  const auto c = reader.columns();
+  std::map<std::pair<int, int>, int> counts;
+  std::map<int, std::set<int>> splits_of_episode;
+  std::set<int> perspectives;
+  for (std::size_t i = 0; i < c.scenario.size(); ++i) {
+    ++counts[{c.scenario[i], c.split[i]}];
+    splits_of_episode[c.episode[i]].insert(c.split[i]);
+    perspectives.insert(c.perspective[i]);
+    EXPECT_EQ(c.step[i] % 3, 0);
+  }
+  for (int sc = 0; sc < 3; ++sc) {
+    EXPECT_EQ((counts[{sc, int(data::Split::Train)}]), 80) << sc;
+    EXPECT_EQ((counts[{sc, int(data::Split::Eval)}]), 20) << sc;
+  }
+  for (const auto& [episode, splits] : splits_of_episode) EXPECT_EQ(splits.size(), 1u) << "episode " << episode;
+  EXPECT_EQ(perspectives.size(), 2u);
+  // the images show something, and nothing beyond the camera's range
+  data::Sample sample;
+  reader.read(0, sample);
+  int seen = 0;
+  for (const float z : sample.depth) {
+    EXPECT_TRUE(z == 0.0f || (z >= 0.05f && z <= 3.5f));
+    seen += z > 0.0f;
+  }
+  EXPECT_GT(seen, 100);
+}
+
+TEST(Collect, SameDataForAnyThreadCount) {
+  const std::string one = temp_path("t1"), two = temp_path("t2");
+  collect(small(1), kPaths, one);
+  collect(small(2), kPaths, two);
+  expect_same_data(one, two);
+}
+
+TEST(Collect, InterruptAndResumeEqualsUninterruptedRun) {
+  const std::string whole = temp_path("whole"), resumed = temp_path("resumed");
+  collect(small(), kPaths, whole);
+  CollectOptions interrupt;
+  int episodes = 0;
+  interrupt.should_stop = [&] { return ++episodes == 3; };
+  const CollectSummary first = collect(small(), kPaths, resumed, interrupt);
+  EXPECT_FALSE(first.complete);
+  EXPECT_FALSE(fs::exists(resumed));
+  EXPECT_TRUE(fs::exists(resumed + ".partial"));
+  CollectOptions resume;
+  resume.resume = true;
+  const CollectSummary second = collect(small(), kPaths, resumed, resume);
+  EXPECT_TRUE(second.complete);
+  EXPECT_EQ(second.pairs, 300);
+  expect_same_data(whole, resumed);
+}
+
+TEST(Collect, ResumingWithAnotherConfigurationFails) {
+  const std::string path = temp_path("mismatch");
+  CollectOptions interrupt;
+  interrupt.should_stop = [] { return true; };
+  collect(small(), kPaths, path, interrupt);
+  CollectConfig other = small();
+  other.source = "another config";
+  CollectOptions resume;
+  resume.resume = true;
+  EXPECT_THROW(collect(other, kPaths, path, resume), Error);
+}
+
+TEST(Collect, ConfigErrorsNameFileAndKey) {
+  const fs::path p = fs::temp_directory_path() / "socnav_collect_bad.yaml";
+  {
+    std::ofstream out(p);
+    out << "scenarios: [passing]\nseed: 1\npairs: 100\neval_pairs: 100\neval_every_episodes: 5\n"
+           "record_every_steps: 1\npedestrian_perspectives: 1\nthreads: 2\n";
+  }
+  try {
+    load_collect_config(p.string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("eval_pairs = 100 is outside the allowed range [0, 99]"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(load_collect_config(std::string(SOCNAV_CONFIGS_DIR) + "/collect/paper.yaml"));
+}
+
+}  // namespace
+}  // namespace socnav::collect
