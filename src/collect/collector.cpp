@@ -269,38 +269,50 @@ std::int64_t replay(const CollectConfig& c, const Setup& setup, const data::Data
 
 }  // namespace
 
-CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, const std::string& out_path,
-                       const CollectOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const Setup setup = load_setup(c, paths);
-  const data::DatasetShape shape{setup.sensor.camera.height_px, setup.sensor.camera.width_px};
-  data::DatasetWriter writer = options.resume ? data::DatasetWriter::resume(out_path, shape, setup.attributes)
-                                              : data::DatasetWriter(out_path, shape, setup.attributes);
-  Quotas quotas(c);
-  CollectSummary summary;
-  const std::int64_t first = options.resume ? replay(c, setup, writer, quotas, summary) : 0;
+namespace {
 
-  EpisodeQueue queue(first, 4 * std::int64_t(c.threads));
-  std::vector<std::thread> workers;
-  for (int t = 0; t < c.threads; ++t) {
-    workers.emplace_back([&] {
-      try {
-        Recorder recorder(c, setup);
-        for (std::int64_t k = queue.claim(); k >= 0; k = queue.claim())
-          queue.put(k, recorder.record(plan(c, setup, k), true));
-      } catch (...) {
-        queue.fail(std::current_exception());
-      }
-    });
+/// Worker threads recording episodes into `queue` until it stops; stopped and joined on
+/// destruction, also when the writer throws.
+class Workers {
+ public:
+  Workers(const CollectConfig& c, const Setup& setup, EpisodeQueue& queue) : queue_(queue) {
+    for (int t = 0; t < c.threads; ++t) {
+      threads_.emplace_back([&c, &setup, &queue] {
+        try {
+          Recorder recorder(c, setup);
+          for (std::int64_t k = queue.claim(); k >= 0; k = queue.claim()) {
+            queue.put(k, recorder.record(plan(c, setup, k), true));
+          }
+        } catch (...) {
+          queue.fail(std::current_exception());
+        }
+      });
+    }
   }
-  auto finish_workers = [&] {
-    queue.stop();
-    for (auto& w : workers) w.join();
-  };
-  try {
-    bool stopped = false;
-    for (std::int64_t k = first; !quotas.full() && !stopped; ++k) {
-      const Planned p = plan(c, setup, k);
+  ~Workers() {
+    queue_.stop();
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  EpisodeQueue& queue_;
+  std::vector<std::thread> threads_;
+};
+
+/// The writing side of a collection run.
+struct Writing {
+  const CollectConfig& config;
+  const Setup& setup;
+  const CollectOptions& options;
+  std::chrono::steady_clock::time_point start;
+  data::DatasetWriter& writer;
+  Quotas& quotas;
+  CollectSummary& summary;
+
+  /// Writes episodes in plan order from `first` until the quotas are full or `should_stop`.
+  void episodes_from(std::int64_t first, EpisodeQueue& queue) {
+    for (std::int64_t k = first; !quotas.full(); ++k) {
+      const Planned p = plan(config, setup, k);
       std::vector<data::Sample> samples = queue.take();
       const Quotas::Decision d = quotas.decide(p, std::int64_t(samples.size()));
       if (d.take == 0) continue;
@@ -313,14 +325,29 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
       summary.pairs += d.take;
       ++summary.episodes;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (options.on_progress) options.on_progress({summary.pairs, c.pairs, summary.episodes, elapsed});
-      stopped = options.should_stop && options.should_stop();
+      if (options.on_progress) options.on_progress({summary.pairs, config.pairs, summary.episodes, elapsed});
+      if (options.should_stop && options.should_stop()) return;
     }
-  } catch (...) {
-    finish_workers();
-    throw;
   }
-  finish_workers();
+};
+
+}  // namespace
+
+CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, const std::string& out_path,
+                       const CollectOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Setup setup = load_setup(c, paths);
+  const data::DatasetShape shape{setup.sensor.camera.height_px, setup.sensor.camera.width_px};
+  data::DatasetWriter writer = options.resume ? data::DatasetWriter::resume(out_path, shape, setup.attributes)
+                                              : data::DatasetWriter(out_path, shape, setup.attributes);
+  Quotas quotas(c);
+  CollectSummary summary;
+  const std::int64_t first = options.resume ? replay(c, setup, writer, quotas, summary) : 0;
+  {
+    EpisodeQueue queue(first, 4 * std::int64_t(c.threads));
+    const Workers workers(c, setup, queue);
+    Writing{c, setup, options, start, writer, quotas, summary}.episodes_from(first, queue);
+  }
   summary.complete = quotas.full();
   summary.train_pairs = quotas.train_done();
   summary.eval_pairs = quotas.eval_done();

@@ -114,61 +114,80 @@ void write_metrics_csv(const std::string& path, const std::vector<EpochMetrics>&
   write_file_atomically(path, out.str());
 }
 
-BcSummary train_bc(const BcConfig& config, const std::string& data_path, const std::string& out_dir,
-                   const BcOptions& options) {
-  torch::set_num_threads(config.threads);
-  torch::manual_seed(config.seed);
-  const data::DatasetReader reader(data_path);
-  GeneratorConfig g = config.model;
-  g.height_px = reader.shape().height;
-  g.width_px = reader.shape().width;
-  Trainer trainer(config, g);
-  const std::string fingerprint = dataset_fingerprint(reader);
-  const std::string last = out_dir + "/last.pt", best = out_dir + "/best.pt";
+namespace {
 
+/// One training run: the data, the trainer and where things go.
+struct Run {
+  const BcConfig& config;
+  const std::string data_path, out_dir, last, best;
+  const data::DatasetReader reader;
+  const std::string fingerprint;
+  Trainer trainer;
+  BatchStream train, eval;
   BcSummary summary;
-  int start = 0;
-  if (options.resume) {
+
+  Run(const BcConfig& c, const std::string& data, const std::string& out)
+      : config(c),
+        data_path(data),
+        out_dir(out),
+        last(out + "/last.pt"),
+        best(out + "/best.pt"),
+        reader(data),
+        fingerprint(dataset_fingerprint(reader)),
+        trainer(c, sized_for(c.model, reader)),
+        train(reader, data::Split::Train, c.batch_size, c.shuffle_buffer, c.seed),
+        eval(reader, data::Split::Eval, c.batch_size, c.shuffle_buffer, c.seed) {
+    if (train.size() == 0) throw Error(data_path + ": has no training pairs");
+    summary.train_pairs = train.size();
+    summary.eval_pairs = eval.size();
+  }
+
+  static GeneratorConfig sized_for(GeneratorConfig g, const data::DatasetReader& reader) {
+    g.height_px = reader.shape().height;
+    g.width_px = reader.shape().width;
+    return g;
+  }
+
+  /// The epoch to start from: 0, or where `last.pt` stopped (after checking it is this run's).
+  int restore(bool resume) {
+    if (!resume) {
+      if (fs::exists(last)) {
+        throw Error(out_dir + " already holds a run (last.pt): add --resume to continue it, or choose another --out");
+      }
+      return 0;
+    }
     const CheckpointMeta meta = load_checkpoint(last, trainer.model, &trainer.optimizer);
     if (meta.config != config.source) throw Error(last + ": was trained with another configuration; cannot resume");
     if (meta.data_fingerprint != fingerprint) {
       throw Error(last + ": was trained on another data set (fingerprint " + meta.data_fingerprint + ", " + data_path +
                   " has " + fingerprint + "); cannot resume");
     }
-    start = int(meta.epoch);
     for (const auto& row : meta.history) summary.history.push_back(from_row(row));
     summary.best_epoch = int(meta.best_epoch);
     summary.best_eval_total = meta.best_eval;
-  } else if (fs::exists(last)) {
-    throw Error(out_dir + " already holds a run (last.pt): add --resume to continue it, or choose another --out");
+    return int(meta.epoch);
   }
-  write_file_atomically(out_dir + "/config.yaml", config.source);
 
-  BatchStream train(reader, data::Split::Train, config.batch_size, config.shuffle_buffer, config.seed);
-  BatchStream eval(reader, data::Split::Eval, config.batch_size, config.shuffle_buffer, config.seed);
-  if (train.size() == 0) throw Error(data_path + ": has no training pairs");
-  summary.train_pairs = train.size();
-  summary.eval_pairs = eval.size();
-
-  double train_seconds = 0;
-  std::int64_t trained = 0;
-  for (int epoch = start; epoch < config.epochs; ++epoch) {
+  /// Trains one epoch and measures both splits; adds the time spent training to `train_seconds`.
+  EpochMetrics epoch(int index, double& train_seconds) {
     const auto t0 = std::chrono::steady_clock::now();
-    trainer.set_learning_rate(learning_rate_at(config, epoch));
-    const PassLosses tl = trainer.pass(train, epoch, true);
-    const double t_train = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    trainer.set_learning_rate(learning_rate_at(config, index));
+    const PassLosses tl = trainer.pass(train, index, true);
+    train_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const PassLosses el = trainer.pass(eval, 0, false);
     EpochMetrics m;
-    m.epoch = epoch + 1;
-    m.learning_rate = learning_rate_at(config, epoch);
+    m.epoch = index + 1;
+    m.learning_rate = learning_rate_at(config, index);
     m.train_action = stats(tl.action), m.train_social_force = stats(tl.force), m.train_total = stats(tl.total);
     m.eval_action = stats(el.action), m.eval_social_force = stats(el.force), m.eval_total = stats(el.total);
     m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    summary.history.push_back(m);
-    train_seconds += t_train;
-    trained += train.size();
+    return m;
+  }
 
-    // the held-out loss picks the best model; without a held-out split, the training loss
+  /// Records the epoch: best.pt when the held-out loss improved (the training loss when
+  /// nothing is held out), epoch_NNNN.pt when due, last.pt and metrics.csv always.
+  void save(const EpochMetrics& m) {
+    summary.history.push_back(m);
     const double score = eval.size() > 0 ? m.eval_total.mean : m.train_total.mean;
     const bool improved = summary.best_epoch == 0 || score < summary.best_eval_total;
     if (improved) summary.best_epoch = m.epoch, summary.best_eval_total = score;
@@ -187,9 +206,27 @@ BcSummary train_bc(const BcConfig& config, const std::string& data_path, const s
     }
     save_checkpoint(last, trainer.model, &trainer.optimizer, meta);
     write_metrics_csv(out_dir + "/metrics.csv", summary.history);
-    if (options.on_epoch) options.on_epoch(summary.history);
-    if (options.should_stop && options.should_stop() && m.epoch < config.epochs) break;
   }
+};
+
+}  // namespace
+
+BcSummary train_bc(const BcConfig& config, const std::string& data_path, const std::string& out_dir,
+                   const BcOptions& options) {
+  torch::set_num_threads(config.threads);
+  torch::manual_seed(config.seed);
+  Run run(config, data_path, out_dir);
+  const int start = run.restore(options.resume);
+  write_file_atomically(out_dir + "/config.yaml", config.source);
+  double train_seconds = 0;
+  std::int64_t trained = 0;
+  for (int epoch = start; epoch < config.epochs; ++epoch) {
+    run.save(run.epoch(epoch, train_seconds));
+    trained += run.train.size();
+    if (options.on_epoch) options.on_epoch(run.summary.history);
+    if (options.should_stop && options.should_stop() && epoch + 1 < config.epochs) break;
+  }
+  BcSummary& summary = run.summary;
   summary.complete = !summary.history.empty() && summary.history.back().epoch >= config.epochs;
   summary.train_samples_per_s = train_seconds > 0 ? double(trained) / train_seconds : 0.0;
   return summary;

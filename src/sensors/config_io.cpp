@@ -31,11 +31,7 @@ SensorConfig load_sensor_config(const std::string& path) {
   const ConfigNode scene = root.child("scene");
   s.style.wall_height_m = scene.number("wall_height_m", 0.1, 100.0);
   scene.reject_unknown_keys();
-  const ConfigNode mount = root.child("pedestrian_mount");
-  s.pedestrian_mount.height_m = mount.number("height_m", 0.01, 5.0);
-  s.pedestrian_mount.forward_offset_m = mount.number("forward_offset_m", -5.0, 5.0);
-  s.pedestrian_mount.pitch_deg = mount.number("pitch_deg", -89.0, 89.0);
-  mount.reject_unknown_keys();
+  s.pedestrian_mount = sim::parse_camera_mount(root.child("pedestrian_mount"));
   root.reject_unknown_keys();
   return s;
 }

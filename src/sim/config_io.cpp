@@ -110,13 +110,18 @@ PlatformSpec load_platform(const std::string& path) {
   p.radius_m = n.number("radius_m", 0.01, 5.0);
   p.height_m = n.number("height_m", 0.05, 5.0);
   p.heading_gain_per_s = n.number("heading_gain_per_s", 0.01, 100.0);
-  const ConfigNode cam = n.child("camera");
-  p.camera.height_m = cam.number("height_m", 0.01, 5.0);
-  p.camera.forward_offset_m = cam.number("forward_offset_m", -5.0, 5.0);
-  p.camera.pitch_deg = cam.number("pitch_deg", -89.0, 89.0);
-  cam.reject_unknown_keys();
+  p.camera = parse_camera_mount(n.child("camera"));
   n.reject_unknown_keys();
   return p;
+}
+
+CameraMount parse_camera_mount(const ConfigNode& n) {
+  CameraMount m;
+  m.height_m = n.number("height_m", 0.01, 5.0);
+  m.forward_offset_m = n.number("forward_offset_m", -5.0, 5.0);
+  m.pitch_deg = n.number("pitch_deg", -89.0, 89.0);
+  n.reject_unknown_keys();
+  return m;
 }
 
 ScenarioSpec parse_scenario(const ConfigNode& root) {

@@ -7,26 +7,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "run_socnav.h"
 #include "socnav/core/io.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-CommandRun socnav(const std::string& args) {
-  const std::string cmd = std::string(SOCNAV_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using socnav::testing::CommandRun;
+using socnav::testing::socnav;
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("socnav_cli_" + name);

@@ -8,24 +8,15 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "run_socnav.h"
 #include "socnav/core/io.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int exit_code;
-  std::string output;
-};
-
-CommandRun socnav(const std::string& args) {
-  FILE* pipe = popen((std::string(SOCNAV_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
-  return {WEXITSTATUS(pclose(pipe)), out};
-}
+using socnav::testing::CommandRun;
+using socnav::testing::socnav;
 
 class Pipeline : public ::testing::Test {
  protected:

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "socnav/core/error.h"
+#include "socnav/core/io.h"
 #include "socnav/learn/checkpoint.h"
 #include "tiny_dataset.h"
 
@@ -130,6 +131,16 @@ TEST(BehaviorCloning, ConfigFilesLoadAndBadValuesAreNamed) {
   EXPECT_EQ(paper.decay_every_epochs, 20);
   EXPECT_DOUBLE_EQ(paper.decay_factor, 0.9);
   EXPECT_NO_THROW(load_bc_config(std::string(SOCNAV_CONFIGS_DIR) + "/train/bc_quick.yaml"));
+  std::string text = read_file(std::string(SOCNAV_CONFIGS_DIR) + "/train/bc_paper.yaml");
+  text.replace(text.find("learning_rate: 1.0e-4"), 21, "learning_rate: 5");
+  const std::string bad = (fs::temp_directory_path() / "socnav_bc_bad.yaml").string();
+  write_file_atomically(bad, text);
+  try {
+    load_bc_config(bad);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), bad + ": optimizer.learning_rate = 5 is outside the allowed range [1e-09, 1]");
+  }
 }
 
 }  // namespace

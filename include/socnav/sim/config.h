@@ -135,6 +135,7 @@ struct WorldSpec {
 SimConfig load_sim_config(const std::string& path);
 SimConfig parse_sim_config(const ConfigNode& root);
 PlatformSpec load_platform(const std::string& path);
+CameraMount parse_camera_mount(const ConfigNode& node);
 ScenarioSpec load_scenario(const std::string& path);
 ScenarioSpec parse_scenario(const ConfigNode& root);
 
