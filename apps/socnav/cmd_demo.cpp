@@ -76,14 +76,18 @@ void add_demo_command(CLI::App& app, const GlobalOptions& global) {
   auto opts = std::make_shared<Options>();
   auto* cmd =
       app.add_subcommand("demo", "the main job: the expert on every scenario, the expert data set, behavior cloning");
-  cmd->add_option("--out", opts->out, "output folder (the demo's own: replaced on every run)")->capture_default_str();
+  cmd->add_option("--out", opts->out, "output folder; the demo's own outputs there are replaced on every run")
+      ->capture_default_str();
   cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
   cmd->add_option("--collect", opts->collect, "collection preset (configs/collect/)")->capture_default_str();
   cmd->add_option("--train", opts->train, "behavior cloning preset (configs/train/)")->capture_default_str();
   cmd->add_flag("--expert-only", opts->expert_only, "only the expert episodes (seconds)");
   cmd->callback([opts, &global] {
     const sim::ConfigPaths paths{global.configs_dir};
-    std::filesystem::remove_all(opts->out);
+    // replace what an earlier demo left, and nothing else that may share the folder
+    for (const char* item : {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial", "bc"}) {
+      std::filesystem::remove_all(std::filesystem::path(opts->out) / item);
+    }
     expert_episodes(paths, opts->out, opts->sim_config);
     if (opts->expert_only) return;
     const std::string data = opts->out + "/expert.h5";

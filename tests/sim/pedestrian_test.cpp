@@ -71,6 +71,28 @@ double closest_approach(World& world, int steps) {
   return closest;
 }
 
+// The robot is a neighbour like any other: a pedestrian walking at a standing robot
+// swerves around it, and one walking past it far away keeps its line.
+TEST(Pedestrian, PedestriansFeelTheRobot) {
+  for (const double offset : {0.1, 5.0}) {
+    WorldSpec spec = open_floor(Vec2(0, 0), Vec2(0, 50));
+    add_walker(spec, Vec2(-5, offset), Vec2(10, offset), 1.2);
+    World world(spec);
+    double closest = 1e9, swerve = 0;
+    for (int k = 0; k < 100; ++k) {
+      const AgentState& p = world.step(kStandStill).agents[1];
+      closest = std::min(closest, (p.position - world.state().robot().position).norm());
+      swerve = std::max(swerve, std::abs(p.position.y() - offset));
+    }
+    if (offset < 1) {
+      EXPECT_GT(closest, 0.5) << "no contact with the 0.25 m robot";
+      EXPECT_GT(swerve, 0.3);
+    } else {
+      EXPECT_LT(swerve, 1e-9);
+    }
+  }
+}
+
 // Statistical, as OMPL tests randomized code: every one of 40 seeded offsets passes.
 TEST(Pedestrian, HeadOnWalkersPassWithoutContact) {
   Rng rng(11);
