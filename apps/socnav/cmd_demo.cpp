@@ -15,7 +15,7 @@ namespace {
 
 struct ScenarioRow {
   std::string name;
-  int episodes = 0, reached = 0, collisions = 0, timeouts = 0;
+  int episodes = 0, reached = 0, collisions = 0;
   double min_dist_sum = 0.0, min_dist_min = 1e9, time_sum = 0.0;
 };
 
@@ -47,7 +47,6 @@ void expert_episodes(const sim::ConfigPaths& paths, const std::string& out, cons
       ++row.episodes;
       row.reached += s.outcome == sim::EpisodeOutcome::ReachedGoal;
       row.collisions += s.collisions;
-      row.timeouts += s.outcome == sim::EpisodeOutcome::Timeout;
       row.min_dist_sum += s.min_dist_m;
       row.min_dist_min = std::min(row.min_dist_min, s.min_dist_m);
       row.time_sum += s.travel_time_s;

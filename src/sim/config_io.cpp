@@ -128,7 +128,7 @@ ScenarioSpec parse_scenario(const ConfigNode& root) {
   ScenarioSpec s;
   s.name = root.text("name");
   s.description = root.text("description");
-  root.text("label", "");
+  root.text("label", "");  // the paper's (a)-(f), read by scenario_names() for ordering
   s.timeout_s = root.number("timeout_s", 0.1, 3600.0);
   // each wall a row [x0, y0, x1, y1]
   const ConfigNode layout = root.child("layout");

@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 #include "neighbour_grid.h"
 #include "socnav/core/error.h"

@@ -65,7 +65,8 @@ class World {
   /// model, with the rest of the scene frozen, clamped to its preferred speed.
   Vec2 social_force_velocity(std::size_t index) const;
 
-  /// Places agents by hand (tests, tools); sizes and kinds must match the scenario.
+  /// Places agents by hand (tests, tools); sizes and kinds must match the scenario. The
+  /// robot keeps |velocity| as its speed along its heading; the episode restarts.
   void set_agents(const std::vector<AgentState>& agents);
 
  private:
