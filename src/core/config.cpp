@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "socnav/core/error.h"
+#include "socnav/core/io.h"
 
 namespace socnav {
 
@@ -46,9 +47,7 @@ ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
 ConfigNode ConfigNode::load_file(const std::string& path) {
   YAML::Node node;
   try {
-    node = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": cannot open the file");
+    node = YAML::Load(read_file(path));
   } catch (const YAML::Exception& e) {
     throw Error(path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

@@ -40,6 +40,9 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 }
 
 std::string read_file(const std::string& path) {
+  std::error_code ec;
+  // an ifstream opens a folder and fails only on the first read, with a cryptic message
+  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open the file");
   std::ostringstream buf;

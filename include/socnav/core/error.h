@@ -14,3 +14,14 @@ class Error : public std::runtime_error {
 };
 
 }  // namespace socnav
+
+namespace socnav {
+
+/// The user interrupted the work (Ctrl-C or SIGTERM) and it stopped cleanly;
+/// `apps/socnav` exits with 130, the shell's convention for an interrupted command.
+class Interrupted : public Error {
+ public:
+  explicit Interrupted(const std::string& message) : Error(message) {}
+};
+
+}  // namespace socnav
