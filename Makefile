@@ -20,7 +20,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	@$(SOCNAV) demo --out runs/demo
+	@$(SOCNAV) demo --out runs/demo --force
 
 bench: build
 	@$(BUILD)/bench/sim_bench

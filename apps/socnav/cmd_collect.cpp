@@ -1,37 +1,66 @@
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <filesystem>
 
 #include "commands.h"
+#include "interrupt.h"
 #include "socnav/collect/collector.h"
 #include "socnav/core/error.h"
+#include "socnav/core/output.h"
+#include "socnav/data/dataset.h"
 
 namespace socnav::app {
 namespace {
 
-std::atomic<bool> g_interrupted{false};  // set by SIGINT/SIGTERM only; read by the collection loop
+namespace fs = std::filesystem;
 
-void on_signal(int) { g_interrupted = true; }
+/// What an existing output file is, for the message that refuses to replace it.
+std::string describe_dataset(const std::string& path) {
+  try {
+    const data::DatasetReader reader(path);
+    return fmt::format("a {}data set of {} pairs", reader.complete() ? "" : "partial ", reader.size());
+  } catch (const Error&) {
+    return "a file that is not a readable socnav data set";
+  }
+}
+
+/// Settles what to do with what is already at `out`, before any work starts.
+void prepare_output(const CollectRequest& r) {
+  const std::string partial = r.out + ".partial";
+  if (r.resume && r.force) throw Error("--resume and --force contradict each other: choose one");
+  std::error_code ec;
+  if (r.resume) {
+    if (fs::exists(partial, ec)) return;
+    if (fs::exists(r.out, ec)) throw Error(r.out + " is complete (" + describe_dataset(r.out) + "): nothing to resume");
+    throw Error(partial + ": no such file: nothing to resume (run without --resume to start)");
+  }
+  if (fs::exists(partial, ec)) {
+    if (!r.force) {
+      throw Error(partial + " is left from an interrupted run: add --resume to continue it, or --force to start over");
+    }
+    fs::remove(partial, ec);
+  }
+  refuse_to_replace(r.out, describe_dataset(r.out), r.force);
+}
 
 }  // namespace
 
-void collect_dataset(const GlobalOptions& global, const std::string& config_path, const std::string& out, bool resume,
-                     int threads) {
+void collect_dataset(const GlobalOptions& global, const CollectRequest& r) {
+  const std::string config_path = sim::ConfigPaths{global.configs_dir}.resolve("collect", r.config);
   collect::CollectConfig config = collect::load_collect_config(config_path);
-  if (threads > 0) config.threads = threads;
-  if (!resume && std::filesystem::exists(out + ".partial")) {
-    throw Error(out + ".partial exists from an interrupted run: add --resume to continue it, or delete it");
-  }
-  g_interrupted = false;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  if (r.threads > 0) config.threads = r.threads;
+  check_output_file(r.out);
+  check_output_file(r.out + ".partial");
+  // held for the whole run: a second writer of the same file is told so at once
+  const OutputLock lock(r.out, OutputLock::Target::File);
+  prepare_output(r);
+  const InterruptGuard interrupt("collect: stopping after the episode being written (Ctrl-C again to quit at once)");
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   collect::CollectOptions options;
-  options.resume = resume;
-  options.should_stop = [] { return g_interrupted.load(); };
+  options.resume = r.resume;
+  options.should_stop = [&] { return interrupt.requested(); };
   options.on_progress = [&](const collect::Progress& p) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last < std::chrono::seconds(2) && p.pairs < p.target) return;
@@ -40,35 +69,31 @@ void collect_dataset(const GlobalOptions& global, const std::string& config_path
     spdlog::info("collect: {:>6}/{} pairs, {} episodes, {:.0f} pairs/s, {:.0f} s left", p.pairs, p.target, p.episodes,
                  rate, (p.target - p.pairs) / std::max(rate, 1e-9));
   };
-  const collect::CollectSummary s = collect::collect(config, {global.configs_dir}, out, options);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  const collect::CollectSummary s = collect::collect(config, {global.configs_dir}, r.out, options);
   if (!s.complete) {
-    spdlog::warn("collect: interrupted after {} pairs; `socnav collect --config {} --out {} --resume` continues",
-                 s.pairs, config_path, out);
-    throw Error("collection interrupted");
+    throw Interrupted(
+        fmt::format("collect stopped after {} pairs; `socnav collect --config {} --out {} --resume` "
+                    "continues it",
+                    s.pairs, r.config, r.out));
   }
   std::string split;
   for (std::size_t i = 0; i < config.scenarios.size(); ++i) {
     split += fmt::format("\n  {:<24} train {:>5}  eval {:>5}", config.scenarios[i], s.train_pairs[i], s.eval_pairs[i]);
   }
-  spdlog::info("collect: {} pairs from {} episodes in {:.1f} s ({:.0f} pairs/s) -> {}{}", s.pairs, s.episodes,
-               s.seconds, s.pairs / s.seconds, out, split);
+  spdlog::info("collect: {} pairs from {} episodes in {:.1f} s ({:.0f} pairs/s, {} worker thread{}) -> {}{}", s.pairs,
+               s.episodes, s.seconds, s.pairs / s.seconds, s.threads, s.threads == 1 ? "" : "s", r.out, split);
 }
 
 void add_collect_command(CLI::App& app, const GlobalOptions& global) {
-  struct Options {
-    std::string config, out;
-    bool resume = false;
-    int threads = 0;
-  };
-  auto opts = std::make_shared<Options>();
+  auto r = std::make_shared<CollectRequest>();
   auto* cmd = app.add_subcommand("collect", "record the expert data set (HDF5) from randomized episodes");
-  cmd->add_option("--config", opts->config, "collection preset (configs/collect/*.yaml)")->required();
-  cmd->add_option("--out", opts->out, "data set file to write (.h5)")->required();
-  cmd->add_flag("--resume", opts->resume, "continue the .partial file an interrupted run left");
-  cmd->add_option("--threads", opts->threads, "worker threads (default: the config's)");
-  cmd->callback([opts, &global] { collect_dataset(global, opts->config, opts->out, opts->resume, opts->threads); });
+  cmd->add_option("--config", r->config, "collection preset name (configs/collect/) or YAML file")->required();
+  cmd->add_option("--out", r->out, "data set file to write (.h5)")->required();
+  cmd->add_flag("--resume", r->resume, "continue the .partial file an interrupted run left");
+  cmd->add_flag("--force", r->force, "replace an existing data set (or the .partial of an interrupted run)");
+  cmd->add_option("--threads", r->threads, "worker threads, 1 to 256 (default: the config's; at most one per core)")
+      ->check(CLI::Range(1, 256));
+  cmd->callback([r, &global] { collect_dataset(global, *r); });
 }
 
 }  // namespace socnav::app

@@ -41,6 +41,10 @@ void print_info(const std::string& path) {
   std::cout << fmt::format("{}: {} pairs, images {} x {}\n", path, reader.size(), reader.shape().width,
                            reader.shape().height);
   if (const auto sw = attrs.find("software"); sw != attrs.end()) std::cout << "made by " << sw->second << "\n";
+  if (!reader.complete()) {
+    std::cout << "INCOMPLETE: an interrupted collection (only its finished episodes are here); the same "
+                 "`socnav collect` command with --resume finishes it\n";
+  }
   // counts per scenario x perspective x split
   std::cout << fmt::format("\n{:<24} {:>9} {:>9} {:>9} {:>9} {:>8}\n", "scenario", "robot", "pedest.", "train", "eval",
                            "episodes");

@@ -5,6 +5,8 @@
 #include <iostream>
 
 #include "commands.h"
+#include "socnav/core/error.h"
+#include "socnav/core/output.h"
 #include "socnav/eval/trajectory_figure.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/expert/social_force_expert.h"
@@ -67,32 +69,69 @@ void expert_episodes(const sim::ConfigPaths& paths, const std::string& out, cons
 
 }  // namespace
 
+namespace {
+
+// the demo's own outputs in its folder; nothing else there is touched
+const char* const kDemoOutputs[] = {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial", "bc"};
+
+struct DemoOptions {
+  std::string out = "runs/demo", sim_config = "paper", collect = "paper", train = "bc_quick";
+  bool expert_only = false, force = false, resume = false;
+};
+
+/// Settles what an earlier demo left in the folder: refused, replaced (--force) or continued (--resume).
+void prepare_folder(const DemoOptions& o) {
+  namespace fs = std::filesystem;
+  if (o.force && o.resume) throw Error("--resume and --force contradict each other: choose one");
+  std::string found;
+  for (const char* item : kDemoOutputs) {
+    if (fs::exists(fs::path(o.out) / item)) found += (found.empty() ? "" : ", ") + std::string(item);
+  }
+  if (found.empty() || o.resume) return;
+  if (!o.force) {
+    throw Error(o.out + " already holds a demo's outputs (" + found +
+                "): add --force to replace them, or --resume to continue an interrupted demo");
+  }
+  for (const char* item : kDemoOutputs) fs::remove_all(fs::path(o.out) / item);
+}
+
+void run_demo(const GlobalOptions& global, const DemoOptions& o) {
+  namespace fs = std::filesystem;
+  const sim::ConfigPaths paths{global.configs_dir};
+  check_output_folder(o.out);
+  const OutputLock lock(o.out, OutputLock::Target::Folder);
+  prepare_folder(o);
+  expert_episodes(paths, o.out, o.sim_config);
+  if (o.expert_only) return;
+  const std::string data = o.out + "/expert.h5";
+  try {
+    // on --resume a finished data set is kept and an interrupted one continued
+    if (!(o.resume && fs::exists(data))) {
+      collect_dataset(global, {o.collect, data, o.resume && fs::exists(data + ".partial"), false, 0});
+    }
+    const std::string bc = o.out + "/bc";
+    train_behavior_cloning(paths.resolve("train", o.train), data, bc, o.resume && fs::exists(bc + "/last.pt"));
+  } catch (const Interrupted&) {
+    throw Interrupted("demo stopped; `socnav demo --out " + o.out + " --resume` continues it");
+  }
+}
+
+}  // namespace
+
 void add_demo_command(CLI::App& app, const GlobalOptions& global) {
-  struct Options {
-    std::string out = "runs/demo", sim_config = "paper", collect = "paper", train = "bc_quick";
-    bool expert_only = false;
-  };
-  auto opts = std::make_shared<Options>();
+  auto opts = std::make_shared<DemoOptions>();
   auto* cmd =
       app.add_subcommand("demo", "the main job: the expert on every scenario, the expert data set, behavior cloning");
-  cmd->add_option("--out", opts->out, "output folder; the demo's own outputs there are replaced on every run")
-      ->capture_default_str();
+  cmd->add_option("--out", opts->out, "output folder")->capture_default_str();
   cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
-  cmd->add_option("--collect", opts->collect, "collection preset (configs/collect/)")->capture_default_str();
-  cmd->add_option("--train", opts->train, "behavior cloning preset (configs/train/)")->capture_default_str();
+  cmd->add_option("--collect", opts->collect, "collection preset (configs/collect/) or YAML file")
+      ->capture_default_str();
+  cmd->add_option("--train", opts->train, "behavior cloning preset (configs/train/) or YAML file")
+      ->capture_default_str();
   cmd->add_flag("--expert-only", opts->expert_only, "only the expert episodes (seconds)");
-  cmd->callback([opts, &global] {
-    const sim::ConfigPaths paths{global.configs_dir};
-    // replace what an earlier demo left, and nothing else that may share the folder
-    for (const char* item : {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial", "bc"}) {
-      std::filesystem::remove_all(std::filesystem::path(opts->out) / item);
-    }
-    expert_episodes(paths, opts->out, opts->sim_config);
-    if (opts->expert_only) return;
-    const std::string data = opts->out + "/expert.h5";
-    collect_dataset(global, paths.resolve("collect", opts->collect), data, false, 0);
-    train_behavior_cloning(paths.resolve("train", opts->train), data, opts->out + "/bc", false);
-  });
+  cmd->add_flag("--force", opts->force, "replace the outputs an earlier demo left in --out");
+  cmd->add_flag("--resume", opts->resume, "continue an interrupted demo in --out");
+  cmd->callback([opts, &global] { run_demo(global, *opts); });
 }
 
 }  // namespace socnav::app

@@ -6,13 +6,30 @@
 
 namespace socnav::app {
 
+/// A seed is a non-negative integer: CLI11 would read "-1" into an unsigned as 2^64 - 1.
+inline const CLI::Validator kSeed(
+    [](std::string& value) {
+      return value.find_first_not_of("0123456789") == std::string::npos && !value.empty()
+                 ? std::string()
+                 : "a seed is a non-negative integer, not '" + value + "'";
+    },
+    "SEED");
+
 struct GlobalOptions {
   std::string configs_dir;
 };
 
+/// What `socnav collect` is asked to do (the demo asks it too).
+struct CollectRequest {
+  std::string config;  ///< preset name or YAML file
+  std::string out;
+  bool resume = false;
+  bool force = false;
+  int threads = 0;  ///< 0: the config's
+};
+
 /// The work behind `socnav collect` and `socnav train-bc`, which the demo runs too.
-void collect_dataset(const GlobalOptions& global, const std::string& config_path, const std::string& out, bool resume,
-                     int threads);
+void collect_dataset(const GlobalOptions& global, const CollectRequest& request);
 void train_behavior_cloning(const std::string& config_path, const std::string& data, const std::string& out,
                             bool resume);
 

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/rng.h"
@@ -105,6 +106,13 @@ class Recorder {
   std::vector<data::Sample> record(const Planned& p, bool render) {
     sim::World& world = worlds_[std::size_t(p.scenario)];
     world.reset(p.seed);
+    // an episode over at step 0 records nothing, and a quota could never fill
+    if (world.state().done()) {
+      throw Error("scenario '" + world.spec().scenario.name + "' seed " + std::to_string(p.seed) +
+                  ": the episode ends at step 0 (" + sim::to_string(world.state().outcome) +
+                  "): the robot starts at its goal, in a wall or on a pedestrian; check the scenario's start and "
+                  "goal intervals (socnav scenarios --check FILE)");
+    }
     const std::vector<std::size_t> who = recording_agents(world, p.seed);
     std::vector<data::Sample> samples;
     for (int step = 0; !world.state().done(); ++step) {
@@ -275,8 +283,8 @@ namespace {
 /// destruction, also when the writer throws.
 class Workers {
  public:
-  Workers(const CollectConfig& c, const Setup& setup, EpisodeQueue& queue) : queue_(queue) {
-    for (int t = 0; t < c.threads; ++t) {
+  Workers(const CollectConfig& c, const Setup& setup, EpisodeQueue& queue, int threads) : queue_(queue) {
+    for (int t = 0; t < threads; ++t) {
       threads_.emplace_back([&c, &setup, &queue] {
         try {
           Recorder recorder(c, setup);
@@ -299,6 +307,14 @@ class Workers {
   std::vector<std::thread> threads_;
 };
 
+/// `take` of `count` indices, spread evenly over the whole range: an episode that fills the
+/// rest of a quota is thinned, never cut short, so its frames still cover the encounter.
+std::vector<std::size_t> spread(std::int64_t count, std::int64_t take) {
+  std::vector<std::size_t> picked;
+  for (std::int64_t i = 0; i < take; ++i) picked.push_back(std::size_t((2 * i + 1) * count / (2 * take)));
+  return picked;
+}
+
 /// The writing side of a collection run.
 struct Writing {
   const CollectConfig& config;
@@ -315,10 +331,13 @@ struct Writing {
       const Planned p = plan(config, setup, k);
       std::vector<data::Sample> samples = queue.take();
       const Quotas::Decision d = quotas.decide(p, std::int64_t(samples.size()));
-      if (d.take == 0) continue;
-      for (std::int64_t i = 0; i < d.take; ++i) {
-        samples[std::size_t(i)].split = d.split;
-        writer.append(samples[std::size_t(i)]);
+      if (d.take == 0) {
+        if (options.should_stop && options.should_stop()) return;
+        continue;
+      }
+      for (const std::size_t i : spread(std::int64_t(samples.size()), d.take)) {
+        samples[i].split = d.split;
+        writer.append(samples[i]);
       }
       writer.end_episode();
       quotas.take(p, d);
@@ -331,6 +350,24 @@ struct Writing {
   }
 };
 
+/// Resume compares what the configurations mean, not their text: a comment or a
+/// reformatted line must not block a resume, and a real change is named.
+std::string same_provenance(const std::string& key, const std::string& stored, const std::string& given) {
+  const bool yaml = key == "collect_config" || key == "sim_config" || key == "sensor_config" ||
+                    key.rfind("scenario.", 0) == 0 || key.rfind("platform.", 0) == 0;
+  if (yaml) {
+    // the thread count changes nothing in the file
+    const YamlDifference d = yaml_difference(
+        stored, given, key == "collect_config" ? std::vector<std::string>{"threads"} : std::vector<std::string>{});
+    if (!d.differs) return "";
+    return "the partial file was made with " + key + " " + (d.key.empty() ? "" : d.key + " = ") + d.first +
+           ", but the given configuration has " + d.second + "; delete the partial file to start over";
+  }
+  if (stored == given) return "";
+  return "the partial file has " + key + " '" + stored + "' but this run has '" + given +
+         "'; delete the partial file to start over";
+}
+
 }  // namespace
 
 CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, const std::string& out_path,
@@ -338,20 +375,25 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
   const auto start = std::chrono::steady_clock::now();
   const Setup setup = load_setup(c, paths);
   const data::DatasetShape shape{setup.sensor.camera.height_px, setup.sensor.camera.width_px};
-  data::DatasetWriter writer = options.resume ? data::DatasetWriter::resume(out_path, shape, setup.attributes)
-                                              : data::DatasetWriter(out_path, shape, setup.attributes);
+  data::DatasetWriter writer = options.resume
+                                   ? data::DatasetWriter::resume(out_path, shape, setup.attributes, same_provenance)
+                                   : data::DatasetWriter(out_path, shape, setup.attributes);
   Quotas quotas(c);
   CollectSummary summary;
   const std::int64_t first = options.resume ? replay(c, setup, writer, quotas, summary) : 0;
   {
-    EpisodeQueue queue(first, 4 * std::int64_t(c.threads));
-    const Workers workers(c, setup, queue);
+    // more workers than cores only costs memory (the file is the same for any count), and
+    // each episode waiting for the writer holds its images (a few MB): bound both
+    const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, c.threads);
+    EpisodeQueue queue(first, std::min(4 * std::int64_t(threads), std::int64_t(threads) + 8));
+    const Workers workers(c, setup, queue, threads);
+    summary.threads = threads;
     Writing{c, setup, options, start, writer, quotas, summary}.episodes_from(first, queue);
   }
   summary.complete = quotas.full();
   summary.train_pairs = quotas.train_done();
   summary.eval_pairs = quotas.eval_done();
-  if (summary.complete) writer.finish({{"complete", "true"}});
+  if (summary.complete) writer.finish();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -30,8 +32,60 @@ std::string format_value(const T& v) {
   return out.str();
 }
 
+/// yaml-cpp keeps both entries of a repeated key and reads the first: a silent surprise.
+void reject_duplicate_keys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      reject_duplicate_keys(node[i], file, path + "[" + std::to_string(i) + "]");
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> seen;  // key -> line
+  for (const auto& entry : node) {
+    if (!entry.first.IsScalar()) continue;
+    const std::string key = entry.first.Scalar();
+    const int line = entry.first.Mark().line + 1;
+    if (const auto it = seen.find(key); it != seen.end()) {
+      throw Error(file + ": " + join_key(path, key) + " appears twice (lines " + std::to_string(it->second) + " and " +
+                  std::to_string(line) + ")");
+    }
+    seen[key] = line;
+    reject_duplicate_keys(entry.second, file, join_key(path, key));
+  }
+}
+
 void require_map(const YAML::Node& node, const std::string& file) {
   if (!node.IsMap()) throw Error(file + ": expected a map of keys at the top level");
+  reject_duplicate_keys(node, file, "");
+}
+
+/// Edit distance with adjacent transpositions (optimal string alignment), for "did you mean" hints.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+/// The candidate closest to `word` when it is close enough to be a typo of it, else "".
+std::string nearest(const std::string& word, const std::set<std::string>& candidates) {
+  // short keys (x, y, n) are too alike to guess between
+  if (word.size() < 4) return "";
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 4) + 1;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_distance) best = c, best_distance = d;
+  }
+  return best;
 }
 
 }  // namespace
@@ -80,10 +134,17 @@ bool ConfigNode::has(const std::string& key) const {
 
 namespace {
 
-YAML::Node required(const ConfigNode& self, const YAML::Node& node, const std::string& key) {
+YAML::Node required(const ConfigNode& self, const YAML::Node& node, const std::string& key,
+                    const std::set<std::string>& known) {
   YAML::Node value = node[key];
-  if (!value) self.fail(key, "is missing");
-  return value;
+  if (value) return value;
+  // a missing key is most often a mistyped one: name the typo rather than the absence
+  for (const auto& entry : node) {
+    const std::string present = entry.first.as<std::string>();
+    if (known.count(present)) continue;
+    if (nearest(present, {key}) == key) self.fail(present, "is not a known key here (did you mean " + key + "?)");
+  }
+  self.fail(key, "is missing");
 }
 
 template <typename T>
@@ -109,7 +170,7 @@ double checked_number(const ConfigNode& self, const YAML::Node& value, const std
 
 ConfigNode ConfigNode::child(const std::string& key) const {
   impl_->read_keys->insert(key);
-  YAML::Node value = required(*this, impl_->node, key);
+  YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);
   if (!value.IsMap()) fail(key, "must be a map of keys");
   auto impl = std::make_unique<Impl>();
   impl->file = impl_->file;
@@ -138,7 +199,7 @@ std::vector<ConfigNode> ConfigNode::children(const std::string& key) const {
 
 double ConfigNode::number(const std::string& key, double lo, double hi) const {
   impl_->read_keys->insert(key);
-  return checked_number(*this, required(*this, impl_->node, key), key, lo, hi);
+  return checked_number(*this, required(*this, impl_->node, key, *impl_->read_keys), key, lo, hi);
 }
 
 double ConfigNode::number(const std::string& key, double lo, double hi, double fallback) const {
@@ -147,7 +208,7 @@ double ConfigNode::number(const std::string& key, double lo, double hi, double f
 
 std::int64_t ConfigNode::integer(const std::string& key, std::int64_t lo, std::int64_t hi) const {
   impl_->read_keys->insert(key);
-  const YAML::Node value = required(*this, impl_->node, key);
+  const YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);
   const auto v = scalar_as<std::int64_t>(*this, value, key, "an integer");
   if (v < lo || v > hi) {
     fail(key,
@@ -163,14 +224,14 @@ std::int64_t ConfigNode::integer(const std::string& key, std::int64_t lo, std::i
 
 bool ConfigNode::boolean(const std::string& key) const {
   impl_->read_keys->insert(key);
-  return scalar_as<bool>(*this, required(*this, impl_->node, key), key, "true or false");
+  return scalar_as<bool>(*this, required(*this, impl_->node, key, *impl_->read_keys), key, "true or false");
 }
 
 bool ConfigNode::boolean(const std::string& key, bool fallback) const { return has(key) ? boolean(key) : fallback; }
 
 std::string ConfigNode::text(const std::string& key) const {
   impl_->read_keys->insert(key);
-  return scalar_as<std::string>(*this, required(*this, impl_->node, key), key, "a text");
+  return scalar_as<std::string>(*this, required(*this, impl_->node, key, *impl_->read_keys), key, "a text");
 }
 
 std::string ConfigNode::text(const std::string& key, const std::string& fallback) const {
@@ -194,7 +255,7 @@ std::string ConfigNode::choice(const std::string& key, const std::vector<std::st
 
 std::vector<double> ConfigNode::numbers(const std::string& key, std::size_t count, double lo, double hi) const {
   impl_->read_keys->insert(key);
-  const YAML::Node value = required(*this, impl_->node, key);
+  const YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);
   if (!value.IsSequence() || value.size() != count) {
     fail(key, "must be a list of " + std::to_string(count) + " numbers");
   }
@@ -240,7 +301,7 @@ std::vector<std::string> ConfigNode::texts(const std::string& key) const {
 
 std::vector<std::int64_t> ConfigNode::integers(const std::string& key, std::int64_t lo, std::int64_t hi) const {
   impl_->read_keys->insert(key);
-  const YAML::Node value = required(*this, impl_->node, key);
+  const YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);
   if (!value.IsSequence()) fail(key, "must be a list of integers");
   std::vector<std::int64_t> out;
   for (std::size_t i = 0; i < value.size(); ++i) {
@@ -257,7 +318,7 @@ std::vector<std::int64_t> ConfigNode::integers(const std::string& key, std::int6
 
 Interval ConfigNode::interval(const std::string& key, double min, double max) const {
   impl_->read_keys->insert(key);
-  const YAML::Node value = required(*this, impl_->node, key);
+  const YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);
   if (value.IsScalar()) {
     const double v = number(key, min, max);
     return {v, v};
@@ -275,7 +336,72 @@ Interval ConfigNode::interval(const std::string& key, double min, double max, In
 void ConfigNode::reject_unknown_keys() const {
   for (const auto& entry : impl_->node) {
     const std::string key = entry.first.as<std::string>();
-    if (!impl_->read_keys->count(key)) fail(key, "is not a known key here (a typo?)");
+    if (impl_->read_keys->count(key)) continue;
+    const std::string hint = nearest(key, *impl_->read_keys);
+    fail(key,
+         hint.empty() ? "is not a known key here (a typo?)" : "is not a known key here (did you mean " + hint + "?)");
+  }
+}
+
+namespace {
+
+std::string describe(const YAML::Node& n) {
+  if (!n) return "(absent)";
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter out;
+  out << YAML::Flow << n;
+  return out.c_str();
+}
+
+bool same_scalar(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  try {
+    std::size_t ia = 0, ib = 0;
+    const double x = std::stod(a, &ia), y = std::stod(b, &ib);
+    return ia == a.size() && ib == b.size() && x == y;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+YamlDifference compare(const YAML::Node& a, const YAML::Node& b, const std::string& path) {
+  const YamlDifference differ{true, path, describe(a), describe(b)};
+  if (!a || !b || a.Type() != b.Type()) return (!a && !b) ? YamlDifference{} : differ;
+  if (a.IsScalar()) return same_scalar(a.Scalar(), b.Scalar()) ? YamlDifference{} : differ;
+  if (a.IsSequence()) {
+    if (a.size() != b.size()) return differ;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const YamlDifference d = compare(a[i], b[i], path + "[" + std::to_string(i) + "]");
+      if (d.differs) return d;
+    }
+    return {};
+  }
+  if (a.IsMap()) {
+    std::set<std::string> keys;
+    for (const auto& e : a) keys.insert(e.first.as<std::string>());
+    for (const auto& e : b) keys.insert(e.first.as<std::string>());
+    for (const std::string& k : keys) {
+      const YamlDifference d = compare(a[k], b[k], join_key(path, k));
+      if (d.differs) return d;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+YamlDifference yaml_difference(const std::string& first, const std::string& second,
+                               const std::vector<std::string>& ignored) {
+  try {
+    YAML::Node a = YAML::Load(first), b = YAML::Load(second);
+    for (const std::string& key : ignored) {
+      if (a.IsMap()) a.remove(key);
+      if (b.IsMap()) b.remove(key);
+    }
+    return compare(a, b, "");
+  } catch (const YAML::Exception&) {
+    // not YAML after all: only identical texts are the same
+    return first == second ? YamlDifference{} : YamlDifference{true, "", first, second};
   }
 }
 

@@ -48,7 +48,8 @@ OutputLock::OutputLock(const std::string& target, Target kind)
       }
       throw Error(target + ": cannot lock " + lock_path_ + ": " + std::strerror(err));
     }
-    struct stat held {}, named {};
+    struct stat held {
+    }, named{};
     if (::fstat(fd_, &held) == 0 && ::stat(lock_path_.c_str(), &named) == 0 && held.st_ino == named.st_ino &&
         held.st_dev == named.st_dev) {
       break;

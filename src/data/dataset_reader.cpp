@@ -89,6 +89,11 @@ std::int64_t DatasetReader::size() const { return impl_->size; }
 DatasetShape DatasetReader::shape() const { return impl_->shape; }
 const Attributes& DatasetReader::attributes() const { return impl_->attributes; }
 
+bool DatasetReader::complete() const {
+  const auto it = impl_->attributes.find("complete");
+  return it != impl_->attributes.end() && it->second == "true";
+}
+
 void DatasetReader::read(std::int64_t index, Sample& out) const {
   assert(impl_ && "use of a moved-from DatasetReader");
   const Impl& m = *impl_;

@@ -102,7 +102,8 @@ std::string quoted(const std::string& value) {
 }
 
 /// Throws naming the first key (in sorted order) whose value differs.
-void check_same_attributes(const std::string& path, const Attributes& stored, const Attributes& given) {
+void check_same_attributes(const std::string& path, const Attributes& stored, const Attributes& given,
+                           const AttributeCheck& equivalent) {
   std::set<std::string> keys;
   for (const auto& kv : stored) keys.insert(kv.first);
   for (const auto& kv : given) keys.insert(kv.first);
@@ -111,20 +112,24 @@ void check_same_attributes(const std::string& path, const Attributes& stored, co
     const auto g = given.find(key);
     if (s == stored.end()) fail(path, "cannot resume: attribute '" + key + "' was given but the partial file has none");
     if (g == given.end()) fail(path, "cannot resume: attribute '" + key + "' is in the partial file but not given");
-    if (s->second != g->second) {
+    if (equivalent) {
+      const std::string difference = equivalent(key, s->second, g->second);
+      if (!difference.empty()) fail(path, "cannot resume: " + difference);
+    } else if (s->second != g->second) {
       fail(path, "cannot resume: attribute '" + key + "' is " + quoted(s->second) + " in the partial file but " +
                      quoted(g->second) + " was given");
     }
   }
 }
 
-void check_resumable(const std::string& path, const FileInfo& info, DatasetShape shape, const Attributes& given) {
+void check_resumable(const std::string& path, const FileInfo& info, DatasetShape shape, const Attributes& given,
+                     const AttributeCheck& equivalent) {
   if (info.shape.height != shape.height || info.shape.width != shape.width) {
     fail(path, "cannot resume: the partial file has " + std::to_string(info.shape.height) + " x " +
                    std::to_string(info.shape.width) + " images (height x width) but " + std::to_string(shape.height) +
                    " x " + std::to_string(shape.width) + " were asked for");
   }
-  check_same_attributes(path, info.attributes, given);
+  check_same_attributes(path, info.attributes, given, equivalent);
   if (!info.committed) fail(path, "cannot resume: no 'committed' attribute");
   for (int c = 0; c < kColumnCount; ++c) {
     if (info.rows[c] < *info.committed) {
@@ -232,7 +237,8 @@ DatasetWriter::DatasetWriter(const std::string& path, DatasetShape shape, const 
   impl_ = std::move(impl);
 }
 
-DatasetWriter DatasetWriter::resume(const std::string& path, DatasetShape shape, const Attributes& attributes) {
+DatasetWriter DatasetWriter::resume(const std::string& path, DatasetShape shape, const Attributes& attributes,
+                                    const AttributeCheck& equivalent) {
   check_shape(path, shape);
   auto impl = std::make_unique<Impl>();
   impl->path = path;
@@ -247,7 +253,7 @@ DatasetWriter DatasetWriter::resume(const std::string& path, DatasetShape shape,
   try {
     FileInfo info = validate(impl->file, partial);
     impl->datasets = info.datasets;
-    check_resumable(partial, info, shape, attributes);
+    check_resumable(partial, info, shape, attributes, equivalent);
     impl->committed = *info.committed;
     // drop rows a crash inside end_episode wrote beyond the committed count
     for (int c = 0; c < kColumnCount; ++c) {
@@ -332,6 +338,8 @@ void DatasetWriter::finish(const Attributes& final_attributes) {
   try {
     H5::Group provenance = m.file.openGroup(kProvenanceGroup);
     for (const auto& [key, value] : final_attributes) write_string_attribute(provenance, key, value);
+    // what DatasetReader::complete reports: the writer finished, nothing is missing
+    write_string_attribute(provenance, "complete", "true");
     provenance.close();
     m.close();
   } catch (const H5::Exception&) {

@@ -185,14 +185,16 @@ void DepthCamera::cast(const Scene& scene, const CameraPose& pose) {
     }
   }
 
-  const float far = float(config_.far_m), f = float(focal_px_);
+  // depth has a range, a colour camera does not: the RGB pass keeps what lies beyond it
+  // (the depth image is the same either way, since the nearest hit within range wins)
+  const float cull = kShade ? INFINITY : float(config_.far_m), f = float(focal_px_);
   const float cu = 0.5f * w - 0.5f, cv = 0.5f * h - 0.5f;
   const std::vector<Primitive>& prims = scene.primitives();
   for (std::size_t k = 0; k < prims.size(); ++k) {
     if (prims[k].owner >= 0 && prims[k].owner == pose.owner) continue;
     const Local l = localise(prims[k], frame);
-    // z-depth is the camera-frame x: skip what is wholly behind or beyond the far limit
-    if (l.hi.x() < 1e-3f || l.lo.x() > far) continue;
+    // z-depth is the camera-frame x: skip what is wholly behind or beyond the depth range
+    if (l.hi.x() < 1e-3f || l.lo.x() > cull) continue;
     // pixels under the box: u = cu - f y / x, v = cv - f z / x over the box's corners
     const float x0 = std::max(l.lo.x(), 1e-3f), x1 = l.hi.x();
     const float y_max = std::max(l.hi.y() / x0, l.hi.y() / x1), y_min = std::min(l.lo.y() / x0, l.lo.y() / x1);

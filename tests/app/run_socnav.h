@@ -1,8 +1,10 @@
 #pragma once
 // Runs the socnav binary as a user would, capturing what it prints.
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -19,6 +21,19 @@ inline CommandRun socnav(const std::string& args) {
   char buf[4096];
   while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
   return {WEXITSTATUS(pclose(pipe)), out};
+}
+
+/// The run failed as bad input: exit code 2, a message naming `fragment`, in one line
+/// (CLI11's flag errors add a second, "Run with --help for more information").
+inline ::testing::AssertionResult failed_as_bad_input(const CommandRun& r, const std::string& fragment,
+                                                      int max_lines = 1) {
+  const long lines = std::count(r.output.begin(), r.output.end(), '\n');
+  if (r.exit_code != 2 || lines > max_lines || r.output.find(fragment) == std::string::npos) {
+    return ::testing::AssertionFailure() << "exit " << r.exit_code << ", " << lines << " lines, expected '" << fragment
+                                         << "' in:\n"
+                                         << r.output;
+  }
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace socnav::testing

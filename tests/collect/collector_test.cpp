@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "socnav/core/error.h"
@@ -132,6 +133,82 @@ TEST(Collect, ResumingWithAnotherConfigurationFails) {
   CollectOptions resume;
   resume.resume = true;
   EXPECT_THROW(collect(other, kPaths, path, resume), Error);
+}
+
+// The passing scenario with its robot goal moved onto the robot's start.
+std::string scenario_starting_at_goal() {
+  const fs::path p = fs::temp_directory_path() / "socnav_collect_at_goal.yaml";
+  std::ofstream(p) << "name: at_goal\ndescription: the robot starts on its goal\ntimeout_s: 30\n"
+                      "layout: {walls: [[-9, -2, 9, -2], [-9, 2, 9, 2]]}\n"
+                      "robot: {platform: sim_agent, start: {x: -5, y: 0, heading_deg: 0}, goal: {x: -5.1, y: 0}}\n"
+                      "pedestrians:\n  - {start: {x: 4, y: 0, heading_deg: 180}, goal: {x: -8, y: 0}, speed_mps: 1.2}\n"
+                      "test_seeds: [1]\n";
+  return p.string();
+}
+
+TEST(Collect, AnEpisodeOverAtItsFirstStepIsAScenarioErrorNotAHang) {
+  CollectConfig c = small();
+  c.scenarios = {"passing", scenario_starting_at_goal()};
+  const std::string path = temp_path("at_goal");
+  try {
+    collect(c, kPaths, path);
+    FAIL() << "collected from a scenario whose episodes end at step 0";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scenario 'at_goal' seed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ends at step 0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Collect, TheEpisodeThatFillsAQuotaIsThinnedEvenlyNotCutShort) {
+  // 80 training and 20 held-out pairs per scenario, fewer than one episode's frames
+  CollectConfig c = small();
+  c.record_every_steps = 1;
+  const std::string path = temp_path("thinned");
+  collect(c, kPaths, path);
+  const auto cols = data::DatasetReader(path).columns();
+  std::map<int, int> last_step;  // episode -> last recorded step
+  for (std::size_t i = 0; i < cols.episode.size(); ++i) {
+    last_step[cols.episode[i]] = std::max(last_step[cols.episode[i]], cols.step[i]);
+  }
+  // every episode's frames reach past the passing encounter (the expert needs about 8.6 s
+  // in passing, and meets the pedestrian half way): a cut episode would stop at step 39
+  for (const auto& [episode, step] : last_step) EXPECT_GT(step, 60) << "episode " << episode;
+}
+
+TEST(Collect, ResumeComparesMeaningNotTextAndNamesWhatDiffers) {
+  const std::string path = temp_path("semantic");
+  CollectConfig c = small();
+  c.source = "seed: 2018\npairs: 300\nthreads: 2\n";
+  CollectOptions interrupt;
+  interrupt.should_stop = [] { return true; };
+  collect(c, kPaths, path, interrupt);
+  CollectOptions resume;
+  resume.resume = true;
+  CollectConfig changed = c;
+  changed.source = "# the same run\nseed: 7\npairs: 300\nthreads: 2\n";
+  try {
+    collect(changed, kPaths, path, resume);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("collect_config seed = 2018, but the given configuration has 7"),
+              std::string::npos)
+        << e.what();
+  }
+  CollectConfig commented = c;
+  commented.source = "# a comment and another thread count change nothing\nseed: 2018\npairs: 300.0\nthreads: 1\n";
+  EXPECT_TRUE(collect(commented, kPaths, path, resume).complete);
+}
+
+TEST(Collect, OnlyAFinishedDataSetIsComplete) {
+  const std::string path = temp_path("complete");
+  CollectOptions interrupt;
+  interrupt.should_stop = [] { return true; };
+  collect(small(), kPaths, path, interrupt);
+  EXPECT_FALSE(data::DatasetReader(path + ".partial").complete());
+  CollectOptions resume;
+  resume.resume = true;
+  collect(small(), kPaths, path, resume);
+  EXPECT_TRUE(data::DatasetReader(path).complete());
 }
 
 TEST(Collect, ConfigErrorsNameFileAndKey) {

@@ -33,7 +33,47 @@ TEST(Config, MissingKeyAndWrongTypeAreNamed) {
 TEST(Config, UnknownKeyIsRejectedAsTypo) {
   const ConfigNode root = ConfigNode::parse("k_soc: 1\nk_sco: 2\n", "x.yaml");
   root.number("k_soc", 0, 10);
-  EXPECT_EQ(error_of([&] { root.reject_unknown_keys(); }), "x.yaml: k_sco is not a known key here (a typo?)");
+  EXPECT_EQ(error_of([&] { root.reject_unknown_keys(); }),
+            "x.yaml: k_sco is not a known key here (did you mean k_soc?)");
+}
+
+TEST(Config, ATypoIsNamedRatherThanTheKeyItHides) {
+  const ConfigNode root = ConfigNode::parse("dynamics:\n  k_socc: 12\n  k_des: 2\n", "sim.yaml");
+  const ConfigNode d = root.child("dynamics");
+  EXPECT_EQ(error_of([&] { d.number("k_soc", 0, 100); }),
+            "sim.yaml: dynamics.k_socc is not a known key here (did you mean k_soc?)");
+  // an unrelated unknown key does not hide a missing one, and short keys are not guessed at
+  const ConfigNode other = ConfigNode::parse("colour: red\ny: 1\n", "x.yaml");
+  EXPECT_EQ(error_of([&] { other.number("k_soc", 0, 100); }), "x.yaml: k_soc is missing");
+  EXPECT_EQ(error_of([&] { other.number("x", 0, 100); }), "x.yaml: x is missing");
+  const ConfigNode far = ConfigNode::parse("k_soc: 1\nbanana: 2\n", "x.yaml");
+  far.number("k_soc", 0, 10);
+  EXPECT_EQ(error_of([&] { far.reject_unknown_keys(); }), "x.yaml: banana is not a known key here (a typo?)");
+}
+
+TEST(Config, ADuplicatedKeyIsRejectedWithBothLines) {
+  EXPECT_EQ(error_of([] { ConfigNode::parse("a: 1\nb: 2\na: 3\n", "x.yaml"); }),
+            "x.yaml: a appears twice (lines 1 and 3)");
+  EXPECT_EQ(error_of([] { ConfigNode::parse("m:\n  k: 1\n  k: 2\n", "x.yaml"); }),
+            "x.yaml: m.k appears twice (lines 2 and 3)");
+  EXPECT_EQ(error_of([] { ConfigNode::parse("l:\n  - {v: 1, v: 2}\n", "x.yaml"); }),
+            "x.yaml: l[0].v appears twice (lines 2 and 2)");
+}
+
+TEST(Config, AFolderGivenAsAConfigFileIsNamed) {
+  EXPECT_EQ(error_of([] { ConfigNode::load_file("/tmp"); }), "/tmp: is a folder, not a file");
+}
+
+TEST(Config, YamlDifferenceIgnoresCommentsOrderAndNumberFormat) {
+  EXPECT_FALSE(yaml_difference("# one\na: 1\nb: [2, 3]\n", "b: [2, 3.0]  # two\na: 1.0\n").differs);
+  const YamlDifference d = yaml_difference("seed: 2018\nm: {k: 1}\n", "# changed\nseed: 7\nm: {k: 1}\n");
+  EXPECT_TRUE(d.differs);
+  EXPECT_EQ(d.key, "seed");
+  EXPECT_EQ(d.first, "2018");
+  EXPECT_EQ(d.second, "7");
+  const YamlDifference nested = yaml_difference("m: {k: 1}\n", "m: {k: 1, j: 2}\n");
+  EXPECT_EQ(nested.key, "m.j");
+  EXPECT_EQ(nested.first, "(absent)");
 }
 
 TEST(Config, MalformedYamlGivesLine) {

@@ -200,6 +200,7 @@ TEST_F(DatasetTest, RoundTripIsBitForBit) {
   Attributes want = provenance();
   want["pairs"] = "180";
   want["seed"] = "final value wins";
+  want["complete"] = "true";  // written by finish: the data set is whole
   EXPECT_EQ(reader.attributes(), want);
 
   // one pair, values by hand: pair 3, row 2, column 1

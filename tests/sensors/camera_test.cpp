@@ -163,6 +163,25 @@ TEST(DepthCamera, NothingOutsideTheFieldOfViewOrBeyondRange) {
   EXPECT_EQ(at(floor_only, cam, 40, 10), kNoReturn);
 }
 
+TEST(DepthCamera, ColourSeesBeyondTheDepthRangeWhileDepthDoesNot) {
+  // a person 4.06 m ahead: no depth return (3.5 m range), but the colour camera shows them
+  DepthCamera cam(odd_camera());
+  Scene scene;
+  Primitive person = cylinder(4.06 + 0.25, 0.0, 0.25);
+  person.colour = Colour{200, 30, 30};
+  scene.add(person);
+  std::vector<float> depth, depth_alone;
+  std::vector<std::uint8_t> rgb;
+  cam.render(scene, at_height(1.0), depth, &rgb);
+  cam.render(scene, at_height(1.0), depth_alone);
+  const int cu = cam.width() / 2, cv = cam.height() / 2;
+  EXPECT_EQ(at(depth, cam, cu, cv), kNoReturn);
+  EXPECT_EQ(depth, depth_alone) << "rendering colour must not change the depth image";
+  const std::uint8_t* px = rgb.data() + 3 * (cv * cam.width() + cu);
+  EXPECT_GT(px[0], 2 * px[1]) << "the person's red, not black: r=" << int(px[0]) << " g=" << int(px[1]);
+  EXPECT_GT(px[0], 60);
+}
+
 TEST(DepthCamera, OwnBodyIsInvisibleToItsCamera) {
   DepthCamera cam(odd_camera());
   Scene scene;

@@ -33,7 +33,8 @@ struct CollectConfig {
   int record_every_steps = 1;
   /// Pedestrians whose cameras record in each episode, besides the robot's.
   int pedestrian_perspectives = 1;
-  /// Worker threads simulating and rendering episodes.
+  /// Worker threads simulating and rendering episodes, in [1, 256]; at most one per core
+  /// is started (the data set does not depend on the count).
   int threads = 2;
   /// The YAML text the config came from (stored in the data set).
   std::string source;
@@ -54,8 +55,8 @@ struct CollectOptions {
   bool resume = false;
   /// Called after every written episode.
   std::function<void(const Progress&)> on_progress;
-  /// Polled after every written episode; returning true stops the run, leaving a
-  /// `.partial` file that a run with `resume` continues.
+  /// Polled after every episode; returning true stops the run, leaving a `.partial` file
+  /// that a run with `resume` continues.
   std::function<bool()> should_stop;
 };
 
@@ -64,6 +65,8 @@ struct CollectSummary {
   std::int64_t pairs = 0;
   std::int64_t episodes = 0;
   double seconds = 0.0;
+  /// Worker threads used.
+  int threads = 0;
   /// Pairs per scenario (in `CollectConfig::scenarios` order) and split.
   std::vector<std::int64_t> train_pairs, eval_pairs;
 };

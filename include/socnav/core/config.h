@@ -72,4 +72,15 @@ class ConfigNode {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Where two YAML documents hold different data: comments, key order and number
+/// formatting (1 vs 1.0) do not count. `key` is the dotted path ("" for the whole
+/// document), `first`/`second` the values there ("(absent)" when missing).
+struct YamlDifference {
+  bool differs = false;
+  std::string key, first, second;
+};
+/// `ignored` top-level keys do not count (e.g. a thread count that changes no result).
+YamlDifference yaml_difference(const std::string& first, const std::string& second,
+                               const std::vector<std::string>& ignored = {});
+
 }  // namespace socnav

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -48,6 +49,8 @@ struct Sample {
 /// Free-form provenance stored as string attributes of the file (configuration,
 /// seeds, software version, ...).
 using Attributes = std::map<std::string, std::string>;
+/// (key, stored value, given value) -> "" when they are equivalent, else what differs.
+using AttributeCheck = std::function<std::string(const std::string&, const std::string&, const std::string&)>;
 
 struct DatasetShape {
   int height = 0;
@@ -66,7 +69,10 @@ class DatasetWriter {
   /// Reopens the `.partial` file of an interrupted write. Pairs of an episode that was
   /// not completed with `end_episode` are dropped, so the caller restarts that episode.
   /// Throws if there is no partial file or its shape or attributes differ from the given.
-  static DatasetWriter resume(const std::string& path, DatasetShape shape, const Attributes& attributes);
+  /// `equivalent`, when given, decides whether a stored and a given attribute mean the
+  /// same (returning "" when they do, else what differs); by default texts must be equal.
+  static DatasetWriter resume(const std::string& path, DatasetShape shape, const Attributes& attributes,
+                              const AttributeCheck& equivalent = {});
 
   ~DatasetWriter();
   DatasetWriter(DatasetWriter&&) noexcept;
@@ -81,7 +87,8 @@ class DatasetWriter {
   /// Ids of completed episodes, in the order written (for resuming).
   const std::vector<std::int32_t>& completed_episodes() const;
 
-  /// Writes final attributes, closes and renames the partial file to `path`.
+  /// Writes final attributes and `complete` = "true", closes and renames the partial
+  /// file to `path`.
   void finish(const Attributes& final_attributes = {});
 
  private:
@@ -102,6 +109,9 @@ class DatasetReader {
   std::int64_t size() const;
   DatasetShape shape() const;
   const Attributes& attributes() const;
+  /// True when the collection that wrote the file finished; a `.partial` file of an
+  /// interrupted collection reads fine but holds only the episodes done so far.
+  bool complete() const;
 
   /// Reads pair `index` into `out` (reusing its buffers).
   void read(std::int64_t index, Sample& out) const;

@@ -1,0 +1,172 @@
+// What `collect`, `render`, `dataset` and `demo` do with the mistakes users make: bad
+// flags, outputs that exist or are being written, folders where files belong, Ctrl-C.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <thread>
+
+#include "run_socnav.h"
+#include "socnav/core/io.h"
+#include "socnav/core/output.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using socnav::testing::CommandRun;
+using socnav::testing::failed_as_bad_input;
+using socnav::testing::socnav;
+
+class CollectCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() / ("socnav_collect_cli_" + test + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // a configs folder of our own, so that a preset name can be tested
+    fs::copy(SOCNAV_CONFIGS_DIR, dir_ / "configs", fs::copy_options::recursive);
+    socnav::write_file_atomically((dir_ / "configs/collect/tiny.yaml").string(),
+                                  "scenarios: [passing]\nseed: 3\npairs: 40\neval_pairs: 10\n"
+                                  "eval_every_episodes: 2\nrecord_every_steps: 4\npedestrian_perspectives: 1\n"
+                                  "threads: 2\n");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  CommandRun run(const std::string& args) const { return socnav("--configs " + path("configs") + " " + args); }
+
+  fs::path dir_;
+};
+
+TEST_F(CollectCli, AcceptsAPresetNameAndRefusesToReplaceWithoutForce) {
+  const std::string out = path("data.h5");
+  const CommandRun first = run("collect --config tiny --out " + out);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_TRUE(failed_as_bad_input(run("collect --config tiny --out " + out),
+                                  "already exists (a data set of 40 pairs): add --force to replace it"));
+  const CommandRun forced = run("collect --config tiny --out " + out + " --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+}
+
+TEST_F(CollectCli, ThreadCountsAreRangeChecked) {
+  for (const char* threads : {"0", "-1", "100000"}) {
+    EXPECT_TRUE(failed_as_bad_input(run("collect --config tiny --out " + path("x.h5") + " --threads " + threads),
+                                    "--threads", 2));
+  }
+  EXPECT_FALSE(fs::exists(path("x.h5.partial")));
+}
+
+TEST_F(CollectCli, AFolderWhereAFileBelongsIsRefusedBeforeAnyWork) {
+  fs::create_directories(path("data"));
+  EXPECT_TRUE(failed_as_bad_input(run("collect --config tiny --out " + path("data")), "is a folder; give a file name"));
+  EXPECT_FALSE(fs::exists(path("data.partial")));
+  EXPECT_TRUE(failed_as_bad_input(run("collect --config " + path("configs") + " --out " + path("y.h5")),
+                                  "is a folder, not a file"));
+}
+
+TEST_F(CollectCli, ASecondWriterIsToldAnotherProcessIsWritingIt) {
+  const std::string out = path("busy.h5");
+  const socnav::OutputLock held(out, socnav::OutputLock::Target::File);
+  // what an interrupted run would leave, and what the running writer has open
+  std::ofstream(out + ".partial") << "being written";
+  EXPECT_TRUE(failed_as_bad_input(run("collect --config tiny --out " + out),
+                                  "is being written by another process (pid " + std::to_string(getpid()) + ")"));
+}
+
+TEST_F(CollectCli, APartialFromAnInterruptedRunNeedsResumeOrForce) {
+  const std::string out = path("left.h5");
+  std::ofstream(out + ".partial") << "left behind";
+  EXPECT_TRUE(failed_as_bad_input(run("collect --config tiny --out " + out),
+                                  "is left from an interrupted run: add --resume to continue it, or --force"));
+  EXPECT_TRUE(
+      failed_as_bad_input(run("collect --config tiny --out " + path("none.h5") + " --resume"), "nothing to resume"));
+}
+
+/// Starts socnav with `args`, sends `signals` SIGINTs once it has printed `ready`, and
+/// returns its exit code and output.
+CommandRun interrupt(const std::string& args, const std::string& ready, int signals) {
+  const std::string log = (fs::temp_directory_path() / ("socnav_sigint_" + std::to_string(getpid()))).string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string command = "exec " + std::string(SOCNAV_BINARY) + " " + args + " > " + log + " 2>&1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  auto printed = [&] {
+    std::ifstream in(log);  // the child may not have created it yet
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  while (printed().find(ready) == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (int i = 0; i < signals; ++i) {
+    kill(pid, SIGINT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string output = printed();
+  fs::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
+}
+
+TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130AndASecondQuitsAtOnce) {
+  // a collection long enough to be caught in the middle
+  socnav::write_file_atomically(path("configs/collect/long.yaml"),
+                                "scenarios: [passing, crossing]\nseed: 3\npairs: 200000\neval_pairs: 10\n"
+                                "eval_every_episodes: 2\nrecord_every_steps: 1\npedestrian_perspectives: 1\n"
+                                "threads: 2\n");
+  const std::string out = path("long.h5");
+  const std::string args = "--configs " + path("configs") + " collect --config long --out " + out;
+  const CommandRun once = interrupt(args, "pairs/s", 1);
+  EXPECT_EQ(once.exit_code, 130) << once.output;
+  EXPECT_NE(once.output.find("stopping after the episode being written (Ctrl-C again to quit at once)"),
+            std::string::npos)
+      << once.output;
+  EXPECT_NE(once.output.find("--resume` continues it"), std::string::npos) << once.output;
+  EXPECT_TRUE(fs::exists(out + ".partial"));
+  const CommandRun info = socnav("dataset info " + out + ".partial");
+  EXPECT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("INCOMPLETE"), std::string::npos) << info.output;
+
+  const CommandRun twice = interrupt(args + " --resume", "pairs/s", 2);
+  EXPECT_EQ(twice.exit_code, 130) << twice.output;
+  EXPECT_NE(twice.output.find("quitting now"), std::string::npos) << twice.output;
+}
+
+TEST_F(CollectCli, RenderRejectsSizesStepsSeedsAndPrefixesItCannotHonour) {
+  const std::string prefix = path("frame");
+  const std::string base = "render --scenario passing --seed 1001 ";
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --width 0 --out " + prefix), "--width", 2));
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --height -5 --out " + prefix), "--height", 2));
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step -1 --out " + prefix), "--step", 2));
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 1000 --out " + prefix), "this episode ends at step"));
+  EXPECT_TRUE(failed_as_bad_input(run("render --scenario passing --seed -1 --step 0 --out " + prefix),
+                                  "a seed is a non-negative integer", 2));
+  fs::create_directories(path("frames"));
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --out " + path("frames") + "/"), "is a prefix for file names"));
+  EXPECT_FALSE(fs::exists(path("frames/_depth.png")));
+  ASSERT_EQ(run(base + "--step 20 --out " + prefix).exit_code, 0);
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 20 --out " + prefix), "add --force"));
+  EXPECT_EQ(run(base + "--step 20 --force --out " + prefix).exit_code, 0);
+}
+
+TEST_F(CollectCli, DemoRefusesAnEarlierDemosOutputsUnlessForcedOrResumed) {
+  const std::string out = path("demo");
+  ASSERT_EQ(run("demo --expert-only --out " + out).exit_code, 0);
+  EXPECT_TRUE(failed_as_bad_input(run("demo --expert-only --out " + out),
+                                  "already holds a demo's outputs (trajectories, expert_trajectories.png)"));
+  EXPECT_EQ(run("demo --expert-only --force --out " + out).exit_code, 0);
+  EXPECT_EQ(run("demo --expert-only --resume --out " + out).exit_code, 0);
+}
+
+}  // namespace
