@@ -130,6 +130,7 @@ ScenarioSpec parse_scenario(const ConfigNode& root) {
   s.description = root.text("description");
   root.text("label", "");  // the paper's (a)-(f), read by scenario_names() for ordering
   s.timeout_s = root.number("timeout_s", 0.1, 3600.0);
+  s.timeout_reference_speed_mps = root.number("timeout_reference_speed_mps", 0.01, 10.0, s.timeout_reference_speed_mps);
   // each wall a row [x0, y0, x1, y1]
   const ConfigNode layout = root.child("layout");
   const auto rows = layout.number_rows("walls", 4, -kBig, kBig);
@@ -211,6 +212,11 @@ std::vector<std::string> ConfigPaths::scenario_names() const {
   std::vector<std::string> names;
   for (const auto& [label, name] : labelled) names.push_back(name);
   return names;
+}
+
+double episode_timeout_s(const WorldSpec& spec) {
+  const double stretch = spec.scenario.timeout_reference_speed_mps / spec.platform.max_speed_mps;
+  return spec.scenario.timeout_s * std::max(1.0, stretch);
 }
 
 WorldSpec load_world_spec(const ConfigPaths& paths, const std::string& scenario, const std::string& sim_config,

@@ -1,6 +1,83 @@
 #include "socnav/sim/episode.h"
 
+#include <cmath>
+#include <cstdio>
+
+#include "socnav/core/error.h"
+
 namespace socnav::sim {
+namespace {
+
+std::string metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+bool finite(const AgentState& a) {
+  return std::isfinite(a.position.x()) && std::isfinite(a.position.y()) && std::isfinite(a.velocity.x()) &&
+         std::isfinite(a.velocity.y()) && std::isfinite(a.heading) && std::isfinite(a.goal.x()) &&
+         std::isfinite(a.goal.y());
+}
+
+/// The scenario entry that placed pedestrian `id`: ids follow `pedestrians`, then `groups`.
+std::string spawn_key(const ScenarioSpec& sc, int id) {
+  std::size_t index = std::size_t(id - 1);
+  if (index < sc.pedestrians.size()) return "pedestrians[" + std::to_string(index) + "]";
+  index -= sc.pedestrians.size();
+  for (std::size_t g = 0; g < sc.groups.size(); ++g) {
+    if (index < std::size_t(sc.groups[g].size)) return "groups[" + std::to_string(g) + "]";
+    index -= std::size_t(sc.groups[g].size);
+  }
+  return "pedestrians";
+}
+
+/// Why the start would end the episode at step 0 ("reason; check keys"), or "" when it would not.
+/// The tests mirror `World`'s own episode rules: contact below the sum of radii, goal within its radius.
+std::string start_problem(const World& world) {
+  const WorldState& s = world.state();
+  const ScenarioSpec& sc = world.spec().scenario;
+  for (const AgentState& a : s.agents) {
+    if (!finite(a)) {
+      const std::string who = a.kind == AgentKind::Robot ? "the robot" : "pedestrian " + std::to_string(a.id);
+      return who + " starts with a non-finite position, velocity, heading or goal; check the scenario's numbers";
+    }
+  }
+  const AgentState& r = s.robot();
+  for (std::size_t i = 1; i < s.agents.size(); ++i) {
+    const AgentState& p = s.agents[i];
+    const double d = (p.position - r.position).norm();
+    if (d < r.radius_m + p.radius_m) {
+      return "the robot starts touching pedestrian " + std::to_string(p.id) + " (centres " + metres(d) +
+             " m apart, contact below " + metres(r.radius_m + p.radius_m) + " m); check robot.start and " +
+             spawn_key(sc, p.id) + ".start in the scenario";
+    }
+  }
+  for (std::size_t w = 0; w < sc.walls.size(); ++w) {
+    const double d = distance_to(sc.walls[w], r.position);
+    if (d < r.radius_m) {
+      return "the robot starts touching wall " + std::to_string(w) + " (" + metres(d) + " m from it, robot radius " +
+             metres(r.radius_m) + " m); check robot.start and layout.walls[" + std::to_string(w) + "] in the scenario";
+    }
+  }
+  const double to_goal = (r.goal - r.position).norm();
+  const double goal_radius = world.spec().sim.episode.goal_radius_m;
+  if (to_goal <= goal_radius) {
+    return "the robot starts " + metres(to_goal) + " m from its goal (goal radius " + metres(goal_radius) +
+           " m); check robot.start and robot.goal in the scenario";
+  }
+  if (s.done()) return std::string("the world reports ") + to_string(s.outcome);
+  return "";
+}
+
+}  // namespace
+
+void require_valid_start(const World& world, std::uint64_t seed) {
+  const std::string problem = start_problem(world);
+  if (problem.empty()) return;
+  throw Error("scenario '" + world.spec().scenario.name + "' seed " + std::to_string(seed) +
+              ": the episode would end at step 0: " + problem);
+}
 
 EpisodeSummary summarise(const WorldState& s) {
   return {s.outcome, s.collisions, s.done() ? s.travel_time_s : s.t_s, s.min_dist_m, s.step};
@@ -8,6 +85,7 @@ EpisodeSummary summarise(const WorldState& s) {
 
 EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& controller, Trajectory* trajectory) {
   const WorldState* s = &world.reset(seed);
+  require_valid_start(world, seed);
   if (trajectory) {
     *trajectory = Trajectory{};
     trajectory->scenario = world.spec().scenario.name;

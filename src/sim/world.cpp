@@ -51,7 +51,10 @@ struct World::Impl {
   std::vector<Vec2> accelerations;
   NeighbourGrid grid;
 
-  explicit Impl(WorldSpec s) : spec(std::move(s)), model(spec.sim.social_force) {}
+  // the scenario's limit stretched for the platform's speed
+  double timeout_s;
+
+  explicit Impl(WorldSpec s) : spec(std::move(s)), model(spec.sim.social_force), timeout_s(episode_timeout_s(spec)) {}
 
   std::size_t agent_count() const { return state.agents.size(); }
 
@@ -303,7 +306,7 @@ const WorldState& World::step(const VelocityCommand& command) {
     w.refresh_bodies(false);
   }
   ++s.step;
-  if (!s.done() && s.t_s >= w.spec.scenario.timeout_s - 1e-9) s.outcome = EpisodeOutcome::Timeout;
+  if (!s.done() && s.t_s >= w.timeout_s - 1e-9) s.outcome = EpisodeOutcome::Timeout;
   if (s.done()) s.travel_time_s = s.t_s;
   return s;
 }

@@ -5,8 +5,10 @@
 #include <fstream>
 
 #include "socnav/core/error.h"
+#include "socnav/core/rng.h"
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/sim/episode.h"
+#include "test_worlds.h"
 
 namespace socnav::sim {
 namespace {
@@ -116,6 +118,137 @@ TEST(Scenarios, UnknownScenarioNamesWhereItLooked) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("unknown scenario 'nope'"), std::string::npos);
   }
+}
+
+// A start that would end the episode before its first step is a scenario error. The
+// scenarios below put the robot (radius 0.25 m, goal radius 0.3 m: the defaults) at the
+// origin; the distances in the messages follow from the numbers in the YAML.
+struct Start {
+  std::string walls = "[]";
+  std::string goal = "{x: 5, y: 0}";
+  std::string pedestrians;  // `pedestrians:` and `groups:` entries
+};
+
+std::string start_error(const Start& start) {
+  const std::string yaml = "name: start\ndescription: d\ntimeout_s: 10\nlayout: {walls: " + start.walls +
+                           "}\nrobot:\n  platform: sim_agent\n  start: {x: 0, y: 0}\n  goal: " + start.goal +
+                           "\ntest_seeds: [7]\n" + start.pedestrians;
+  WorldSpec spec;
+  spec.scenario = parse_scenario(ConfigNode::parse(yaml, "start.yaml"));
+  World world(spec);
+  world.reset(7);
+  try {
+    require_valid_start(world, 7);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StartCheck, AStartClearOfGoalWallsAndPeopleIsValid) {
+  EXPECT_EQ(start_error({"[[-1, 0.26, 1, 0.26]]", "{x: 0.31, y: 0}",
+                         "pedestrians:\n  - {start: {x: 0.51, y: 0}, goal: {x: 9, y: 0}, speed_mps: 1}\n"}),
+            "");
+}
+
+TEST(StartCheck, RobotInsideGoalRadiusIsAnError) {
+  EXPECT_EQ(start_error({"[]", "{x: 0.12, y: 0}", ""}),
+            "scenario 'start' seed 7: the episode would end at step 0: the robot starts 0.12 m from its goal "
+            "(goal radius 0.30 m); check robot.start and robot.goal in the scenario");
+}
+
+TEST(StartCheck, RobotTouchingAWallIsAnError) {
+  EXPECT_EQ(start_error({"[[-1, 5, 1, 5], [-1, -0.1, 1, -0.1]]", "{x: 5, y: 0}", ""}),
+            "scenario 'start' seed 7: the episode would end at step 0: the robot starts touching wall 1 (0.10 m "
+            "from it, robot radius 0.25 m); check robot.start and layout.walls[1] in the scenario");
+}
+
+TEST(StartCheck, RobotTouchingAPedestrianIsAnError) {
+  EXPECT_EQ(start_error({"[]", "{x: 5, y: 0}",
+                         "pedestrians:\n  - {start: {x: 0.3, y: 0}, goal: {x: 9, y: 0}, speed_mps: 1}\n"}),
+            "scenario 'start' seed 7: the episode would end at step 0: the robot starts touching pedestrian 1 "
+            "(centres 0.30 m apart, contact below 0.50 m); check robot.start and pedestrians[0].start in the scenario");
+}
+
+// A group of two walking +y from (0, 0.3) with spacing 0.6 stands across its path at
+// (+-0.3, 0.3), 0.42 m from the robot; with one lone pedestrian first, its members are ids
+// 2 and 3.
+TEST(StartCheck, RobotTouchingAGroupMemberNamesTheGroup) {
+  EXPECT_EQ(start_error({"[]", "{x: 5, y: 0}",
+                         "pedestrians:\n  - {start: {x: 0, y: -5}, goal: {x: 9, y: -5}, speed_mps: 1}\n"
+                         "groups:\n  - {size: 2, spacing_m: 0.6, start: {x: 0, y: 0.3}, goal: {x: 0, y: 9}, "
+                         "speed_mps: 1}\n"}),
+            "scenario 'start' seed 7: the episode would end at step 0: the robot starts touching pedestrian 2 "
+            "(centres 0.42 m apart, contact below 0.50 m); check robot.start and groups[0].start in the scenario");
+}
+
+// YAML cannot carry a NaN past the range checks; a spec built in code can.
+TEST(StartCheck, NonFiniteStartIsAnError) {
+  WorldSpec spec = testing::open_floor(Vec2(std::nan(""), 0));
+  World world(spec);
+  world.reset(3);
+  try {
+    require_valid_start(world, 3);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "scenario 'test' seed 3: the episode would end at step 0: the robot starts with a non-finite position, "
+              "velocity, heading or goal; check the scenario's numbers");
+  }
+}
+
+TEST(StartCheck, RunEpisodeRefusesAStartThatWouldEndAtStepZero) {
+  WorldSpec spec = testing::open_floor(Vec2(0, 0), Vec2(0.2, 0));
+  World world(spec);
+  EXPECT_THROW(run_episode(world, 1, [](const World&) { return VelocityCommand{}; }), Error);
+}
+
+// The randomized starts of the six scenarios, as `socnav scenarios --check` draws them, and
+// their test seeds are all real episodes.
+TEST(StartCheck, SixScenariosHaveValidStarts) {
+  for (const std::string& name : kPaths.scenario_names()) {
+    World world(load_world_spec(kPaths, name));
+    for (const std::uint64_t seed : world.spec().scenario.test_seeds) {
+      world.reset(seed);
+      EXPECT_NO_THROW(require_valid_start(world, seed)) << name << " seed " << seed;
+    }
+    for (std::uint64_t k = 0; k < 1000; ++k) {
+      const std::uint64_t seed = Rng::derive(12345, k);
+      world.reset(seed);
+      EXPECT_NO_THROW(require_valid_start(world, seed)) << name << " seed " << seed;
+    }
+  }
+}
+
+// The paper's robot is 4.6 times slower than the walker the scenarios' 30 s limits are
+// written for; with the limit stretched to 30 * 1.2 / 0.26 = 138 s it reaches the goal.
+TEST(Scenarios, TurtlebotReachesGoalInPassingTestSeeds) {
+  const expert::SocialForceExpert expert;
+  World world(load_world_spec(kPaths, "passing", "paper", "turtlebot3_waffle"));
+  EXPECT_NEAR(episode_timeout_s(world.spec()), 30.0 * 1.2 / 0.26, 1e-9);
+  for (const std::uint64_t seed : world.spec().scenario.test_seeds) {
+    const EpisodeSummary s = run_episode(world, seed, [&](const World& w) { return expert.command(w); });
+    EXPECT_EQ(s.outcome, EpisodeOutcome::ReachedGoal) << "seed " << seed << ": " << to_string(s.outcome);
+  }
+}
+
+// The reference's annotated example uses every key of the format; it must load as
+// written, so the reference cannot drift from the parser.
+TEST(ScenarioReference, AnnotatedExampleLoadsWithEveryKey) {
+  std::ifstream in(std::string(SOCNAV_CONFIGS_DIR) + "/../docs/scenarios.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), {});
+  const std::size_t section = doc.find("## An annotated example");
+  ASSERT_NE(section, std::string::npos);
+  const std::size_t begin = doc.find("```yaml\n", section) + 8;
+  const std::string yaml = doc.substr(begin, doc.find("```", begin) - begin);
+  const ScenarioSpec s = parse_scenario(ConfigNode::parse(yaml, "docs/scenarios.md"));
+  EXPECT_EQ(s.name, "passing_with_group");
+  EXPECT_EQ(s.walls.size(), 2u);
+  ASSERT_EQ(s.pedestrians.size(), 1u);
+  ASSERT_EQ(s.groups.size(), 1u);
+  EXPECT_EQ(s.groups[0].size, 2);
+  EXPECT_EQ(s.test_seeds.size(), 3u);
+  EXPECT_NEAR(s.timeout_reference_speed_mps, 1.2, 1e-12);
 }
 
 }  // namespace

@@ -71,6 +71,24 @@ TEST(Episode, TimesOut) {
   EXPECT_EQ(s.steps, 30);
 }
 
+// timeout_s is written for a robot at the reference speed (1.2 m/s): a platform at a
+// quarter of it gets four times as long, a faster one keeps the scenario's limit.
+TEST(Episode, TimeoutStretchesForSlowPlatforms) {
+  WorldSpec spec = open_floor(Vec2(0, 0));
+  spec.scenario.timeout_s = 3.0;
+  spec.platform.max_speed_mps = 0.3;
+  EXPECT_NEAR(episode_timeout_s(spec), 12.0, 1e-12);
+  World world(spec);
+  const EpisodeSummary s = run_episode(world, 1, [](const World&) { return VelocityCommand{}; });
+  EXPECT_EQ(s.outcome, EpisodeOutcome::Timeout);
+  EXPECT_NEAR(s.travel_time_s, 12.0, 1e-9);
+  EXPECT_EQ(s.steps, 120);
+  spec.platform.max_speed_mps = 2.4;
+  EXPECT_NEAR(episode_timeout_s(spec), 3.0, 1e-12);
+  spec.scenario.timeout_reference_speed_mps = 4.8;
+  EXPECT_NEAR(episode_timeout_s(spec), 6.0, 1e-12);
+}
+
 WorldSpec ramming_spec(CollisionPolicy policy) {
   WorldSpec spec = open_floor(Vec2(0, 0), Vec2(20, 0));
   spec.sim.episode.on_collision = policy;

@@ -120,7 +120,11 @@ struct ScenarioSpec {
   RobotSpawn robot;
   std::vector<PedestrianSpawn> pedestrians;
   std::vector<GroupSpawn> groups;
+  /// Time limit, seconds, for a robot whose top speed is `timeout_reference_speed_mps`;
+  /// `episode_timeout_s` stretches it for slower platforms.
   double timeout_s = 30.0;
+  /// The top speed `timeout_s` was written for: the 1.2 m/s reference walker (sim_agent).
+  double timeout_reference_speed_mps = 1.2;
   /// Fixed seeds of the scenario's test episodes.
   std::vector<std::uint64_t> test_seeds;
 };
@@ -131,6 +135,13 @@ struct WorldSpec {
   PlatformSpec platform;
   ScenarioSpec scenario;
 };
+
+/// The episode's time limit on the spec's platform, seconds:
+/// timeout_s * max(1, timeout_reference_speed_mps / platform.max_speed_mps). A robot at a
+/// quarter of the reference speed needs four times as long for the same path, so the
+/// Turtlebot3 Waffle (0.26 m/s) gets 4.6 times the limit; a faster robot keeps the
+/// scenario's limit, since the pedestrians' walk sets the pace there.
+double episode_timeout_s(const WorldSpec& spec);
 
 SimConfig load_sim_config(const std::string& path);
 SimConfig parse_sim_config(const ConfigNode& root);

@@ -35,8 +35,20 @@ struct Trajectory {
   EpisodeSummary summary;
 };
 
-/// Resets `world` with `seed` and steps it with `controller` until the episode ends.
-/// When `trajectory` is given, every frame is recorded into it.
+/// Throws socnav::Error when the start `World::reset(seed)` just drew would end the episode
+/// before its first step: the robot starts within the goal radius of its goal, touching a
+/// wall or a pedestrian (an error whatever `episode.on_collision` says, since no
+/// controller could avoid that contact), or with a non-finite state. Such a start is a
+/// scenario error, not an episode: the message names the scenario, the seed, the distance
+/// against its limit and the scenario keys to look at, e.g.
+///   scenario 'passing' seed 7: the episode would end at step 0: the robot starts 0.12 m
+///   from its goal (goal radius 0.30 m); check robot.start and robot.goal in the scenario
+/// Call it right after `reset`.
+void require_valid_start(const World& world, std::uint64_t seed);
+
+/// Resets `world` with `seed`, checks the start (`require_valid_start`) and steps it with
+/// `controller` until the episode ends. When `trajectory` is given, every frame is
+/// recorded into it.
 EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& controller,
                            Trajectory* trajectory = nullptr);
 
