@@ -1,19 +1,97 @@
 #include <iomanip>
 #include <iostream>
+#include <map>
 
 #include "commands.h"
+#include "socnav/core/error.h"
+#include "socnav/core/rng.h"
+#include "socnav/expert/social_force_expert.h"
 #include "socnav/sim/config.h"
+#include "socnav/sim/episode.h"
 
 namespace socnav::app {
+namespace {
+
+// randomized starts checked beyond the test seeds: seeds Rng::derive(kRandomBase, k)
+constexpr std::uint64_t kRandomBase = 12345;
+constexpr int kRandomStarts = 1000;
+
+void list_scenarios(const sim::ConfigPaths& paths) {
+  for (const std::string& name : paths.scenario_names()) {
+    const sim::ScenarioSpec spec = sim::load_scenario(paths.scenario(name));
+    std::cout << std::left << std::setw(24) << name << spec.description << "\n";
+  }
+}
+
+/// Every start the scenario can draw for these seeds must be a real episode; the error
+/// names the file, since the start check itself knows only the scenario's name.
+void require_valid_starts(sim::World& world, const std::vector<std::uint64_t>& seeds, const std::string& path) {
+  for (const std::uint64_t seed : seeds) {
+    world.reset(seed);
+    try {
+      sim::require_valid_start(world, seed);
+    } catch (const Error& e) {
+      throw Error(path + ": " + e.what());
+    }
+  }
+}
+
+/// Loads the scenario with full validation, checks its starts and runs the expert on the
+/// test seeds; prints one summary line, throws on the first problem.
+void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, const std::string& sim_config,
+                    const std::string& platform) {
+  const std::string path = paths.scenario(scenario);
+  sim::World world(sim::load_world_spec(paths, scenario, sim_config, platform));
+  const sim::ScenarioSpec& spec = world.spec().scenario;
+  std::vector<std::uint64_t> random_seeds;
+  for (int k = 0; k < kRandomStarts; ++k) random_seeds.push_back(Rng::derive(kRandomBase, std::uint64_t(k)));
+  require_valid_starts(world, spec.test_seeds, path);
+  require_valid_starts(world, random_seeds, path);
+
+  const expert::SocialForceExpert expert;
+  std::map<sim::EpisodeOutcome, int> outcomes;
+  for (const std::uint64_t seed : spec.test_seeds) {
+    ++outcomes[sim::run_episode(world, seed, [&](const sim::World& w) { return expert.command(w); }).outcome];
+  }
+  std::cout << spec.name << " (" << path << "): valid: " << spec.test_seeds.size() << " test seeds and "
+            << kRandomStarts << " random starts; expert on " << world.spec().platform.name << " (timeout " << std::fixed
+            << std::setprecision(1) << sim::episode_timeout_s(world.spec())
+            << " s): " << outcomes[sim::EpisodeOutcome::ReachedGoal] << " reached, "
+            << outcomes[sim::EpisodeOutcome::Collision] << " collision, " << outcomes[sim::EpisodeOutcome::Timeout]
+            << " timeout";
+  if (outcomes[sim::EpisodeOutcome::NumericalError] > 0) {
+    std::cout << ", " << outcomes[sim::EpisodeOutcome::NumericalError] << " numerical error";
+  }
+  std::cout << std::endl;
+}
+
+}  // namespace
 
 void add_scenarios_command(CLI::App& app, const GlobalOptions& global) {
-  auto* cmd = app.add_subcommand("scenarios", "list the scenarios with a one-line description each");
-  cmd->callback([&global] {
+  struct Options {
+    std::vector<std::string> check;
+    std::string sim_config = "paper", platform;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd =
+      app.add_subcommand("scenarios", "list the scenarios with a one-line description each, or check scenarios");
+  auto* check = cmd->add_option("--check", opts->check,
+                                "scenario name or YAML file to validate: its keys, 1000 random starts and the test "
+                                "seeds' starts, then the expert on the test seeds (repeatable)");
+  cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file for --check")
+      ->capture_default_str()
+      ->needs(check);
+  cmd->add_option("--platform", opts->platform,
+                  "robot platform preset or YAML file for --check (default: the "
+                  "scenario's)")
+      ->needs(check);
+  cmd->callback([opts, &global] {
     const sim::ConfigPaths paths{global.configs_dir};
-    for (const std::string& name : paths.scenario_names()) {
-      const sim::ScenarioSpec spec = sim::load_scenario(paths.scenario(name));
-      std::cout << std::left << std::setw(24) << name << spec.description << "\n";
+    if (opts->check.empty()) {
+      list_scenarios(paths);
+      return;
     }
+    for (const std::string& scenario : opts->check) check_scenario(paths, scenario, opts->sim_config, opts->platform);
   });
 }
 

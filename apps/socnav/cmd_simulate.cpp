@@ -1,33 +1,62 @@
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
+#include <cstdlib>
+
 #include "commands.h"
+#include "socnav/core/error.h"
+#include "socnav/core/output.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/sim/episode.h"
 
 namespace socnav::app {
+namespace {
+
+/// A seed as the user typed it: a whole number in [0, 2^64 - 1]. CLI11 would read "-1" into
+/// an unsigned as 18446744073709551615 without a word, a different episode from the one meant.
+std::uint64_t parse_seed(const std::string& text) {
+  const auto npos = std::string::npos;
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == npos;
+  const bool negative = text.size() > 1 && text[0] == '-' && text.find_first_not_of("0123456789", 1) == npos;
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+  if (negative || (digits && errno == ERANGE)) {
+    throw Error("--seed " + text + " is outside the allowed range [0, 18446744073709551615]");
+  }
+  if (!digits) throw Error("--seed '" + text + "' is not a whole number in [0, 18446744073709551615]");
+  return v;
+}
+
+}  // namespace
 
 void add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
-    std::string scenario, out, sim_config = "paper", platform;
-    std::uint64_t seed = 0;
+    std::string scenario, out, sim_config = "paper", platform, seed;
+    bool force = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("simulate", "run one episode with the social-force expert driving the robot");
   cmd->add_option("--scenario", opts->scenario, "scenario name (see `socnav scenarios`) or YAML file")->required();
-  cmd->add_option("--seed", opts->seed, "episode seed")->required();
+  cmd->add_option("--seed", opts->seed, "episode seed, 0 to 18446744073709551615")->required();
   cmd->add_option("--out", opts->out, "trajectory JSON file to write")->required();
   cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
-  cmd->add_option("--platform", opts->platform, "robot platform preset (default: the scenario's)");
+  cmd->add_option("--platform", opts->platform, "robot platform preset or YAML file (default: the scenario's)");
+  cmd->add_flag("--force", opts->force, "replace an existing --out file");
   cmd->callback([opts, &global] {
+    // every input and the output are checked before the episode runs
+    const std::uint64_t seed = parse_seed(opts->seed);
     sim::World world(sim::load_world_spec({global.configs_dir}, opts->scenario, opts->sim_config, opts->platform));
+    check_output_file(opts->out);
+    refuse_to_replace(opts->out, "a trajectory file", opts->force);
+    const OutputLock lock(opts->out, OutputLock::Target::File);
     const expert::SocialForceExpert expert;
     sim::Trajectory trajectory;
     const sim::EpisodeSummary s = sim::run_episode(
-        world, opts->seed, [&](const sim::World& w) { return expert.command(w); }, &trajectory);
+        world, seed, [&](const sim::World& w) { return expert.command(w); }, &trajectory);
     eval::write_trajectory(opts->out, trajectory);
-    spdlog::info("{} seed {}: {} after {:.1f} s, {} collisions, min-dist {:.2f} m -> {}", trajectory.scenario,
-                 opts->seed, sim::to_string(s.outcome), s.travel_time_s, s.collisions, s.min_dist_m, opts->out);
+    spdlog::info("{} seed {}: {} after {:.1f} s, {} collisions, min-dist {:.2f} m -> {}", trajectory.scenario, seed,
+                 sim::to_string(s.outcome), s.travel_time_s, s.collisions, s.min_dist_m, opts->out);
   });
 }
 

@@ -1,0 +1,141 @@
+// `socnav scenarios --check` and the input checks of `socnav simulate`, as a user meets them.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "run_socnav.h"
+#include "socnav/core/io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using socnav::testing::CommandRun;
+using socnav::testing::socnav;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("socnav_scenarios_cli_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+void expect_one_line_error(const CommandRun& r, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(lines(r.output), 1) << r.output;
+  EXPECT_NE(r.output.find(fragment), std::string::npos) << r.output;
+}
+
+const std::string kConfigs = SOCNAV_CONFIGS_DIR;
+
+// A corridor scenario whose robot start and goal are given by the caller.
+std::string write_scenario(const fs::path& dir, const std::string& start_x, const std::string& goal_x,
+                           const std::string& extra = "") {
+  const std::string path = (dir / "s.yaml").string();
+  socnav::write_file_atomically(path,
+                                "name: s\ndescription: d\ntimeout_s: 20\nlayout:\n  walls: [[-9, -2, 9, -2]]\n"
+                                "robot:\n  platform: sim_agent\n  start: {x: " +
+                                    start_x + ", y: 0}\n  goal: {x: " + goal_x + ", y: 0}\ntest_seeds: [1, 2]\n" +
+                                    extra);
+  return path;
+}
+
+TEST(SimulateChecks, StartInsideTheGoalIsAScenarioError) {
+  const fs::path dir = scratch("goal");
+  const std::string scenario = write_scenario(dir, "0", "0.12");
+  expect_one_line_error(
+      socnav("simulate --scenario " + scenario + " --seed 7 --out " + (dir / "t.json").string()),
+      "socnav: error: scenario 's' seed 7: the episode would end at step 0: the robot starts 0.12 m from its goal "
+      "(goal radius 0.30 m); check robot.start and robot.goal in the scenario");
+  EXPECT_FALSE(fs::exists(dir / "t.json"));
+}
+
+TEST(SimulateChecks, NegativeSeedIsRejected) {
+  const fs::path dir = scratch("seed");
+  expect_one_line_error(socnav("simulate --scenario passing --seed -1 --out " + (dir / "t.json").string()),
+                        "--seed -1 is outside the allowed range [0, 18446744073709551615]");
+  expect_one_line_error(socnav("simulate --scenario passing --seed 1e3 --out " + (dir / "t.json").string()),
+                        "--seed '1e3' is not a whole number");
+  EXPECT_FALSE(fs::exists(dir / "t.json"));
+}
+
+TEST(SimulateChecks, OutputFolderIsRejectedBeforeRunning) {
+  const fs::path dir = scratch("out_folder");
+  expect_one_line_error(socnav("simulate --scenario passing --seed 1 --out " + dir.string()),
+                        dir.string() + ": is a folder; give a file name");
+}
+
+TEST(SimulateChecks, ExistingOutputIsReplacedOnlyWithForce) {
+  const fs::path dir = scratch("force");
+  const std::string out = (dir / "t.json").string();
+  socnav::write_file_atomically(out, "keep me");
+  expect_one_line_error(socnav("simulate --scenario passing --seed 1 --out " + out),
+                        out + " already exists (a trajectory file): add --force to replace it");
+  EXPECT_EQ(socnav::read_file(out), "keep me");
+  ASSERT_EQ(socnav("simulate --scenario passing --seed 1 --force --out " + out).exit_code, 0);
+  EXPECT_NE(socnav::read_file(out).find("\"socnav-trajectory\""), std::string::npos);
+  EXPECT_FALSE(fs::exists(out + ".lock"));
+}
+
+TEST(SimulateChecks, ScenarioFolderIsAClearError) {
+  const fs::path dir = scratch("scenario_folder");
+  expect_one_line_error(socnav("simulate --scenario " + dir.string() + " --seed 1 --out " + (dir / "t.json").string()),
+                        dir.string() + ": is a folder, not a file");
+}
+
+// A preset name and the path of the same file are the same input.
+TEST(SimulateChecks, PresetNamesAndPathsGiveTheSameEpisode) {
+  const fs::path dir = scratch("names");
+  const std::string a = (dir / "a.json").string(), b = (dir / "b.json").string();
+  ASSERT_EQ(socnav("simulate --scenario passing --sim-config paper --platform turtlebot3_waffle --seed 3 --out " + a)
+                .exit_code,
+            0);
+  ASSERT_EQ(socnav("simulate --scenario " + kConfigs + "/scenarios/passing.yaml --sim-config " + kConfigs +
+                   "/sim/paper.yaml --platform " + kConfigs + "/platforms/turtlebot3_waffle.yaml --seed 3 --out " + b)
+                .exit_code,
+            0);
+  const std::string text = socnav::read_file(a);
+  EXPECT_NE(text.find("\"turtlebot3_waffle\""), std::string::npos);
+  EXPECT_EQ(text, socnav::read_file(b));
+}
+
+TEST(ScenariosCheck, GoodScenariosGiveOneSummaryLineEach) {
+  const CommandRun r = socnav("scenarios --check passing --check " + kConfigs + "/scenarios/crossing.yaml");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string summary =
+      "valid: 10 test seeds and 1000 random starts; expert on sim_agent (timeout 30.0 s): 10 reached, 0 collision, "
+      "0 timeout\n";
+  EXPECT_EQ(r.output, "passing (" + kConfigs + "/scenarios/passing.yaml): " + summary + "crossing (" + kConfigs +
+                          "/scenarios/crossing.yaml): " + summary);
+}
+
+TEST(ScenariosCheck, SlowPlatformGetsTheStretchedTimeout) {
+  const CommandRun r = socnav("scenarios --check passing --platform turtlebot3_waffle");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("expert on turtlebot3_waffle (timeout 138.5 s): 10 reached, 0 collision, 0 timeout"),
+            std::string::npos)
+      << r.output;
+}
+
+// Start x uniform in [0, 3] and the goal at x = 3.2: about 1 start in 30 lies within the
+// 0.3 m goal radius, which the test seeds may miss but 1,000 random starts do not.
+TEST(ScenariosCheck, StartThatEndsAtStepZeroFailsTheCheck) {
+  const fs::path dir = scratch("check_bad");
+  const std::string scenario = write_scenario(dir, "[0, 3]", "3.2");
+  const CommandRun r = socnav("scenarios --check " + scenario);
+  expect_one_line_error(r, "socnav: error: " + scenario + ": scenario 's' seed ");
+  EXPECT_NE(r.output.find("the episode would end at step 0: the robot starts 0."), std::string::npos) << r.output;
+}
+
+TEST(ScenariosCheck, KeyErrorNamesFileAndKey) {
+  const fs::path dir = scratch("check_key");
+  const std::string scenario = write_scenario(dir, "0", "5", "colour: red\n");
+  expect_one_line_error(socnav("scenarios --check " + scenario),
+                        scenario + ": colour is not a known key here (a typo?)");
+}
+
+}  // namespace
