@@ -8,20 +8,20 @@
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sensors/image_io.h"
+#include "socnav/sim/episode.h"
 
 namespace socnav::app {
 
 void add_render_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
-    std::string scenario, out, sim_config = "paper", sensor_config = "paper", platform;
-    std::uint64_t seed = 0;
+    std::string scenario, out, sim_config = "paper", sensor_config = "paper", platform, seed;
     int step = 0, agent = 0, width = 0, height = 0;
     bool force = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("render", "render what an agent's camera sees at one step of an expert episode");
   cmd->add_option("--scenario", opts->scenario, "scenario name or YAML file")->required();
-  cmd->add_option("--seed", opts->seed, "episode seed (a non-negative integer)")->required()->check(kSeed);
+  cmd->add_option("--seed", opts->seed, "episode seed, 0 to 18446744073709551615")->required();
   cmd->add_option("--step", opts->step, "control step to render (0 = the start)")
       ->required()
       ->check(CLI::Range(0, 1000000));
@@ -54,7 +54,9 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
     if (opts->height > 0) sensor.camera.height_px = opts->height;
     sensors::DepthCamera camera(sensor.camera);
 
-    world.reset(opts->seed);
+    const std::uint64_t seed = parse_seed(opts->seed);
+    world.reset(seed);
+    sim::require_valid_start(world, seed);
     const expert::SocialForceExpert expert;
     while (world.state().step < opts->step && !world.state().done()) world.step(expert.command(world));
     if (world.state().step < opts->step) {
@@ -78,8 +80,8 @@ void add_render_command(CLI::App& app, const GlobalOptions& global) {
     sensors::write_depth_png(files[0], depth, w, h);
     sensors::write_depth_vis_png(files[1], depth, w, h, sensor.camera.far_m);
     sensors::write_rgb_png(files[2], rgb, w, h);
-    spdlog::info("{} seed {} step {}: agent {} camera, {} x {} -> {}_{{depth,depth_vis,rgb}}.png", opts->scenario,
-                 opts->seed, world.state().step, opts->agent, w, h, opts->out);
+    spdlog::info("{} seed {} step {}: agent {} camera, {} x {} -> {}_{{depth,depth_vis,rgb}}.png", opts->scenario, seed,
+                 world.state().step, opts->agent, w, h, opts->out);
   });
 }
 

@@ -1,8 +1,5 @@
 #include <spdlog/spdlog.h>
 
-#include <cerrno>
-#include <cstdlib>
-
 #include "commands.h"
 #include "socnav/core/error.h"
 #include "socnav/core/output.h"
@@ -11,25 +8,6 @@
 #include "socnav/sim/episode.h"
 
 namespace socnav::app {
-namespace {
-
-/// A seed as the user typed it: a whole number in [0, 2^64 - 1]. CLI11 would read "-1" into
-/// an unsigned as 18446744073709551615 without a word, a different episode from the one meant.
-std::uint64_t parse_seed(const std::string& text) {
-  const auto npos = std::string::npos;
-  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == npos;
-  const bool negative = text.size() > 1 && text[0] == '-' && text.find_first_not_of("0123456789", 1) == npos;
-  errno = 0;
-  const unsigned long long v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
-  if (negative || (digits && errno == ERANGE)) {
-    throw Error("--seed " + text + " is outside the allowed range [0, 18446744073709551615]");
-  }
-  if (!digits) throw Error("--seed '" + text + "' is not a whole number in [0, 18446744073709551615]");
-  return v;
-}
-
-}  // namespace
-
 void add_simulate_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
     std::string scenario, out, sim_config = "paper", platform, seed;

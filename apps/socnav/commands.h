@@ -2,18 +2,29 @@
 // One function per subcommand registers its flags; flags live only in apps/.
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
 #include <string>
+
+#include "socnav/core/error.h"
 
 namespace socnav::app {
 
-/// A seed is a non-negative integer: CLI11 would read "-1" into an unsigned as 2^64 - 1.
-inline const CLI::Validator kSeed(
-    [](std::string& value) {
-      return value.find_first_not_of("0123456789") == std::string::npos && !value.empty()
-                 ? std::string()
-                 : "a seed is a non-negative integer, not '" + value + "'";
-    },
-    "SEED");
+/// A seed as the user typed it: a whole number in [0, 2^64 - 1]. CLI11 would read "-1" into
+/// an unsigned as 18446744073709551615 without a word, a different episode from the one meant.
+inline std::uint64_t parse_seed(const std::string& text) {
+  const auto npos = std::string::npos;
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789") == npos;
+  const bool negative = text.size() > 1 && text[0] == '-' && text.find_first_not_of("0123456789", 1) == npos;
+  errno = 0;
+  const unsigned long long v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+  if (negative || (digits && errno == ERANGE)) {
+    throw Error("--seed " + text + " is outside the allowed range [0, 18446744073709551615]");
+  }
+  if (!digits) throw Error("--seed '" + text + "' is not a whole number in [0, 18446744073709551615]");
+  return v;
+}
 
 struct GlobalOptions {
   std::string configs_dir;

@@ -15,6 +15,7 @@
 #include "socnav/data/dataset.h"
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/sensors/camera.h"
+#include "socnav/sim/episode.h"
 
 namespace socnav::collect {
 namespace {
@@ -107,12 +108,7 @@ class Recorder {
     sim::World& world = worlds_[std::size_t(p.scenario)];
     world.reset(p.seed);
     // an episode over at step 0 records nothing, and a quota could never fill
-    if (world.state().done()) {
-      throw Error("scenario '" + world.spec().scenario.name + "' seed " + std::to_string(p.seed) +
-                  ": the episode ends at step 0 (" + sim::to_string(world.state().outcome) +
-                  "): the robot starts at its goal, in a wall or on a pedestrian; check the scenario's start and "
-                  "goal intervals (socnav scenarios --check FILE)");
-    }
+    sim::require_valid_start(world, p.seed);
     const std::vector<std::size_t> who = recording_agents(world, p.seed);
     std::vector<data::Sample> samples;
     for (int step = 0; !world.state().done(); ++step) {

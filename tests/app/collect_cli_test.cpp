@@ -151,7 +151,7 @@ TEST_F(CollectCli, RenderRejectsSizesStepsSeedsAndPrefixesItCannotHonour) {
   EXPECT_TRUE(failed_as_bad_input(run(base + "--step -1 --out " + prefix), "--step", 2));
   EXPECT_TRUE(failed_as_bad_input(run(base + "--step 1000 --out " + prefix), "this episode ends at step"));
   EXPECT_TRUE(failed_as_bad_input(run("render --scenario passing --seed -1 --step 0 --out " + prefix),
-                                  "a seed is a non-negative integer", 2));
+                                  "--seed -1 is outside the allowed range"));
   fs::create_directories(path("frames"));
   EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --out " + path("frames") + "/"), "is a prefix for file names"));
   EXPECT_FALSE(fs::exists(path("frames/_depth.png")));

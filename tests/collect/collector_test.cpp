@@ -155,7 +155,7 @@ TEST(Collect, AnEpisodeOverAtItsFirstStepIsAScenarioErrorNotAHang) {
     FAIL() << "collected from a scenario whose episodes end at step 0";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("scenario 'at_goal' seed"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("ends at step 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("would end at step 0"), std::string::npos) << e.what();
   }
 }
 
