@@ -25,6 +25,8 @@ socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp
             LIBS socnav::learn socnav::data)
 socnav_test(app_test SOURCES app/cli_test.cpp app/pipeline_test.cpp app/trajectory_test.cpp
-            LIBS socnav::eval socnav::expert nlohmann_json::nlohmann_json)
-add_dependencies(app_test socnav)
+            LIBS socnav::eval socnav::expert socnav_front_end nlohmann_json::nlohmann_json)
+target_compile_definitions(app_test PRIVATE SOCNAV_LEARN_BINARY="$<TARGET_FILE:socnav-learn>"
+                                            SOCNAV_EXPECTED_VERSION="${PROJECT_VERSION}")
+add_dependencies(app_test socnav socnav-learn)
 socnav_test(data_test SOURCES data/dataset_test.cpp LIBS socnav::data socnav::data_hdf5_for_tests)

@@ -1,50 +1,53 @@
-#include <malloc.h>
-#include <spdlog/spdlog.h>
+// socnav: the commands that need no LibTorch run here; the learning ones run in
+// socnav-learn, beside this program, which it replaces itself with (see front_end.h).
 
-#include <cstdlib>
-#include <exception>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.h"
-#include "socnav/core/error.h"
+#include "front_end.h"
+
+namespace {
+
+// Replaces this process with socnav-learn given the same arguments, so that its help,
+// messages and exit code are the command's own; returns only if that fails.
+int run_socnav_learn(const std::string& command, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string learn = (self.parent_path() / "socnav-learn").string();
+  execv(learn.c_str(), argv);
+  std::cerr << "socnav: internal error: cannot run " << learn << " for '" << command << "': " << std::strerror(errno)
+            << "\n";
+  return 3;
+}
+
+// an entry in the help and in the command checks for a command that socnav-learn runs
+void add_learning_command_entry(CLI::App& app, const std::string& name) {
+  for (const socnav::app::CommandSummary& c : socnav::app::learning_commands()) {
+    if (c.name == name) app.add_subcommand(c.name, c.description);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace socnav::app;
-  // LibTorch allocates and frees its activation buffers on every training step; by
-  // default glibc hands such blocks back to the kernel and faults them in again, which
-  // tripled the time of a behavior cloning epoch here (8.7 s against 2.6 s). Keep them.
-  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
-  mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
-  CLI::App app{"socnav: socially compliant navigation from raw depth, by imitation of the social force model"};
-  app.require_subcommand(1);
+  const std::string command = chosen_command(argc, argv);
+  if (is_learning_command(command)) return run_socnav_learn(command, argv);
+  CLI::App app;
   GlobalOptions global;
-  const char* env_configs = std::getenv("SOCNAV_CONFIGS");
-  global.configs_dir = env_configs ? env_configs : SOCNAV_DEFAULT_CONFIGS;
-  app.add_option("--configs", global.configs_dir, "folder with sim/, platforms/ and scenarios/ (env SOCNAV_CONFIGS)")
-      ->capture_default_str();
+  add_global_options(app, global);
   add_scenarios_command(app, global);
   add_simulate_command(app, global);
-  add_demo_command(app, global);
+  add_learning_command_entry(app, "demo");
   add_render_command(app, global);
   add_collect_command(app, global);
   add_dataset_command(app, global);
-  add_train_bc_command(app, global);
-  add_model_command(app, global);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  } catch (const socnav::Error& e) {
-    std::cerr << "socnav: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "socnav: internal error: " << e.what() << "\n";
-    return 3;
-  }
-  return 0;
+  add_learning_command_entry(app, "train-bc");
+  add_learning_command_entry(app, "model");
+  return parse_and_run(app, argc, argv);
 }

@@ -3,11 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <regex>
 #include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "front_end.h"
 #include "run_socnav.h"
+#include "socnav/core/error.h"
 #include "socnav/core/io.h"
 
 namespace {
@@ -116,6 +125,176 @@ TEST(Cli, DemoWritesTableTrajectoriesAndFigure) {
   EXPECT_NE(r.output.find("10/10"), std::string::npos);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "trajectories"), fs::directory_iterator()), 60);
   EXPECT_TRUE(fs::exists(dir / "expert_trajectories.png"));
+}
+
+// socnav-learn run directly, which socnav runs for the learning commands
+CommandRun socnav_learn(const std::string& args) {
+  FILE* pipe = popen((std::string(SOCNAV_LEARN_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  return {WEXITSTATUS(pclose(pipe)), out};
+}
+
+// the lines of s, in order
+std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// the description that help text gives a command in its list of commands, or "" if none
+std::string listed_description(const std::string& help, const std::string& command) {
+  const std::regex entry("^  " + command + " +(\\S.*)$");
+  std::smatch m;
+  for (const std::string& line : split_lines(help)) {
+    if (std::regex_match(line, m, entry)) return m[1];
+  }
+  return "";
+}
+
+const char* const kAllCommands[] = {"scenarios", "simulate", "demo",     "render",
+                                    "collect",   "dataset",  "train-bc", "model"};
+
+TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
+  const CommandRun r = socnav("--help");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* name : kAllCommands) EXPECT_NE(listed_description(r.output, name), "") << name;
+  // socnav lists the learning commands for socnav-learn, which defines them
+  const CommandRun learn = socnav_learn("--help");
+  ASSERT_EQ(learn.exit_code, 0) << learn.output;
+  for (const char* name : {"demo", "train-bc", "model"}) {
+    EXPECT_EQ(listed_description(r.output, name), listed_description(learn.output, name)) << name;
+  }
+}
+
+TEST(Cli, LearningCommandShowsItsOwnHelp) {
+  const CommandRun r = socnav("train-bc --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--config", "--data", "--out", "--resume"}) {
+    EXPECT_NE(r.output.find(flag), std::string::npos) << flag << "\n" << r.output;
+  }
+}
+
+TEST(Cli, VersionNamesTheReleaseAndCommitInBothPrograms) {
+  const std::regex expected("socnav " + std::regex_replace(SOCNAV_EXPECTED_VERSION, std::regex("\\."), "\\.") +
+                            " \\(git ([0-9a-f]{7,40}(-dirty)?|unknown)\\)\n");
+  for (const char* args : {"--version", "scenarios --version", "model --version"}) {
+    const CommandRun r = socnav(args);
+    EXPECT_EQ(r.exit_code, 0) << args;
+    EXPECT_TRUE(std::regex_match(r.output, expected)) << args << ": " << r.output;
+  }
+  EXPECT_EQ(socnav_learn("--version").output, socnav("--version").output);
+}
+
+void expect_unknown_command(const std::string& args, const std::string& first_line,
+                            const std::vector<std::string>& listed) {
+  const CommandRun r = socnav(args);
+  EXPECT_EQ(r.exit_code, 2) << args;
+  const std::vector<std::string> out = split_lines(r.output);
+  ASSERT_FALSE(out.empty()) << args;
+  EXPECT_EQ(out[0], first_line);
+  EXPECT_EQ(lines(r.output), 2 + int(listed.size())) << r.output;  // the error, "commands:", one line each
+  for (const std::string& name : listed) EXPECT_NE(listed_description(r.output, name), "") << name << "\n" << r.output;
+}
+
+TEST(Cli, MistypedCommandSuggestsTheNearestAndListsTheCommands) {
+  const std::vector<std::string> all(std::begin(kAllCommands), std::end(kAllCommands));
+  expect_unknown_command("scenarioss", "socnav: error: unknown command 'scenarioss' (did you mean 'scenarios'?)", all);
+  expect_unknown_command("--configs " SOCNAV_CONFIGS_DIR " simualte",
+                         "socnav: error: unknown command 'simualte' (did you mean 'simulate'?)", all);
+  expect_unknown_command("trian-bc", "socnav: error: unknown command 'trian-bc' (did you mean 'train-bc'?)", all);
+  // nothing is near enough to suggest
+  expect_unknown_command("fly", "socnav: error: unknown command 'fly'", all);
+  expect_unknown_command("", "socnav: error: missing command", all);
+}
+
+TEST(Cli, MistypedSubcommandSuggestsTheNearest) {
+  expect_unknown_command("dataset inf", "socnav: error: unknown command 'dataset inf' (did you mean 'dataset info'?)",
+                         {"info", "export"});
+  expect_unknown_command("model inof", "socnav: error: unknown command 'model inof' (did you mean 'model info'?)",
+                         {"info"});
+  expect_unknown_command("dataset", "socnav: error: missing command after 'dataset'", {"info", "export"});
+}
+
+TEST(Cli, EditDistanceCountsEditsAndNeighbourSwaps) {
+  using socnav::app::edit_distance;
+  EXPECT_EQ(edit_distance("", ""), 0u);
+  EXPECT_EQ(edit_distance("", "info"), 4u);
+  EXPECT_EQ(edit_distance("scenarioss", "scenarios"), 1u);
+  EXPECT_EQ(edit_distance("simualte", "simulate"), 1u);  // one swap
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  // a swapped pair is not edited again: 3, where unrestricted Damerau-Levenshtein gives 2
+  EXPECT_EQ(edit_distance("ca", "abc"), 3u);
+}
+
+// a copy of the configs with only the passing scenario
+fs::path configs_with_one_scenario(const std::string& name) {
+  const fs::path dir = scratch(name) / "configs";
+  fs::copy(SOCNAV_CONFIGS_DIR, dir, fs::copy_options::recursive);
+  for (const auto& entry : fs::directory_iterator(dir / "scenarios")) {
+    if (entry.path().filename() != "passing.yaml") fs::remove(entry.path());
+  }
+  return dir;
+}
+
+TEST(Cli, ConfigsIsAcceptedBeforeOrAfterTheCommand) {
+  const fs::path configs = configs_with_one_scenario("configs_anywhere");
+  for (const std::string& args :
+       {"--configs " + configs.string() + " scenarios", "scenarios --configs " + configs.string()}) {
+    const CommandRun r = socnav(args);
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.output;
+    EXPECT_EQ(lines(r.output), 1) << args << "\n" << r.output;
+    EXPECT_EQ(r.output.rfind("passing ", 0), 0u) << args << "\n" << r.output;
+  }
+}
+
+TEST(Cli, ConfigsIsAcceptedAfterALearningCommand) {
+  const fs::path configs = configs_with_one_scenario("configs_learn");
+  const fs::path out = configs.parent_path() / "demo";
+  const CommandRun r = socnav("demo --expert-only --out " + out.string() + " --configs " + configs.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("passing "), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("crossing "), std::string::npos) << r.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(out / "trajectories"), fs::directory_iterator()), 10);
+}
+
+// what a run prints with the dynamic loader's list of the files it loads
+CommandRun socnav_listing_loaded_files(const std::string& args) {
+  setenv("LD_DEBUG", "files", 1);
+  const CommandRun r = socnav(args);
+  unsetenv("LD_DEBUG");
+  return r;
+}
+
+TEST(Cli, CommandsWithoutLearningDoNotLoadLibTorch) {
+  for (const char* args : {"scenarios", "--help", "--version", "dataset --help"}) {
+    const CommandRun r = socnav_listing_loaded_files(args);
+    EXPECT_EQ(r.exit_code, 0) << args;
+    EXPECT_NE(r.output.find("file=libstdc++"), std::string::npos) << args << ": the loader listed nothing";
+    EXPECT_EQ(r.output.find("libtorch"), std::string::npos) << args;
+  }
+  const CommandRun learn = socnav_listing_loaded_files("train-bc --help");
+  EXPECT_EQ(learn.exit_code, 0);
+  EXPECT_NE(learn.output.find("file=libtorch_cpu.so"), std::string::npos);
+}
+
+// what work printed on stderr and the exit code it got
+std::pair<std::string, int> stderr_and_exit_code(const std::function<int()>& work) {
+  ::testing::internal::CaptureStderr();
+  const int code = socnav::app::exit_code_of(work);
+  return {::testing::internal::GetCapturedStderr(), code};
+}
+
+TEST(Cli, ExitCodesNameWhatHappened) {
+  EXPECT_EQ(stderr_and_exit_code([] { return 0; }), std::make_pair(std::string(), 0));
+  EXPECT_EQ(stderr_and_exit_code([]() -> int { throw socnav::Interrupted("collection stopped at 120 pairs"); }),
+            std::make_pair(std::string("socnav: interrupted: collection stopped at 120 pairs\n"), 130));
+  EXPECT_EQ(stderr_and_exit_code([]() -> int { throw socnav::Error("x.yaml: seed = -1 is outside [0, 2^31)"); }),
+            std::make_pair(std::string("socnav: error: x.yaml: seed = -1 is outside [0, 2^31)\n"), 2));
+  EXPECT_EQ(stderr_and_exit_code([]() -> int { throw std::logic_error("bad index"); }),
+            std::make_pair(std::string("socnav: internal error: bad index\n"), 3));
 }
 
 }  // namespace

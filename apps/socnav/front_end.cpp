@@ -1,0 +1,172 @@
+#include "front_end.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <exception>
+#include <iomanip>
+#include <iostream>
+
+#include "socnav/core/error.h"
+
+namespace socnav::app {
+namespace {
+
+// the option called name at level or, as root options fall through, at one of its parents
+const CLI::Option* find_option(const CLI::App* level, const std::string& name) {
+  for (; level != nullptr; level = level->get_parent()) {
+    if (const CLI::Option* option = level->get_option_no_throw(name)) return option;
+  }
+  return nullptr;
+}
+
+std::vector<const CLI::App*> commands_of(const CLI::App& level) {
+  return level.get_subcommands([](const CLI::App* c) { return !c->get_name().empty(); });
+}
+
+void print_commands(const std::vector<const CLI::App*>& commands) {
+  std::size_t width = 0;
+  for (const CLI::App* c : commands) width = std::max(width, c->get_name().size());
+  std::cerr << "commands:\n";
+  for (const CLI::App* c : commands) {
+    std::cerr << "  " << std::left << std::setw(int(width) + 2) << c->get_name() << c->get_description() << "\n";
+  }
+}
+
+// the command nearest to a mistyped word, if it is near enough to be what was meant
+const CLI::App* nearest_command(const std::vector<const CLI::App*>& commands, const std::string& word) {
+  const CLI::App* best = nullptr;
+  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 3) + 1;
+  for (const CLI::App* c : commands) {
+    const std::size_t d = edit_distance(word, c->get_name());
+    if (d < best_distance) best = c, best_distance = d;
+  }
+  return best;
+}
+
+// After a parse error: a word where a command belongs that names none, or a command that
+// needs one of its own and got none, reported with the commands there. False for any other
+// error, which CLI11 reports.
+bool report_command_word(const CLI::App& root, const std::vector<std::string>& args) {
+  const CLI::App* level = &root;
+  std::string path;  // the commands so far, each followed by a space
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::vector<const CLI::App*> commands = commands_of(*level);
+    if (commands.empty()) return false;  // the rest are the arguments of a command
+    const std::string& arg = args[i];
+    if (arg.size() > 1 && arg[0] == '-') {
+      const std::size_t equals = arg.find('=');
+      const CLI::Option* option = find_option(level, arg.substr(0, equals));
+      if (option != nullptr && option->get_type_size() > 0 && equals == std::string::npos) ++i;  // skip its value
+      continue;
+    }
+    const auto named =
+        std::find_if(commands.begin(), commands.end(), [&](const CLI::App* c) { return c->get_name() == arg; });
+    if (named == commands.end()) {
+      std::cerr << "socnav: error: unknown command '" << path << arg << "'";
+      if (const CLI::App* near = nearest_command(commands, arg)) {
+        std::cerr << " (did you mean '" << path << near->get_name() << "'?)";
+      }
+      std::cerr << "\n";
+      print_commands(commands);
+      return true;
+    }
+    level = *named;
+    path += arg + " ";
+  }
+  if (level->get_require_subcommand_min() == 0) return false;
+  std::cerr << "socnav: error: missing command";
+  if (!path.empty()) std::cerr << " after '" << path.substr(0, path.size() - 1) << "'";
+  std::cerr << "\n";
+  print_commands(commands_of(*level));
+  return true;
+}
+
+}  // namespace
+
+const std::vector<CommandSummary>& learning_commands() {
+  // the descriptions that cmd_demo.cpp and cmd_train.cpp give; app_test checks they agree
+  static const std::vector<CommandSummary> commands{
+      {"demo", "the main job: the expert on every scenario, the expert data set, behavior cloning"},
+      {"train-bc", "behavior cloning of the generator from the expert data set"},
+      {"model", "the generator network"},
+  };
+  return commands;
+}
+
+bool is_learning_command(const std::string& name) {
+  const std::vector<CommandSummary>& commands = learning_commands();
+  return std::any_of(commands.begin(), commands.end(), [&](const CommandSummary& c) { return c.name == name; });
+}
+
+void add_global_options(CLI::App& app, GlobalOptions& global) {
+  app.description("socnav: socially compliant navigation from raw depth, by imitation of the social force model");
+  app.require_subcommand(1);
+  // commands added later inherit this: a root option they do not know, such as
+  // --configs, may follow them
+  app.fallthrough();
+  const char* env_configs = std::getenv("SOCNAV_CONFIGS");
+  global.configs_dir = env_configs ? env_configs : SOCNAV_DEFAULT_CONFIGS;
+  app.add_option("--configs", global.configs_dir, "folder with sim/, platforms/ and scenarios/ (env SOCNAV_CONFIGS)")
+      ->capture_default_str();
+  app.set_version_flag("--version", std::string("socnav ") + SOCNAV_VERSION + " (git " + SOCNAV_GIT_COMMIT + ")",
+                       "print the version and exit");
+}
+
+std::string chosen_command(int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--configs") {
+      ++i;
+    } else if (arg == "-h" || arg == "--help" || arg == "--version") {
+      return "";
+    } else if (arg.empty() || arg[0] != '-') {
+      return arg;
+    }
+  }
+  return "";
+}
+
+int parse_and_run(CLI::App& app, int argc, char** argv) {
+  return exit_code_of([&] {
+    try {
+      app.parse(argc, argv);
+      return 0;
+    } catch (const CLI::ParseError& e) {
+      if (e.get_exit_code() == 0) return app.exit(e);  // --help or --version
+      if (!report_command_word(app, {argv + 1, argv + argc})) app.exit(e);
+      return 2;
+    }
+  });
+}
+
+int exit_code_of(const std::function<int()>& work) {
+  try {
+    return work();
+  } catch (const Interrupted& e) {
+    std::cerr << "socnav: interrupted: " << e.what() << "\n";
+    return 130;
+  } catch (const Error& e) {
+    std::cerr << "socnav: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "socnav: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  // d[i][j]: the distance between the first i characters of a and the first j of b
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+}  // namespace socnav::app

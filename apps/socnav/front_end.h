@@ -1,0 +1,47 @@
+#pragma once
+// What socnav and socnav-learn share: the root options, the check of command names and
+// the mapping of errors to exit codes.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+
+namespace socnav::app {
+
+/// A command listed in socnav's help with its one-line description.
+struct CommandSummary {
+  const char* name;
+  const char* description;
+};
+
+/// The commands that need LibTorch. They live in socnav-learn: loading LibTorch took
+/// 0.6-1 s, which socnav spent on every command before, `--help` included.
+const std::vector<CommandSummary>& learning_commands();
+bool is_learning_command(const std::string& name);
+
+/// The root of either executable: its description, `--configs` (accepted before or after
+/// the command) and `--version`. Call before adding the commands, which inherit the
+/// acceptance of root options after them.
+void add_global_options(CLI::App& app, GlobalOptions& global);
+
+/// The command that argv names: its first argument that is not an option, skipping the
+/// value of `--configs`. Empty when there is none, or when `--help` or `--version` comes
+/// first (they then concern the root).
+std::string chosen_command(int argc, const char* const* argv);
+
+/// Parses argv, which runs the chosen command; returns the exit code of exit_code_of, or
+/// 2 for a bad command line (with the nearest command when a command name is mistyped).
+int parse_and_run(CLI::App& app, int argc, char** argv);
+
+/// Runs work and returns its exit code; an exception becomes one line on stderr and
+/// exit code 130 (socnav::Interrupted), 2 (socnav::Error) or 3 (anything else).
+int exit_code_of(const std::function<int()>& work);
+
+/// The optimal string alignment distance: insertions, deletions, substitutions and swaps
+/// of two neighbours count one each.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace socnav::app
