@@ -160,5 +160,16 @@ TEST(ImageFiles, RgbPngKeepsChannelOrder) {
   EXPECT_EQ(back.at<cv::Vec3b>(0, 1), cv::Vec3b(255, 0, 0));
 }
 
+TEST(ImageFiles, DepthVisualisationIsWarmNearCoolFarAndBlackForNoReturn) {
+  const std::string path = (std::filesystem::temp_directory_path() / "socnav_vis_test.png").string();
+  write_depth_vis_png(path, {0.0f, 0.3f, 3.4f}, 3, 1, 3.5);
+  const cv::Mat back = cv::imread(path, cv::IMREAD_COLOR);  // BGR
+  ASSERT_EQ(back.cols, 3);
+  EXPECT_EQ(back.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+  const cv::Vec3b near = back.at<cv::Vec3b>(0, 1), far = back.at<cv::Vec3b>(0, 2);
+  EXPECT_GT(near[2], 2 * near[0]) << "near is red";
+  EXPECT_GT(far[0], far[2] + 30) << "far is blue";
+}
+
 }  // namespace
 }  // namespace socnav::sensors

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Depth and colour images as PNG files (OpenCV), written atomically.
+/// Depth and colour images as PNG files (libpng), written atomically.
 
 #include <cstdint>
 #include <string>
