@@ -51,6 +51,7 @@ add_subdirectory(src/sensors)
 add_subdirectory(src/expert)
 add_subdirectory(src/collect)
 add_subdirectory(src/learn)
+add_subdirectory(src/rollout)
 add_subdirectory(src/eval)
 add_subdirectory(apps/socnav)
 

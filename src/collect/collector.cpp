@@ -15,6 +15,7 @@
 #include "socnav/data/dataset.h"
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/sensors/camera.h"
+#include "socnav/sensors/observation.h"
 #include "socnav/sim/episode.h"
 
 namespace socnav::collect {
@@ -98,7 +99,7 @@ class Quotas {
 /// A worker's own simulators and camera.
 class Recorder {
  public:
-  Recorder(const CollectConfig& c, const Setup& setup) : config_(c), setup_(setup), camera_(setup.sensor.camera) {
+  Recorder(const CollectConfig& c, const Setup& setup) : config_(c), setup_(setup), observer_(setup.sensor) {
     for (const sim::WorldSpec& spec : setup.worlds) worlds_.emplace_back(spec);
     perception_ = {setup.sensor.camera.hfov_deg, setup.sensor.camera.far_m};
   }
@@ -113,7 +114,7 @@ class Recorder {
     std::vector<data::Sample> samples;
     for (int step = 0; !world.state().done(); ++step) {
       if (step % config_.record_every_steps == 0) {
-        if (render) sensors::build_scene(world.spec(), world.state(), setup_.sensor.style, scene_);
+        if (render) observer_.update(world);
         for (std::size_t i = 0; i < who.size(); ++i) samples.push_back(frame(world, p, step, who[i], i, render));
       }
       world.step(expert_.command(world));
@@ -140,7 +141,7 @@ class Recorder {
     const expert::FrameLabels l = expert_.label(world, agent, perception_);
     data::Sample s;
     auto f2 = [](const Vec2& v) { return std::array<float, 2>{float(v.x()), float(v.y())}; };
-    s.desired_force = f2(l.desired_force);
+    s.desired_force = sensors::desired_force_in_frame(a);
     s.social_force = f2(l.social_force);
     s.action = f2(l.action);
     s.velocity = f2(l.velocity);
@@ -151,9 +152,10 @@ class Recorder {
     s.step = step;
     s.perspective = agent == 0 ? data::Perspective::Robot : data::Perspective::Pedestrian;
     if (render) {
-      const sim::CameraMount& mount = agent == 0 ? world.spec().platform.camera : setup_.sensor.pedestrian_mount;
       Rng noise(Rng::derive(p.seed, 1000003ull + std::uint64_t(step) * 64 + slot));
-      camera_.render(scene_, sensors::mounted_pose(a, mount), s.depth, &s.rgb, &noise);
+      sensors::Observation seen;
+      observer_.observe(world, agent, seen, &noise, &s.rgb);
+      s.depth = std::move(seen.depth);
     }
     return s;
   }
@@ -161,8 +163,7 @@ class Recorder {
   const CollectConfig& config_;
   const Setup& setup_;
   std::vector<sim::World> worlds_;
-  sensors::DepthCamera camera_;
-  sensors::Scene scene_;
+  sensors::ObservationBuilder observer_;
   expert::SocialForceExpert expert_;
   expert::Perception perception_;
 };

@@ -1,5 +1,5 @@
 find_package(PNG REQUIRED)
 socnav_module(sensors
-  SOURCES camera.cpp config_io.cpp image_io.cpp scene.cpp
+  SOURCES camera.cpp config_io.cpp image_io.cpp observation.cpp scene.cpp
   DEPENDS socnav::sim
   PRIVATE_DEPENDS PNG::PNG)

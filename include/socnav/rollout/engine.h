@@ -1,0 +1,61 @@
+#pragma once
+/// @file
+/// The closed loop: the robot's camera renders a frame, the policy turns it and the
+/// desired force into a command, the world steps. Episodes run on worker threads, each
+/// with its own worlds, observation builder and policy copy (learned policies infer on
+/// one LibTorch thread per worker); every episode's result depends only on its scenario
+/// and seed, never on the thread count. Each step keeps what GAIL needs, so sampling
+/// and evaluation share this one engine.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "socnav/rollout/policy.h"
+#include "socnav/sensors/camera.h"
+#include "socnav/sim/episode.h"
+
+namespace socnav::rollout {
+
+struct EpisodeRequest {
+  std::size_t world = 0;  ///< index into the engine's world specs
+  std::uint64_t seed = 0;
+};
+
+/// One control step: what the policy saw and did, and what followed.
+struct StepRecord {
+  sensors::Observation observation;  ///< before the step (depth empty for blind policies)
+  Decision decision;
+  /// Closest robot-pedestrian centre distance after the step, metres.
+  double min_dist_m = 0.0;
+  /// The step ended the episode (goal, collision, timeout or numerical error).
+  bool done = false;
+  /// The robot touched a pedestrian or a wall during the step.
+  bool collision = false;
+  /// The episode ended by its own rule (goal or collision) rather than by the timeout:
+  /// what follows is an absorbing state, not a cut-off trajectory.
+  bool absorbing = false;
+};
+
+struct EpisodeResult {
+  EpisodeRequest request;
+  sim::Trajectory trajectory;
+  std::vector<StepRecord> steps;  ///< only with `keep_steps`
+};
+
+struct RolloutOptions {
+  int threads = 1;
+  /// Keep every step's observation and decision (GAIL; the evaluation needs only trajectories).
+  bool keep_steps = false;
+  /// Called after every finished episode with (done, total), from the calling thread.
+  std::function<void(std::size_t, std::size_t)> on_progress;
+  /// Polled between episodes; true stops the run early (unstarted episodes are left out).
+  std::function<bool()> should_stop;
+};
+
+/// Runs `requests` with `policy` (cloned per worker); results in request order.
+std::vector<EpisodeResult> run_rollouts(const std::vector<sim::WorldSpec>& worlds, const sensors::SensorConfig& sensors,
+                                        const Policy& policy, const std::vector<EpisodeRequest>& requests,
+                                        const RolloutOptions& options);
+
+}  // namespace socnav::rollout

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Policies that drive the robot in closed loop, one interface for learned and hand-made
+/// ones: a generator checkpoint (deterministic: the Gaussian mean; stochastic: a seeded
+/// draw with the learned standard deviation), an untrained generator (seeded), the
+/// social-force expert, and `straight` (full speed toward the goal, ignoring people) as a
+/// floor. No LibTorch in this header.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "socnav/sensors/observation.h"
+#include "socnav/sim/world.h"
+
+namespace socnav::rollout {
+
+/// The commanded velocity in the robot's frame (x forward, y left) divided by the
+/// platform's top speed: the data set's `action`.
+using Action = std::array<float, 2>;
+
+struct Decision {
+  Action action{};
+  /// log density of `action` under the policy (0 for deterministic policies).
+  float log_prob = 0.0f;
+  /// What the robot is commanded, m/s: `to_command(action)` for learned policies; the
+  /// expert's own command, unrounded, so that it drives exactly as in `simulate`.
+  sim::VelocityCommand command;
+};
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  /// Short name for tables and file names ("expert", "straight", "bc").
+  virtual std::string name() const = 0;
+  /// An independent copy for another worker thread.
+  virtual std::unique_ptr<Policy> clone() const = 0;
+  /// Called before each episode: stochastic policies reseed from it, so an episode's
+  /// draws do not depend on which worker ran it.
+  virtual void begin_episode(std::uint64_t /*episode_seed*/) {}
+  /// False when `act` ignores the observation (no frame is rendered then).
+  virtual bool needs_observation() const { return true; }
+  /// Input size a learned policy was built for (0: any).
+  virtual int input_width() const { return 0; }
+  virtual int input_height() const { return 0; }
+  virtual Decision act(const sensors::Observation& observation, const sim::World& world) = 0;
+};
+
+/// The velocity command that `action` asks of the world's robot.
+sim::VelocityCommand to_command(const Action& action, const sim::PlatformSpec& platform);
+
+struct PolicyOptions {
+  /// Generator checkpoints: draw from the Gaussian (seeded per episode) instead of its mean.
+  bool stochastic = false;
+  /// Seed and input size of an untrained generator's weights (the camera's size).
+  std::uint64_t untrained_seed = 1;
+  int width_px = 80, height_px = 50;
+};
+
+/// `expert`, `straight`, `untrained` or a generator checkpoint (`.pt`). Throws
+/// socnav::Error with one line for an unknown name or a foreign, truncated or corrupt file.
+std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions& options = {});
+
+}  // namespace socnav::rollout

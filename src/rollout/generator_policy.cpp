@@ -1,0 +1,95 @@
+#include "generator_policy.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "socnav/core/rng.h"
+#include "socnav/learn/checkpoint.h"
+#include "socnav/learn/generator.h"
+
+namespace socnav::rollout {
+namespace {
+
+/// A generator deciding one frame at a time: the Gaussian's mean, or a draw from it.
+class GeneratorPolicy : public Policy {
+ public:
+  GeneratorPolicy(learn::Generator model, std::string name, bool stochastic)
+      : model_(std::move(model)), name_(std::move(name)), stochastic_(stochastic) {
+    model_->eval();
+  }
+
+  std::string name() const override { return name_; }
+  std::unique_ptr<Policy> clone() const override {
+    torch::NoGradGuard no_grad;
+    learn::Generator copy(std::dynamic_pointer_cast<learn::GeneratorImpl>(model_->clone()));
+    return std::make_unique<GeneratorPolicy>(copy, name_, stochastic_);
+  }
+  void begin_episode(std::uint64_t seed) override { rng_ = Rng(Rng::derive(seed, 0x5eed)); }
+  int input_width() const override { return model_->config().width_px; }
+  int input_height() const override { return model_->config().height_px; }
+
+  Decision act(const sensors::Observation& observation, const sim::World& world) override {
+    torch::NoGradGuard no_grad;
+    const int h = input_height(), w = input_width();
+    // from_blob reads the caller's buffers without a copy; forward does not keep them
+    const torch::Tensor depth =
+        torch::from_blob(const_cast<float*>(observation.depth.data()), {1, 1, h, w}, torch::kFloat32);
+    const torch::Tensor desired =
+        torch::from_blob(const_cast<float*>(observation.desired_force.data()), {1, 2}, torch::kFloat32);
+    const torch::Tensor mean = model_->forward(depth, desired).action_mean.contiguous();
+    const float* m = mean.data_ptr<float>();
+    Decision d{{m[0], m[1]}, 0.0f, {}};
+    if (!stochastic_) {
+      d.command = to_command(d.action, world.spec().platform);
+      return d;
+    }
+    const torch::Tensor log_std = model_->log_std().contiguous();
+    const float* ls = log_std.data_ptr<float>();
+    double log_prob = 0.0;
+    for (int i = 0; i < 2; ++i) {
+      const double z = rng_.normal();
+      d.action[i] = float(m[i] + std::exp(double(ls[i])) * z);
+      log_prob += -0.5 * z * z - double(ls[i]) - 0.5 * std::log(2.0 * M_PI);
+    }
+    d.log_prob = float(log_prob);
+    d.command = to_command(d.action, world.spec().platform);
+    return d;
+  }
+
+ private:
+  learn::Generator model_;
+  std::string name_;
+  bool stochastic_;
+  Rng rng_{0};
+};
+
+/// Rollout workers are the parallelism; LibTorch's own threads would only contend with them.
+void single_torch_thread() { torch::set_num_threads(1); }
+
+/// "bc" for runs/bc/best.pt, the file's stem for anything else.
+std::string name_of(const std::string& checkpoint) {
+  const std::filesystem::path p(checkpoint);
+  const std::string stem = p.stem().string();
+  const bool generic = stem == "best" || stem == "last" || stem.rfind("epoch_", 0) == 0;
+  return generic && p.has_parent_path() ? p.parent_path().filename().string() : stem;
+}
+
+}  // namespace
+
+std::unique_ptr<Policy> make_generator_policy(const std::string& checkpoint, const PolicyOptions& options) {
+  single_torch_thread();
+  return std::make_unique<GeneratorPolicy>(learn::load_generator(checkpoint), name_of(checkpoint), options.stochastic);
+}
+
+std::unique_ptr<Policy> make_untrained_generator(const PolicyOptions& options) {
+  single_torch_thread();
+  torch::manual_seed(options.untrained_seed);
+  learn::GeneratorConfig config;
+  config.width_px = options.width_px;
+  config.height_px = options.height_px;
+  return std::make_unique<GeneratorPolicy>(learn::Generator(config), "untrained", options.stochastic);
+}
+
+}  // namespace socnav::rollout

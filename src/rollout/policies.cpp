@@ -1,0 +1,53 @@
+#include <filesystem>
+
+#include "generator_policy.h"
+#include "socnav/core/error.h"
+#include "socnav/expert/social_force_expert.h"
+#include "socnav/rollout/policy.h"
+
+namespace socnav::rollout {
+namespace {
+
+class ExpertPolicy : public Policy {
+ public:
+  std::string name() const override { return "expert"; }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<ExpertPolicy>(); }
+  bool needs_observation() const override { return false; }
+  Decision act(const sensors::Observation&, const sim::World& world) override {
+    const sim::VelocityCommand c = expert_.command(world);
+    const double top = world.spec().platform.max_speed_mps;
+    return {{float(c.forward_mps / top), float(c.left_mps / top)}, 0.0f, c};
+  }
+
+ private:
+  expert::SocialForceExpert expert_;
+};
+
+/// Full speed toward the goal, blind to people: the floor any policy must beat.
+class StraightPolicy : public Policy {
+ public:
+  std::string name() const override { return "straight"; }
+  std::unique_ptr<Policy> clone() const override { return std::make_unique<StraightPolicy>(); }
+  bool needs_observation() const override { return false; }
+  Decision act(const sensors::Observation& observation, const sim::World& world) override {
+    return {observation.desired_force, 0.0f, to_command(observation.desired_force, world.spec().platform)};
+  }
+};
+
+}  // namespace
+
+sim::VelocityCommand to_command(const Action& action, const sim::PlatformSpec& platform) {
+  return {double(action[0]) * platform.max_speed_mps, double(action[1]) * platform.max_speed_mps};
+}
+
+std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions& options) {
+  if (spec == "expert") return std::make_unique<ExpertPolicy>();
+  if (spec == "straight") return std::make_unique<StraightPolicy>();
+  if (spec == "untrained") return make_untrained_generator(options);
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(spec, ec)) return make_generator_policy(spec, options);
+  throw Error("--policy " + spec +
+              ": neither a policy name (expert, straight, untrained) nor a checkpoint file (e.g. runs/bc/best.pt)");
+}
+
+}  // namespace socnav::rollout
