@@ -11,4 +11,4 @@ target_link_libraries(collect_bench PRIVATE socnav::collect benchmark::benchmark
 target_compile_definitions(collect_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 
 add_executable(learn_bench learn_bench.cpp)
-target_link_libraries(learn_bench PRIVATE socnav::learn benchmark::benchmark socnav_warnings)
+target_link_libraries(learn_bench PRIVATE socnav::learn socnav::data benchmark::benchmark socnav_warnings)

@@ -2,10 +2,20 @@
 // on a batch (samples per second; 2 threads as the paper preset) and one decision of the
 // trained policy (batch 1, 1 thread, as on the robot). Targets (issue 5): 200 epochs on
 // 8,000 pairs in under 30 minutes, i.e. at least 890 samples/s; under 2 ms per decision.
+// BM_TrainBcShared: `train_bc` itself with 1 and 2 threads, on an idle machine and
+// beside a busy process (a forked child spinning on one core), as on a shared computer.
 
 #include <benchmark/benchmark.h>
 #include <malloc.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <filesystem>
+
+#include "socnav/core/rng.h"
+#include "socnav/data/dataset.h"
+#include "socnav/learn/behavior_cloning.h"
 #include "socnav/learn/generator.h"
 
 namespace {
@@ -46,8 +56,81 @@ void BM_Decision(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+namespace fs = std::filesystem;
+
+/// `pairs` training pairs of random 80 x 50 depth (the labels' values do not matter here).
+std::string write_bench_dataset(int pairs) {
+  const std::string path = (fs::temp_directory_path() / "socnav_learn_bench.h5").string();
+  fs::remove(path);
+  fs::remove(path + ".partial");
+  socnav::data::DatasetWriter writer(path, {50, 80}, {{"purpose", "benchmark"}});
+  socnav::Rng rng(5);
+  socnav::data::Sample s;
+  s.depth.resize(50 * 80);
+  s.rgb.assign(50 * 80 * 3, 0);
+  for (int i = 0; i < pairs; ++i) {
+    for (float& d : s.depth) d = float(rng.uniform(0.0, 3.5));
+    s.desired_force = {float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1))};
+    s.social_force = {float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1))};
+    s.action = {float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1))};
+    s.episode = i / 50;
+    writer.append(s);
+    if (i % 50 == 49) writer.end_episode();
+  }
+  writer.finish({{"complete", "true"}});
+  return path;
+}
+
+/// One epoch of `train_bc` on `data`; returns its training samples per second.
+double bc_samples_per_s(const std::string& data, int threads) {
+  BcConfig c;
+  c.epochs = 1;
+  c.threads = threads;
+  c.checkpoint_every_epochs = 1000;
+  const std::string out = (fs::temp_directory_path() / "socnav_learn_bench_run").string();
+  fs::remove_all(out);
+  return train_bc(c, data, out).train_samples_per_s;
+}
+
+/// A child process that keeps one core busy until the object goes away.
+class BusyProcess {
+ public:
+  BusyProcess() : pid_(fork()) {
+    if (pid_ == 0) {
+      for (volatile unsigned long i = 0;; i = i + 1) {
+      }
+    }
+  }
+  ~BusyProcess() {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  BusyProcess(const BusyProcess&) = delete;
+  BusyProcess& operator=(const BusyProcess&) = delete;
+
+ private:
+  pid_t pid_;
+};
+
+void BM_TrainBcShared(benchmark::State& state) {
+  const int threads = int(state.range(0));
+  static const std::string data = write_bench_dataset(1000);
+  bc_samples_per_s(data, threads);  // warm-up: oneDNN builds its kernels, the data set is cached
+  double idle = 0, busy = 0;
+  for (auto _ : state) {
+    idle = bc_samples_per_s(data, threads);
+    const BusyProcess competitor;
+    busy = bc_samples_per_s(data, threads);
+  }
+  state.counters["threads"] = threads;
+  state.counters["idle_samples_per_s"] = idle;
+  state.counters["busy_samples_per_s"] = busy;
+  state.counters["busy_over_idle"] = busy / idle;
+}
+
 }  // namespace
 
+BENCHMARK(BM_TrainBcShared)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_TrainStep)
     ->Args({64, 2, 24})
     ->Args({64, 1, 24})
