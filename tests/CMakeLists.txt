@@ -23,8 +23,9 @@ target_include_directories(sensors_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 socnav_test(expert_test SOURCES expert/labels_test.cpp LIBS socnav::expert)
 socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect socnav::data)
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp
+                             learn/chunked_gradient_test.cpp
             LIBS socnav::learn socnav::data)
-socnav_test(app_test SOURCES app/cli_test.cpp app/pipeline_test.cpp app/trajectory_test.cpp
-            LIBS socnav::eval socnav::expert nlohmann_json::nlohmann_json)
+socnav_test(app_test SOURCES app/cli_test.cpp app/pipeline_test.cpp app/trajectory_test.cpp app/train_cli_test.cpp
+            LIBS socnav::eval socnav::expert socnav::data nlohmann_json::nlohmann_json)
 add_dependencies(app_test socnav)
 socnav_test(data_test SOURCES data/dataset_test.cpp LIBS socnav::data socnav::data_hdf5_for_tests)

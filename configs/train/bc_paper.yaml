@@ -18,7 +18,11 @@ loss:
 epochs: 200
 batch_size: 64
 seed: 1
+# worker threads sharing each batch (LibTorch itself runs on one); any count gives the
+# same result, so a run may be resumed with another
 threads: 2
+# samples per unit of work of a worker; part of the result (changes the rounding)
+chunk_size: 32
 checkpoint_every_epochs: 20
 # pairs shuffled together; the paper's 8,000 training pairs fit, so they are read once
 shuffle_buffer: 16384

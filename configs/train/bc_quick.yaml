@@ -16,5 +16,6 @@ epochs: 10
 batch_size: 64
 seed: 1
 threads: 2
+chunk_size: 32
 checkpoint_every_epochs: 5
 shuffle_buffer: 16384

@@ -54,6 +54,13 @@ void BatchStream::start(int epoch, bool shuffle_pairs) {
     groups_.back().push_back(b);
     in_group += blocks_[b].second;
   }
+  // a batch never spans two groups
+  batches_ = 0;
+  for (const auto& g : groups_) {
+    std::int64_t n = 0;
+    for (const std::size_t b : g) n += blocks_[b].second;
+    batches_ += (n + batch_size_ - 1) / batch_size_;
+  }
   group_ = 0;
   cursor_ = 0;
   order_.clear();
@@ -89,12 +96,25 @@ void BatchStream::load_group(std::size_t group) {
   cursor_ = 0;
 }
 
-bool BatchStream::next(Batch& out) {
+std::pair<std::size_t, std::int64_t> BatchStream::advance() {
   while (cursor_ == order_.size()) {
-    if (group_ + 1 >= groups_.size()) return false;
+    if (group_ + 1 >= groups_.size()) return {cursor_, 0};
     load_group(++group_);
   }
   const std::int64_t b = std::min<std::int64_t>(batch_size_, std::int64_t(order_.size() - cursor_));
+  const std::size_t first = cursor_;
+  cursor_ += std::size_t(b);
+  return {first, b};
+}
+
+void BatchStream::skip(std::int64_t count) {
+  for (std::int64_t i = 0; i < count && advance().second > 0; ++i) {
+  }
+}
+
+bool BatchStream::next(Batch& out) {
+  const auto [first, b] = advance();
+  if (b == 0) return false;
   const std::size_t pixels = std::size_t(height_) * width_;
   out.depth = torch::empty({b, 1, height_, width_});
   out.desired_force = torch::empty({b, 2});
@@ -105,13 +125,12 @@ bool BatchStream::next(Batch& out) {
   float* action = out.action.data_ptr<float>();
   float* social = out.social_force.data_ptr<float>();
   for (std::int64_t i = 0; i < b; ++i) {
-    const std::size_t r = std::size_t(order_[cursor_ + std::size_t(i)]);
+    const std::size_t r = std::size_t(order_[first + std::size_t(i)]);
     std::memcpy(depth + i * std::int64_t(pixels), &depth_[r * pixels], pixels * sizeof(float));
     std::memcpy(desired + 2 * i, &desired_[2 * r], 2 * sizeof(float));
     std::memcpy(action + 2 * i, &action_[2 * r], 2 * sizeof(float));
     std::memcpy(social + 2 * i, &social_[2 * r], 2 * sizeof(float));
   }
-  cursor_ += std::size_t(b);
   return true;
 }
 

@@ -31,9 +31,15 @@ class BatchStream {
   void start(int epoch, bool shuffle);
   /// The next batch, or false at the end of the pass.
   bool next(Batch& out);
+  /// Passes over the next `count` batches without building them (resuming mid-epoch).
+  void skip(std::int64_t count);
+  /// Batches in the pass that `start` began.
+  std::int64_t batches() const { return batches_; }
 
  private:
   void load_group(std::size_t group);
+  /// Moves to the next batch: its first position in `order_` and its size (0 at the end).
+  std::pair<std::size_t, std::int64_t> advance();
 
   const data::DatasetReader& reader_;
   int batch_size_, height_, width_;
@@ -44,6 +50,7 @@ class BatchStream {
   std::vector<std::pair<std::int64_t, std::int64_t>> blocks_;
   std::vector<std::vector<std::size_t>> groups_;  // block indices per group, this pass
   std::size_t group_ = 0;
+  std::int64_t batches_ = 0;
   bool shuffle_ = false;
   Rng rng_{0};
   // the loaded group, as flat arrays, and the order to serve it in

@@ -1,36 +1,40 @@
 #include "socnav/learn/behavior_cloning.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <sstream>
 
 #include "batch_stream.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/output.h"
 #include "socnav/learn/checkpoint.h"
+#include "socnav/learn/chunked_gradient.h"
 
 namespace socnav::learn {
 namespace {
 
 namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
 
-/// Per-batch losses of one pass.
-struct PassLosses {
-  std::vector<double> action, force, total;
-  void add(double a, double f, double t) {
-    action.push_back(a);
-    force.push_back(f);
-    total.push_back(t);
-  }
-};
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-LossStats stats(const std::vector<double>& v) {
-  if (v.empty()) return {};
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// Per-batch losses of one pass: rows of (action, social force, total).
+using PassLosses = std::vector<std::vector<double>>;
+
+LossStats stats(const PassLosses& rows, std::size_t column) {
+  if (rows.empty()) return {kNaN, kNaN};
   double sum = 0, sum2 = 0;
-  for (const double x : v) sum += x, sum2 += x * x;
-  const double mean = sum / double(v.size());
-  return {mean, std::sqrt(std::max(0.0, sum2 / double(v.size()) - mean * mean))};
+  for (const auto& r : rows) sum += r[column], sum2 += r[column] * r[column];
+  const double mean = sum / double(rows.size());
+  return {mean, std::sqrt(std::max(0.0, sum2 / double(rows.size()) - mean * mean))};
 }
 
 // a history row: epoch, lr, then mean and std of the six losses, then seconds
@@ -56,37 +60,34 @@ EpochMetrics from_row(const std::vector<double>& r) {
   return m;
 }
 
+/// The model, its optimizer, and the workers that share each batch.
 struct Trainer {
   const BcConfig& config;
   Generator model;
   torch::optim::RMSprop optimizer;
+  ChunkedGradient gradient;
 
   Trainer(const BcConfig& c, const GeneratorConfig& g)
       : config(c),
         model(g),
-        optimizer(model->parameters(), torch::optim::RMSpropOptions(c.learning_rate).alpha(c.rmsprop_alpha).eps(1e-8)) {
-  }
+        optimizer(model->parameters(), torch::optim::RMSpropOptions(c.learning_rate).alpha(c.rmsprop_alpha).eps(1e-8)),
+        gradient(model.ptr(), c.threads, c.chunk_size) {}
 
-  /// One pass over `stream`; with `learn` the model is updated after every batch.
-  PassLosses pass(BatchStream& stream, int epoch, bool learn) {
-    PassLosses losses;
-    stream.start(epoch, learn);
+  /// One batch: its losses (action, social force, total); with `learn` the model is updated.
+  std::vector<double> batch(const Batch& b, bool learn) {
     model->train(learn);
-    Batch b;
-    while (stream.next(b)) {
-      torch::AutoGradMode grad(learn);
-      const GeneratorOutput out = model->forward(b.depth, b.desired_force);
-      const torch::Tensor action = torch::mse_loss(out.action_mean, b.action);
-      const torch::Tensor force = torch::mse_loss(out.social_force, b.social_force);
+    const ChunkedGradient::ChunkLoss loss = [&](torch::nn::Module& replica, std::int64_t first, std::int64_t n) {
+      auto& g = dynamic_cast<GeneratorImpl&>(replica);
+      const GeneratorOutput out = g.forward(b.depth.narrow(0, first, n), b.desired_force.narrow(0, first, n));
+      const torch::Tensor action = torch::mse_loss(out.action_mean, b.action.narrow(0, first, n));
+      const torch::Tensor force = torch::mse_loss(out.social_force, b.social_force.narrow(0, first, n));
       const torch::Tensor total = config.action_weight * action + config.social_force_weight * force;
-      if (learn) {
-        optimizer.zero_grad();
-        total.backward();
-        optimizer.step();
-      }
-      losses.add(action.item<double>(), force.item<double>(), total.item<double>());
-    }
-    return losses;
+      return std::vector<torch::Tensor>{total, action, force};
+    };
+    const std::int64_t n = b.action.size(0);
+    const std::vector<double> v = learn ? gradient.backward(n, loss) : gradient.evaluate(n, loss);
+    if (learn) optimizer.step();
+    return {v[1], v[2], v[0]};
   }
 
   void set_learning_rate(double lr) {
@@ -94,45 +95,89 @@ struct Trainer {
   }
 };
 
-}  // namespace
-
-double learning_rate_at(const BcConfig& c, int epoch) {
-  return c.learning_rate * std::pow(c.decay_factor, double(epoch / c.decay_every_epochs));
-}
-
-void write_metrics_csv(const std::string& path, const std::vector<EpochMetrics>& history) {
-  std::ostringstream out;
-  out << "epoch,learning_rate,train_action_mean,train_action_std,train_social_force_mean,train_social_force_std,"
-         "train_total_mean,train_total_std,eval_action_mean,eval_action_std,eval_social_force_mean,"
-         "eval_social_force_std,eval_total_mean,eval_total_std,seconds\n";
-  out.precision(9);
-  for (const EpochMetrics& m : history) {
-    const std::vector<double> r = to_row(m);
-    for (std::size_t i = 0; i < r.size(); ++i) out << (i ? "," : "") << r[i];
-    out << "\n";
+/// Shortest text that reads back as `v`.
+std::string number_text(double v) {
+  char text[32];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(text, sizeof text, "%.*g", precision, v);
+    if (std::strtod(text, nullptr) == v) break;
   }
-  write_file_atomically(path, out.str());
+  return text;
 }
 
-namespace {
+std::string partial_suffix_removed(const std::string& path) {
+  const std::string suffix = ".partial";
+  if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    return path.substr(0, path.size() - suffix.size());
+  }
+  return path;
+}
+
+/// The data set, refused unless its collection finished.
+data::DatasetReader open_complete_dataset(const std::string& path) {
+  check_input_file(path, "the expert data set");
+  data::DatasetReader reader(path);
+  const auto complete = reader.attributes().find("complete");
+  if (complete == reader.attributes().end() || complete->second != "true") {
+    throw Error(path + ": an unfinished collection (the collector has not marked it complete); finish it with " +
+                "`socnav collect --config <its config> --out " + partial_suffix_removed(path) +
+                " --resume`, then train on " + partial_suffix_removed(path));
+  }
+  return reader;
+}
+
+std::vector<fs::path> run_files_in(const std::string& dir) {
+  std::vector<fs::path> found;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return found;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const bool epoch_file = name.rfind("epoch_", 0) == 0 && e.path().extension() == ".pt";
+    bool run_file = epoch_file;
+    for (const std::string& f : bc_run_files()) run_file = run_file || name == f;
+    if (run_file) found.push_back(e.path());
+  }
+  return found;
+}
+
+/// Refuses a folder that holds another run unless asked to continue it or to start over.
+void prepare_folder(const std::string& dir, const BcOptions& o) {
+  const std::vector<fs::path> files = run_files_in(dir);
+  if (o.resume) {
+    if (!fs::exists(dir + "/last.pt")) throw Error(dir + ": has no run to resume (no last.pt)");
+    return;
+  }
+  if (files.empty()) return;
+  if (!o.force) {
+    throw Error(dir + " already holds a run (" + list_folder(dir) +
+                "): add --resume to continue it, --force to start over, or choose another --out");
+  }
+  for (const fs::path& f : files) fs::remove(f);
+}
 
 /// One training run: the data, the trainer and where things go.
 struct Run {
   const BcConfig& config;
+  const std::string text;  // the config as stored with the run
   const std::string data_path, out_dir, last, best;
   const data::DatasetReader reader;
   const std::string fingerprint;
   Trainer trainer;
   BatchStream train, eval;
   BcSummary summary;
+  ThroughputMeter meter;
+  std::optional<double> eval_seconds;  // of the last held-out pass
+  double train_seconds = 0;
+  std::int64_t trained = 0;
 
   Run(const BcConfig& c, const std::string& data, const std::string& out)
       : config(c),
+        text(c.source.empty() ? bc_config_yaml(c) : c.source),
         data_path(data),
         out_dir(out),
         last(out + "/last.pt"),
         best(out + "/best.pt"),
-        reader(data),
+        reader(open_complete_dataset(data)),
         fingerprint(dataset_fingerprint(reader)),
         trainer(c, sized_for(c.model, reader)),
         train(reader, data::Split::Train, c.batch_size, c.shuffle_buffer, c.seed),
@@ -148,16 +193,12 @@ struct Run {
     return g;
   }
 
-  /// The epoch to start from: 0, or where `last.pt` stopped (after checking it is this run's).
-  int restore(bool resume) {
-    if (!resume) {
-      if (fs::exists(last)) {
-        throw Error(out_dir + " already holds a run (last.pt): add --resume to continue it, or choose another --out");
-      }
-      return 0;
-    }
+  /// Where `last.pt` stopped, after checking it is this run's: whole epochs done, and the
+  /// losses of the batches done in the next.
+  int restore(PassLosses& partial) {
     const CheckpointMeta meta = load_checkpoint(last, trainer.model, &trainer.optimizer);
-    if (meta.config != config.source) throw Error(last + ": was trained with another configuration; cannot resume");
+    check_resumable(parse_bc_config(meta.config, last + " (the run's config)"), config, int(meta.epoch),
+                    meta.batch > 0);
     if (meta.data_fingerprint != fingerprint) {
       throw Error(last + ": was trained on another data set (fingerprint " + meta.data_fingerprint + ", " + data_path +
                   " has " + fingerprint + "); cannot resume");
@@ -165,23 +206,74 @@ struct Run {
     for (const auto& row : meta.history) summary.history.push_back(from_row(row));
     summary.best_epoch = int(meta.best_epoch);
     summary.best_eval_total = meta.best_eval;
+    partial = meta.partial;
     return int(meta.epoch);
   }
 
-  /// Trains one epoch and measures both splits; adds the time spent training to `train_seconds`.
-  EpochMetrics epoch(int index, double& train_seconds) {
-    const auto t0 = std::chrono::steady_clock::now();
+  BcProgress progress(int index, std::int64_t batch) const {
+    BcProgress p;
+    p.epoch = index + 1;
+    p.epochs = config.epochs;
+    p.batch = batch;
+    p.batches = train.batches();
+    p.samples_per_s = meter.samples_per_s();
+    if (p.samples_per_s > 0) {
+      const double left_this_epoch = double(train.size()) * double(p.batches - batch) / double(p.batches);
+      const double samples_left = left_this_epoch + double(train.size()) * double(config.epochs - p.epoch);
+      // a held-out pass is a forward pass only, about a third of a training step
+      const double eval_pass = eval_seconds ? *eval_seconds : double(eval.size()) / (3 * p.samples_per_s);
+      p.seconds_left = samples_left / p.samples_per_s + eval_pass * double(config.epochs - index);
+    }
+    return p;
+  }
+
+  /// Trains epoch `index` on from batch `losses.size()` (a resumed epoch); false when
+  /// stopped on request before its last batch.
+  bool train_epoch(int index, PassLosses& losses, const BcOptions& o) {
     trainer.set_learning_rate(learning_rate_at(config, index));
-    const PassLosses tl = trainer.pass(train, index, true);
-    train_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const PassLosses el = trainer.pass(eval, 0, false);
+    train.start(index, true);
+    train.skip(std::int64_t(losses.size()));
+    Batch b;
+    auto t0 = Clock::now();
+    while (train.next(b)) {
+      losses.push_back(trainer.batch(b, true));
+      const double s = seconds_since(t0);
+      t0 = Clock::now();
+      meter.add(b.action.size(0), s);
+      train_seconds += s;
+      trained += b.action.size(0);
+      const std::int64_t done = std::int64_t(losses.size());
+      if (o.on_batch) o.on_batch(progress(index, done));
+      if (done < train.batches() && o.should_stop && o.should_stop()) return false;
+    }
+    return true;
+  }
+
+  EpochMetrics evaluate(int index, const PassLosses& tl, Clock::time_point t0) {
+    const auto e0 = Clock::now();
+    PassLosses el;
+    eval.start(0, false);
+    Batch b;
+    while (eval.next(b)) el.push_back(trainer.batch(b, false));
+    eval_seconds = seconds_since(e0);
     EpochMetrics m;
     m.epoch = index + 1;
     m.learning_rate = learning_rate_at(config, index);
-    m.train_action = stats(tl.action), m.train_social_force = stats(tl.force), m.train_total = stats(tl.total);
-    m.eval_action = stats(el.action), m.eval_social_force = stats(el.force), m.eval_total = stats(el.total);
-    m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    m.train_action = stats(tl, 0), m.train_social_force = stats(tl, 1), m.train_total = stats(tl, 2);
+    m.eval_action = stats(el, 0), m.eval_social_force = stats(el, 1), m.eval_total = stats(el, 2);
+    m.seconds = seconds_since(t0);
     return m;
+  }
+
+  CheckpointMeta meta(int epochs_done) const {
+    CheckpointMeta meta;
+    meta.epoch = epochs_done;
+    meta.config = text;
+    meta.data_fingerprint = fingerprint;
+    meta.best_epoch = summary.best_epoch;
+    meta.best_eval = summary.best_eval_total;
+    for (const EpochMetrics& h : summary.history) meta.history.push_back(to_row(h));
+    return meta;
   }
 
   /// Records the epoch: best.pt when the held-out loss improved (the training loss when
@@ -191,51 +283,103 @@ struct Run {
     const double score = eval.size() > 0 ? m.eval_total.mean : m.train_total.mean;
     const bool improved = summary.best_epoch == 0 || score < summary.best_eval_total;
     if (improved) summary.best_epoch = m.epoch, summary.best_eval_total = score;
-    CheckpointMeta meta;
-    meta.epoch = m.epoch;
-    meta.config = config.source;
-    meta.data_fingerprint = fingerprint;
-    meta.best_epoch = summary.best_epoch;
-    meta.best_eval = summary.best_eval_total;
-    for (const EpochMetrics& h : summary.history) meta.history.push_back(to_row(h));
-    if (improved) save_checkpoint(best, trainer.model, nullptr, meta);
+    const CheckpointMeta done = meta(m.epoch);
+    if (improved) save_checkpoint(best, trainer.model, nullptr, done);
     if (m.epoch % config.checkpoint_every_epochs == 0) {
       char name[32];
       std::snprintf(name, sizeof name, "/epoch_%04d.pt", m.epoch);
-      save_checkpoint(out_dir + name, trainer.model, &trainer.optimizer, meta);
+      save_checkpoint(out_dir + name, trainer.model, &trainer.optimizer, done);
     }
-    save_checkpoint(last, trainer.model, &trainer.optimizer, meta);
+    save_checkpoint(last, trainer.model, &trainer.optimizer, done);
     write_metrics_csv(out_dir + "/metrics.csv", summary.history);
+  }
+
+  /// last.pt of a run stopped inside epoch `index`, with what resuming needs.
+  void save_stopped(int index, const PassLosses& losses) {
+    CheckpointMeta stopped = meta(index);
+    stopped.batch = std::int64_t(losses.size());
+    stopped.partial = losses;
+    save_checkpoint(last, trainer.model, &trainer.optimizer, stopped);
+    summary.stopped_epochs = index;
+    summary.stopped_batch = stopped.batch;
   }
 };
 
 }  // namespace
 
+double learning_rate_at(const BcConfig& c, int epoch) {
+  return c.learning_rate * std::pow(c.decay_factor, double(epoch / c.decay_every_epochs));
+}
+
+void ThroughputMeter::add(std::int64_t samples, double seconds) {
+  recent_.emplace_back(samples, seconds);
+  if (recent_.size() > window_) recent_.pop_front();
+}
+
+double ThroughputMeter::samples_per_s() const {
+  // summed afresh each time: running sums would drift over a long run
+  std::int64_t samples = 0;
+  double seconds = 0;
+  for (const auto& [n, s] : recent_) samples += n, seconds += s;
+  return seconds > 0 ? double(samples) / seconds : 0.0;
+}
+
+void write_metrics_csv(const std::string& path, const std::vector<EpochMetrics>& history) {
+  std::ostringstream out;
+  out << "epoch,learning_rate,train_action_mean,train_action_std,train_social_force_mean,train_social_force_std,"
+         "train_total_mean,train_total_std,eval_action_mean,eval_action_std,eval_social_force_mean,"
+         "eval_social_force_std,eval_total_mean,eval_total_std,seconds\n";
+  out.precision(9);
+  for (const EpochMetrics& m : history) {
+    const std::vector<double> r = to_row(m);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      out << (i ? "," : "");
+      if (!std::isnan(r[i])) out << r[i];
+    }
+    out << "\n";
+  }
+  write_file_atomically(path, out.str());
+}
+
 BcSummary train_bc(const BcConfig& config, const std::string& data_path, const std::string& out_dir,
                    const BcOptions& options) {
-  torch::set_num_threads(config.threads);
+  use_single_threaded_kernels();
   torch::manual_seed(config.seed);
-  Run run(config, data_path, out_dir);
-  const int start = run.restore(options.resume);
-  write_file_atomically(out_dir + "/config.yaml", config.source);
-  double train_seconds = 0;
-  std::int64_t trained = 0;
-  for (int epoch = start; epoch < config.epochs; ++epoch) {
-    run.save(run.epoch(epoch, train_seconds));
-    trained += run.train.size();
-    if (options.on_epoch) options.on_epoch(run.summary.history);
-    if (options.should_stop && options.should_stop() && epoch + 1 < config.epochs) break;
+  if (options.resume && options.force) {
+    throw Error("--resume and --force exclude each other: continue the run, or start over");
   }
+  check_output_folder(out_dir);
+  const OutputLock lock(out_dir, OutputLock::Target::Folder);
+  prepare_folder(out_dir, options);
+  Run run(config, data_path, out_dir);
+  PassLosses losses;
+  const int start = options.resume ? run.restore(losses) : 0;
+  write_file_atomically(out_dir + "/config.yaml", run.text);
+  if (options.on_start) options.on_start({run.train.size(), run.eval.size(), start, std::int64_t(losses.size())});
   BcSummary& summary = run.summary;
+  for (int epoch = start; epoch < config.epochs; ++epoch, losses.clear()) {
+    const auto t0 = Clock::now();
+    if (!run.train_epoch(epoch, losses, options)) {
+      run.save_stopped(epoch, losses);
+      break;
+    }
+    run.save(run.evaluate(epoch, losses, t0));
+    if (options.on_epoch) options.on_epoch(summary.history, run.progress(epoch + 1, 0));
+    if (options.should_stop && options.should_stop() && epoch + 1 < config.epochs) {
+      summary.stopped_epochs = epoch + 1;
+      break;
+    }
+  }
   summary.complete = !summary.history.empty() && summary.history.back().epoch >= config.epochs;
-  summary.train_samples_per_s = train_seconds > 0 ? double(trained) / train_seconds : 0.0;
+  summary.batches_per_epoch = run.train.batches();
+  summary.train_samples_per_s = run.train_seconds > 0 ? double(run.trained) / run.train_seconds : 0.0;
   return summary;
 }
 
-BcConfig load_bc_config(const std::string& path) {
-  const ConfigNode n = ConfigNode::load_file(path);
+BcConfig parse_bc_config(const std::string& text, const std::string& origin) {
+  const ConfigNode n = ConfigNode::parse(text, origin);
   BcConfig c;
-  c.source = read_file(path);
+  c.source = text;
   c.model = parse_generator_config(n.child("model"));
   const ConfigNode opt = n.child("optimizer");
   c.learning_rate = opt.number("learning_rate", 1e-9, 1.0);
@@ -252,10 +396,63 @@ BcConfig load_bc_config(const std::string& path) {
   c.batch_size = int(n.integer("batch_size", 1, 100000));
   c.seed = std::uint64_t(n.integer("seed", 0, std::int64_t(1) << 62));
   c.threads = int(n.integer("threads", 1, 256));
+  c.chunk_size = int(n.integer("chunk_size", 1, 100000, c.chunk_size));
   c.checkpoint_every_epochs = int(n.integer("checkpoint_every_epochs", 1, 100000));
   c.shuffle_buffer = int(n.integer("shuffle_buffer", 64, 100000000));
   n.reject_unknown_keys();
   return c;
+}
+
+BcConfig load_bc_config(const std::string& path) {
+  check_input_file(path, "a training config");
+  return parse_bc_config(read_file(path), path);
+}
+
+std::string bc_config_yaml(const BcConfig& c) {
+  std::ostringstream y;
+  y << "model:\n  stem_channels: " << c.model.stem_channels << "\n  stream_channels: " << c.model.stream_channels
+    << "\n  hidden: " << c.model.hidden << "\n  initial_log_std: " << number_text(c.model.initial_log_std)
+    << "\noptimizer:\n  learning_rate: " << number_text(c.learning_rate)
+    << "\n  rmsprop_alpha: " << number_text(c.rmsprop_alpha) << "\n  decay_every_epochs: " << c.decay_every_epochs
+    << "\n  decay_factor: " << number_text(c.decay_factor)
+    << "\nloss:\n  action_weight: " << number_text(c.action_weight)
+    << "\n  social_force_weight: " << number_text(c.social_force_weight) << "\nepochs: " << c.epochs
+    << "\nbatch_size: " << c.batch_size << "\nseed: " << c.seed << "\nthreads: " << c.threads
+    << "\nchunk_size: " << c.chunk_size << "\ncheckpoint_every_epochs: " << c.checkpoint_every_epochs
+    << "\nshuffle_buffer: " << c.shuffle_buffer << "\n";
+  return y.str();
+}
+
+void check_resumable(const BcConfig& run, const BcConfig& given, int epochs_done, bool mid_epoch) {
+  // every value that changes the result; threads and checkpoint_every_epochs do not
+  const std::vector<std::tuple<const char*, double, double>> values{
+      {"model.stem_channels", run.model.stem_channels, given.model.stem_channels},
+      {"model.stream_channels", run.model.stream_channels, given.model.stream_channels},
+      {"model.hidden", run.model.hidden, given.model.hidden},
+      {"model.initial_log_std", run.model.initial_log_std, given.model.initial_log_std},
+      {"optimizer.learning_rate", run.learning_rate, given.learning_rate},
+      {"optimizer.rmsprop_alpha", run.rmsprop_alpha, given.rmsprop_alpha},
+      {"optimizer.decay_every_epochs", run.decay_every_epochs, given.decay_every_epochs},
+      {"optimizer.decay_factor", run.decay_factor, given.decay_factor},
+      {"loss.action_weight", run.action_weight, given.action_weight},
+      {"loss.social_force_weight", run.social_force_weight, given.social_force_weight},
+      {"batch_size", run.batch_size, given.batch_size},
+      {"seed", double(run.seed), double(given.seed)},
+      {"chunk_size", run.chunk_size, given.chunk_size},
+      {"shuffle_buffer", run.shuffle_buffer, given.shuffle_buffer},
+  };
+  for (const auto& [key, a, b] : values) {
+    if (a != b) {
+      throw Error(std::string("cannot resume: ") + key + " is " + number_text(a) + " in the run but " + number_text(b) +
+                  " in the given config");
+    }
+  }
+  const int needed = epochs_done + (mid_epoch ? 1 : 0);
+  if (given.epochs < needed) {
+    throw Error("cannot resume: epochs is " + std::to_string(given.epochs) + " in the given config, but the run " +
+                (mid_epoch ? "is in epoch " + std::to_string(needed) : "has done " + std::to_string(epochs_done)) +
+                " already");
+  }
 }
 
 }  // namespace socnav::learn

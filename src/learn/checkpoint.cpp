@@ -40,6 +40,30 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
   return archive;
 }
 
+std::vector<std::vector<double>> read_rows(torch::serialize::InputArchive& a, const std::string& key) {
+  std::vector<std::vector<double>> rows;
+  torch::Tensor t;
+  if (a.try_read(key, t) && t.numel() > 0) {
+    const torch::Tensor h = t.to(torch::kDouble).contiguous();
+    for (std::int64_t r = 0; r < h.size(0); ++r) {
+      const double* row = h[r].data_ptr<double>();
+      rows.emplace_back(row, row + h.size(1));
+    }
+  }
+  return rows;
+}
+
+void write_rows(torch::serialize::OutputArchive& archive, const std::string& key,
+                const std::vector<std::vector<double>>& rows) {
+  if (rows.empty()) return;
+  const auto cols = std::int64_t(rows.front().size());
+  torch::Tensor h = torch::empty({std::int64_t(rows.size()), cols}, torch::kDouble);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    std::copy(rows[r].begin(), rows[r].end(), h[std::int64_t(r)].data_ptr<double>());
+  }
+  archive.write(key, h);
+}
+
 CheckpointMeta read_meta(torch::serialize::InputArchive& a, const std::string& path) {
   c10::IValue format;
   if (!a.try_read("format", format) || !format.isString() || format.toStringRef() != kFormat) {
@@ -64,14 +88,11 @@ CheckpointMeta read_meta(torch::serialize::InputArchive& a, const std::string& p
   m.model.hidden = int(read_int(a, "model/hidden", path));
   m.model.max_depth_m = read_double(a, "model/max_depth_m", path);
   m.model.initial_log_std = read_double(a, "model/initial_log_std", path);
-  torch::Tensor history;
-  if (a.try_read("history", history) && history.numel() > 0) {
-    const torch::Tensor h = history.to(torch::kDouble).contiguous();
-    for (std::int64_t r = 0; r < h.size(0); ++r) {
-      const double* row = h[r].data_ptr<double>();
-      m.history.emplace_back(row, row + h.size(1));
-    }
-  }
+  m.history = read_rows(a, "history");
+  // absent from checkpoints of runs that stopped only between epochs
+  c10::IValue batch;
+  if (a.try_read("batch", batch) && batch.isInt()) m.batch = batch.toInt();
+  m.partial = read_rows(a, "partial");
   return m;
 }
 
@@ -101,14 +122,9 @@ void save_checkpoint(const std::string& path, Generator& model, torch::optim::Op
   archive.write("model/hidden", c10::IValue(std::int64_t(g.hidden)));
   archive.write("model/max_depth_m", c10::IValue(g.max_depth_m));
   archive.write("model/initial_log_std", c10::IValue(g.initial_log_std));
-  if (!meta.history.empty()) {
-    const auto cols = std::int64_t(meta.history.front().size());
-    torch::Tensor h = torch::empty({std::int64_t(meta.history.size()), cols}, torch::kDouble);
-    for (std::size_t r = 0; r < meta.history.size(); ++r) {
-      std::copy(meta.history[r].begin(), meta.history[r].end(), h[std::int64_t(r)].data_ptr<double>());
-    }
-    archive.write("history", h);
-  }
+  write_rows(archive, "history", meta.history);
+  archive.write("batch", c10::IValue(meta.batch));
+  write_rows(archive, "partial", meta.partial);
   torch::serialize::OutputArchive model_archive;
   model->save(model_archive);
   archive.write("model", model_archive);

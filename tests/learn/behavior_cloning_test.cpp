@@ -1,14 +1,18 @@
-// Behavior cloning on a tiny synthetic data set: it learns, the schedule is applied,
-// and an interrupted run resumes to exactly the result of an uninterrupted one.
+// Behavior cloning on a tiny synthetic data set: it learns, the schedule is applied, an
+// interrupted run resumes to exactly the result of an uninterrupted one, and a run folder
+// or data set that should not be used is refused.
 
 #include "socnav/learn/behavior_cloning.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/output.h"
 #include "socnav/learn/checkpoint.h"
 #include "tiny_dataset.h"
 
@@ -26,9 +30,24 @@ BcConfig tiny_config(int epochs) {
   c.epochs = epochs;
   c.batch_size = 16;
   c.threads = 1;
+  c.chunk_size = 8;
   c.checkpoint_every_epochs = 1;
-  c.source = "tiny " + std::to_string(epochs);
   return c;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+BcOptions resuming() {
+  BcOptions o;
+  o.resume = true;
+  return o;
 }
 
 std::string fresh_dir(const std::string& name) {
@@ -89,39 +108,179 @@ TEST(BehaviorCloning, BothTasksLossesFallTenfoldAndHeldOutFalls) {
   EXPECT_THROW(train_bc(tiny_config(30), data, dir), Error) << "a second run must not overwrite the first";
 }
 
-TEST(BehaviorCloning, ResumeEqualsUninterruptedRun) {
-  const std::string data = testing::write_tiny_dataset("resume", 8, 10);
+// Stopped in the middle of epoch 2 with 2 threads and resumed with 1: the same
+// parameters and epoch statistics, bit for bit, as one uninterrupted run on 1 thread.
+TEST(BehaviorCloning, ResumeMidEpochOnAnotherThreadCountEqualsUninterruptedRun) {
+  const std::string data = testing::write_tiny_dataset("resume", 8, 10);  // 60 train pairs: 4 batches
   const std::string whole = fresh_dir("whole"), split = fresh_dir("split");
-  const BcSummary a = train_bc(tiny_config(4), data, whole);
-  BcOptions stop_early;
-  stop_early.should_stop = [] { return true; };
-  const BcSummary b1 = train_bc(tiny_config(4), data, split, stop_early);
+  const BcSummary a = train_bc(tiny_config(3), data, whole);
+  BcConfig two_threads = tiny_config(3);
+  two_threads.threads = 2;
+  BcOptions stop;
+  int polls = 0;
+  // polled after batches 1-3 and at the end of epoch 1, then after batch 1 and 2 of epoch 2
+  stop.should_stop = [&] { return ++polls == 6; };
+  const BcSummary b1 = train_bc(two_threads, data, split, stop);
   EXPECT_FALSE(b1.complete);
   EXPECT_EQ(b1.history.size(), 1u);
-  BcOptions resume;
-  resume.resume = true;
-  const BcSummary b2 = train_bc(tiny_config(4), data, split, resume);
+  EXPECT_EQ(b1.stopped_epochs, 1);
+  EXPECT_EQ(b1.stopped_batch, 2);
+  EXPECT_EQ(b1.batches_per_epoch, 4);
+  const BcSummary b2 = train_bc(tiny_config(3), data, split, resuming());
   ASSERT_TRUE(b2.complete);
-  ASSERT_EQ(b2.history.size(), 4u);
+  ASSERT_EQ(b2.history.size(), 3u);
   EXPECT_TRUE(same_parameters(whole + "/last.pt", split + "/last.pt"));
-  for (std::size_t i = 0; i < 4; ++i) {
+  for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(a.history[i].train_total.mean, b2.history[i].train_total.mean) << i;
+    EXPECT_EQ(a.history[i].train_total.std, b2.history[i].train_total.std) << i;
     EXPECT_EQ(a.history[i].eval_total.mean, b2.history[i].eval_total.mean) << i;
   }
   EXPECT_EQ(a.best_epoch, b2.best_epoch);
 }
 
-TEST(BehaviorCloning, ResumeRefusesOtherConfigOrData) {
+// A finished 2-epoch run given 3 epochs goes on to what a 3-epoch run gives.
+TEST(BehaviorCloning, MoreEpochsExtendAFinishedRunAndFewerAreRefused) {
+  const std::string data = testing::write_tiny_dataset("extend", 8, 8);
+  const std::string whole = fresh_dir("extend_whole"), dir = fresh_dir("extend");
+  train_bc(tiny_config(3), data, whole);
+  train_bc(tiny_config(2), data, dir);
+  const BcSummary s = train_bc(tiny_config(3), data, dir, resuming());
+  ASSERT_TRUE(s.complete);
+  EXPECT_EQ(s.history.size(), 3u);
+  EXPECT_TRUE(same_parameters(whole + "/last.pt", dir + "/last.pt"));
+  EXPECT_EQ(error_of([&] { train_bc(tiny_config(2), data, dir, resuming()); }),
+            "cannot resume: epochs is 2 in the given config, but the run has done 3 already");
+}
+
+TEST(BehaviorCloning, ResumeNamesTheChangedValueAndIgnoresComments) {
   const std::string data = testing::write_tiny_dataset("refuse", 8, 8);
   const std::string dir = fresh_dir("refuse");
-  train_bc(tiny_config(1), data, dir);
-  BcOptions resume;
-  resume.resume = true;
-  BcConfig other = tiny_config(1);
-  other.source = "changed";
-  EXPECT_THROW(train_bc(other, data, dir, resume), Error);
+  BcConfig c = tiny_config(1);
+  c.source = bc_config_yaml(c);
+  train_bc(c, data, dir);
+  BcConfig other = c;
+  other.learning_rate = 5e-4;
+  other.source = bc_config_yaml(other);
+  EXPECT_EQ(error_of([&] { train_bc(other, data, dir, resuming()); }),
+            "cannot resume: optimizer.learning_rate is 0.001 in the run but 0.0005 in the given config");
+  // a comment, other formatting and another thread count change nothing
+  BcConfig same = c;
+  same.epochs = 2;
+  same.threads = 2;
+  same.source = "# edited\n" + bc_config_yaml(same) + "# end\n";
+  EXPECT_TRUE(train_bc(same, data, dir, resuming()).complete);
   const std::string other_data = testing::write_tiny_dataset("refuse2", 8, 9);
-  EXPECT_THROW(train_bc(tiny_config(1), other_data, dir, resume), Error);
+  EXPECT_NE(error_of([&] { train_bc(same, other_data, dir, resuming()); }).find("another data set"), std::string::npos);
+}
+
+TEST(BehaviorCloning, ConfigRoundTripsThroughYaml) {
+  BcConfig c = tiny_config(7);
+  c.learning_rate = 0.1;
+  c.decay_factor = 0.3;
+  c.seed = 12345;
+  c.chunk_size = 24;
+  const BcConfig back = parse_bc_config(bc_config_yaml(c), "test");
+  EXPECT_NO_THROW(check_resumable(c, back, 0, false));
+  EXPECT_EQ(back.learning_rate, 0.1);
+  EXPECT_EQ(back.decay_factor, 0.3);
+  EXPECT_EQ(back.seed, 12345u);
+  EXPECT_EQ(back.chunk_size, 24);
+  EXPECT_EQ(back.epochs, 7);
+}
+
+// A folder with best.pt and metrics.csv but no last.pt is still another run's folder.
+TEST(BehaviorCloning, FolderWithRunFilesIsRefusedUnlessForced) {
+  const std::string data = testing::write_tiny_dataset("folder", 8, 8);
+  const std::string dir = fresh_dir("folder");
+  fs::create_directories(dir);
+  write_file_atomically(dir + "/best.pt", "old");
+  write_file_atomically(dir + "/metrics.csv", "old");
+  write_file_atomically(dir + "/notes.txt", "the user's");
+  EXPECT_EQ(error_of([&] { train_bc(tiny_config(1), data, dir); }),
+            dir +
+                " already holds a run (best.pt, metrics.csv, notes.txt): add --resume to continue it, --force to "
+                "start over, or choose another --out");
+  EXPECT_NE(error_of([&] { train_bc(tiny_config(1), data, dir, resuming()); }).find("no run to resume"),
+            std::string::npos);
+  BcOptions force;
+  force.force = true;
+  EXPECT_TRUE(train_bc(tiny_config(1), data, dir, force).complete);
+  EXPECT_EQ(read_checkpoint_meta(dir + "/best.pt").epoch, 1) << "best.pt is this run's";
+  EXPECT_EQ(read_file(dir + "/notes.txt"), "the user's") << "files that are not the run's stay";
+}
+
+TEST(BehaviorCloning, FolderLockedByAnotherWriterIsRefused) {
+  const std::string data = testing::write_tiny_dataset("locked", 8, 8);
+  const std::string dir = fresh_dir("locked");
+  const OutputLock other(dir, OutputLock::Target::Folder);
+  EXPECT_NE(error_of([&] { train_bc(tiny_config(1), data, dir); }).find("being written by another process"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/last.pt"));
+}
+
+TEST(BehaviorCloning, UnfinishedCollectionIsRefused) {
+  const std::string partial = testing::write_unfinished_tiny_dataset("unfinished");
+  const std::string message = error_of([&] { train_bc(tiny_config(1), partial, fresh_dir("unfinished")); });
+  EXPECT_EQ(message.rfind(partial + ": an unfinished collection", 0), 0u) << message;
+  EXPECT_NE(message.find("socnav collect"), std::string::npos) << message;
+  EXPECT_NE(message.find("--resume"), std::string::npos) << message;
+}
+
+// 3 episodes: none is held out (every 4th is).
+TEST(BehaviorCloning, WithNothingHeldOutLossesAreNaNAndBestFollowsTrainingLoss) {
+  const std::string data = testing::write_tiny_dataset("noeval", 3, 8);
+  const std::string dir = fresh_dir("noeval");
+  BcStart start;
+  BcOptions o;
+  o.on_start = [&](const BcStart& s) { start = s; };
+  const BcSummary s = train_bc(tiny_config(3), data, dir, o);
+  EXPECT_EQ(start.eval_pairs, 0);
+  EXPECT_EQ(start.train_pairs, 24);
+  int lowest = 0;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE(std::isnan(s.history[std::size_t(i)].eval_total.mean));
+    if (s.history[std::size_t(i)].train_total.mean < s.history[std::size_t(lowest)].train_total.mean) lowest = i;
+  }
+  EXPECT_EQ(s.best_epoch, lowest + 1);
+  EXPECT_EQ(s.best_eval_total, s.history[std::size_t(lowest)].train_total.mean);
+  // metrics.csv: the six held-out columns (9th to 14th) are empty
+  std::istringstream csv(read_file(dir + "/metrics.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::getline(csv, line);
+  std::vector<std::string> fields;
+  std::stringstream row(line);
+  for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+  ASSERT_EQ(fields.size(), 15u) << line;
+  for (std::size_t i = 8; i < 14; ++i) EXPECT_EQ(fields[i], "") << i;
+  EXPECT_NE(fields[6], "");
+}
+
+// 10 slow batches (warm-up), then 40 fast ones: the rate is that of the fast ones.
+TEST(BehaviorCloning, ThroughputFollowsRecentBatches) {
+  ThroughputMeter meter(32);
+  EXPECT_EQ(meter.samples_per_s(), 0.0);
+  for (int i = 0; i < 10; ++i) meter.add(64, 1.0);
+  EXPECT_DOUBLE_EQ(meter.samples_per_s(), 64.0);
+  for (int i = 0; i < 40; ++i) meter.add(64, 0.1);
+  EXPECT_NEAR(meter.samples_per_s(), 640.0, 1e-9);
+}
+
+// Progress comes after every batch, with the batch count of the epoch.
+TEST(BehaviorCloning, ReportsProgressWithinTheEpoch) {
+  const std::string data = testing::write_tiny_dataset("progress", 8, 10);  // 60 train pairs, 4 batches
+  std::vector<BcProgress> seen;
+  BcOptions o;
+  o.on_batch = [&](const BcProgress& p) { seen.push_back(p); };
+  train_bc(tiny_config(2), data, fresh_dir("progress"), o);
+  ASSERT_EQ(seen.size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i) {
+    EXPECT_EQ(seen[i].epoch, int(i / 4) + 1);
+    EXPECT_EQ(seen[i].batch, std::int64_t(i % 4) + 1);
+    EXPECT_EQ(seen[i].batches, 4);
+    EXPECT_GT(seen[i].samples_per_s, 0.0);
+  }
+  EXPECT_GT(seen[0].seconds_left, 0.0);
 }
 
 TEST(BehaviorCloning, ConfigFilesLoadAndBadValuesAreNamed) {

@@ -29,13 +29,7 @@ inline data::Sample tiny_sample(Rng& rng, int height, int width) {
   return s;
 }
 
-/// `episodes` episodes of `per_episode` pairs; every 4th episode is held out.
-inline std::string write_tiny_dataset(const std::string& name, int episodes = 20, int per_episode = 12, int height = 50,
-                                      int width = 80) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("socnav_tiny_" + name + ".h5")).string();
-  std::filesystem::remove(path);
-  std::filesystem::remove(path + ".partial");
-  data::DatasetWriter writer(path, {height, width}, {{"purpose", "test"}});
+inline void append_tiny_episodes(data::DatasetWriter& writer, int episodes, int per_episode, int height, int width) {
   Rng rng(99);
   for (int e = 0; e < episodes; ++e) {
     for (int k = 0; k < per_episode; ++k) {
@@ -47,8 +41,32 @@ inline std::string write_tiny_dataset(const std::string& name, int episodes = 20
     }
     writer.end_episode();
   }
-  writer.finish();
+}
+
+inline std::string tiny_dataset_path(const std::string& name) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("socnav_tiny_" + name + ".h5")).string();
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + ".partial");
   return path;
+}
+
+/// `episodes` episodes of `per_episode` pairs; every 4th episode is held out. Marked
+/// complete, as the collector marks a finished collection.
+inline std::string write_tiny_dataset(const std::string& name, int episodes = 20, int per_episode = 12, int height = 50,
+                                      int width = 80) {
+  const std::string path = tiny_dataset_path(name);
+  data::DatasetWriter writer(path, {height, width}, {{"purpose", "test"}});
+  append_tiny_episodes(writer, episodes, per_episode, height, width);
+  writer.finish({{"complete", "true"}});
+  return path;
+}
+
+/// The `.partial` file that an interrupted collection leaves; returns its path.
+inline std::string write_unfinished_tiny_dataset(const std::string& name) {
+  const std::string path = tiny_dataset_path(name);
+  data::DatasetWriter writer(path, {50, 80}, {{"purpose", "test"}});
+  append_tiny_episodes(writer, 4, 8, 50, 80);
+  return path + ".partial";
 }
 
 }  // namespace socnav::learn::testing

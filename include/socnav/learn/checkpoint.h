@@ -25,6 +25,10 @@ struct CheckpointMeta {
   std::vector<std::vector<double>> history;
   double best_eval = 0.0;
   std::int64_t best_epoch = 0;
+  /// A run stopped inside epoch `epoch + 1`: the training batches done in it and their
+  /// rows of numbers (losses), so that a resumed run gives the same epoch statistics.
+  std::int64_t batch = 0;
+  std::vector<std::vector<double>> partial;
 };
 
 void save_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
