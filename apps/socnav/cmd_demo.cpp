@@ -91,7 +91,7 @@ void add_demo_command(CLI::App& app, const GlobalOptions& global) {
     if (opts->expert_only) return;
     const std::string data = opts->out + "/expert.h5";
     collect_dataset(global, paths.resolve("collect", opts->collect), data, false, 0);
-    train_behavior_cloning(paths.resolve("train", opts->train), data, opts->out + "/bc", false);
+    train_behavior_cloning({paths.resolve("train", opts->train), data, opts->out + "/bc", false, false, std::nullopt});
   });
 }
 

@@ -1,8 +1,11 @@
 #include <fmt/format.h>
+#include <signal.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <atomic>
-#include <csignal>
+#include <chrono>
+#include <cmath>
 #include <iostream>
 
 #include "commands.h"
@@ -10,12 +13,54 @@
 #include "socnav/eval/line_plot.h"
 #include "socnav/learn/behavior_cloning.h"
 #include "socnav/learn/model_info.h"
+#include "socnav/sim/config.h"
 
 namespace socnav::app {
 namespace {
 
-std::atomic<bool> g_stop{false};  // set by SIGINT/SIGTERM; polled between epochs
-void on_signal(int) { g_stop = true; }
+// SIGINT/SIGTERM: the first asks for a clean stop after the current batch, the second
+// quits at once. Only async-signal-safe calls here.
+std::atomic<int> g_signals{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_signal(int) {
+  if (g_signals.fetch_add(1) > 0) _exit(130);
+  static const char message[] = "train-bc: stopping after the current batch (Ctrl-C again to quit at once)\n";
+  const ssize_t written = write(STDERR_FILENO, message, sizeof message - 1);
+  (void)written;
+}
+
+/// Installs on_signal for the lifetime of the object, then puts the old handlers back.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    g_signals = 0;
+    struct sigaction action = {};
+    action.sa_handler = on_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  bool requested() const { return g_signals.load() > 0; }
+
+ private:
+  struct sigaction old_int_ = {}, old_term_ = {};
+};
+
+int checked_threads(int threads) {
+  if (threads < 1 || threads > 256) {
+    throw Error("--threads " + std::to_string(threads) + " is outside the allowed range [1, 256]");
+  }
+  return threads;
+}
+
+std::string loss_text(double v) { return std::isnan(v) ? "n/a" : fmt::format("{:.5f}", v); }
 
 eval::Series series(const std::string& name, double r, double g, double b, const std::vector<learn::EpochMetrics>& h,
                     learn::LossStats learn::EpochMetrics::*field) {
@@ -28,77 +73,116 @@ eval::Series series(const std::string& name, double r, double g, double b, const
   return s;
 }
 
-/// The paper's Fig. 6: mean +- one standard deviation over batches, per task and split.
+/// The paper's Fig. 6: mean +- one standard deviation over batches, per task and split
+/// (the held-out curves only when something is held out).
 void write_loss_plot(const std::string& path, const std::vector<learn::EpochMetrics>& h) {
   using M = learn::EpochMetrics;
+  const bool held_out = !std::isnan(h.back().eval_total.mean);
   eval::PlotPanel action{
-      "action loss (MSE)",
-      "epoch",
-      "loss",
-      true,
-      {series("train", 0.1, 0.45, 0.8, h, &M::train_action), series("held out", 0.9, 0.4, 0.1, h, &M::eval_action)}};
-  eval::PlotPanel force{"social force loss (MSE)",
-                        "epoch",
-                        "loss",
-                        true,
-                        {series("train", 0.1, 0.45, 0.8, h, &M::train_social_force),
-                         series("held out", 0.9, 0.4, 0.1, h, &M::eval_social_force)}};
+      "action loss (MSE)", "epoch", "loss", true, {series("train", 0.1, 0.45, 0.8, h, &M::train_action)}};
+  eval::PlotPanel force{
+      "social force loss (MSE)", "epoch", "loss", true, {series("train", 0.1, 0.45, 0.8, h, &M::train_social_force)}};
+  if (held_out) {
+    action.series.push_back(series("held out", 0.9, 0.4, 0.1, h, &M::eval_action));
+    force.series.push_back(series("held out", 0.9, 0.4, 0.1, h, &M::eval_social_force));
+  }
   eval::write_line_plot(path, {action, force});
+}
+
+/// Prints where training stands at most every `every_s` seconds.
+class ProgressLine {
+ public:
+  explicit ProgressLine(double every_s) : every_s_(every_s) {}
+  void batch(const learn::BcProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < every_s_ || p.batch == p.batches) return;
+    last_ = now;
+    spdlog::info("train-bc: epoch {:>3}/{}  batch {}/{}  {:.0f} samples/s  {:.0f} s left", p.epoch, p.epochs, p.batch,
+                 p.batches, p.samples_per_s, p.seconds_left);
+  }
+  void epoch_done() { last_ = std::chrono::steady_clock::now(); }
+
+ private:
+  double every_s_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+void report_start(const learn::BcStart& s, const learn::BcConfig& config) {
+  if (s.epochs_done > 0 || s.batches_done > 0) {
+    spdlog::info("train-bc: resuming after epoch {}, batch {}", s.epochs_done, s.batches_done);
+  }
+  spdlog::info("train-bc: {} train / {} held-out pairs, {} epochs, {} thread{}", s.train_pairs, s.eval_pairs,
+               config.epochs, config.threads, config.threads == 1 ? "" : "s");
+  if (s.eval_pairs == 0) {
+    spdlog::warn(
+        "train-bc: the data set holds no held-out pairs: held-out losses are n/a and best.pt follows the training "
+        "loss");
+  }
 }
 
 }  // namespace
 
-void train_behavior_cloning(const std::string& config_path, const std::string& data, const std::string& out,
-                            bool resume) {
-  const learn::BcConfig config = learn::load_bc_config(config_path);
-  g_stop = false;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+void train_behavior_cloning(const TrainBcRequest& r) {
+  learn::BcConfig config = learn::load_bc_config(r.config_path);
+  if (r.threads) config.threads = checked_threads(*r.threads);
+  const StopOnSignal stop;
+  ProgressLine progress(2.0);
   learn::BcOptions options;
-  options.resume = resume;
-  options.should_stop = [] { return g_stop.load(); };
-  options.on_epoch = [&](const std::vector<learn::EpochMetrics>& h) {
+  options.resume = r.resume;
+  options.force = r.force;
+  options.should_stop = [&] { return stop.requested(); };
+  options.on_start = [&](const learn::BcStart& s) { report_start(s, config); };
+  options.on_batch = [&](const learn::BcProgress& p) { progress.batch(p); };
+  options.on_epoch = [&](const std::vector<learn::EpochMetrics>& h, const learn::BcProgress& p) {
     const learn::EpochMetrics& m = h.back();
-    double seconds = 0;
-    for (const auto& e : h) seconds += e.seconds;
-    const double left = seconds / double(h.size()) * (config.epochs - m.epoch);
     spdlog::info(
-        "train-bc: epoch {:>3}/{}  lr {:.2e}  action {:.5f} / {:.5f}  social force {:.5f} / {:.5f} "
-        "(train / held out)  {:.1f} s/epoch, {:.0f} s left",
-        m.epoch, config.epochs, m.learning_rate, m.train_action.mean, m.eval_action.mean, m.train_social_force.mean,
-        m.eval_social_force.mean, m.seconds, left);
-    write_loss_plot(out + "/losses.png", h);
+        "train-bc: epoch {:>3}/{}  lr {:.2e}  action {} / {}  social force {} / {} (train / held out)  {:.1f} s/epoch, "
+        "{:.0f} s left",
+        m.epoch, config.epochs, m.learning_rate, loss_text(m.train_action.mean), loss_text(m.eval_action.mean),
+        loss_text(m.train_social_force.mean), loss_text(m.eval_social_force.mean), m.seconds, p.seconds_left);
+    write_loss_plot(r.out + "/losses.png", h);
+    progress.epoch_done();
   };
-  const learn::BcSummary s = learn::train_bc(config, data, out, options);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  const learn::BcSummary s = learn::train_bc(config, r.data, r.out, options);
   if (!s.complete) {
-    spdlog::warn("train-bc: stopped after epoch {}; add --resume to continue", s.history.back().epoch);
-    throw Error("training interrupted");
+    const std::string where = s.stopped_batch == 0 ? fmt::format("after epoch {}", s.stopped_epochs)
+                                                   : fmt::format("in epoch {} after batch {}/{}", s.stopped_epochs + 1,
+                                                                 s.stopped_batch, s.batches_per_epoch);
+    throw Interrupted("train-bc: stopped " + where + " (" + r.out + "/last.pt); add --resume to continue");
   }
   const learn::EpochMetrics& last = s.history.back();
+  const std::string best = s.eval_pairs > 0 ? fmt::format("held-out total {:.5f}", s.best_eval_total)
+                                            : fmt::format("training total {:.5f}; nothing held out", s.best_eval_total);
   spdlog::info(
-      "train-bc: done, {} train / {} held-out pairs, {:.0f} samples/s; final held-out action {:.5f}, "
-      "social force {:.5f}; best epoch {} (held-out total {:.5f}) -> {}/best.pt, {}/losses.png",
-      s.train_pairs, s.eval_pairs, s.train_samples_per_s, last.eval_action.mean, last.eval_social_force.mean,
-      s.best_epoch, s.best_eval_total, out, out);
+      "train-bc: done, {} train / {} held-out pairs, {:.0f} samples/s; final held-out action {}, "
+      "social force {}; best epoch {} ({}) -> {}/best.pt, {}/losses.png",
+      s.train_pairs, s.eval_pairs, s.train_samples_per_s, loss_text(last.eval_action.mean),
+      loss_text(last.eval_social_force.mean), s.best_epoch, best, r.out, r.out);
 }
 
-void add_train_bc_command(CLI::App& app, const GlobalOptions&) {
+void add_train_bc_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
-    std::string config, data, out;
-    bool resume = false;
+    TrainBcRequest request;
+    int threads = 0;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("train-bc", "behavior cloning of the generator from the expert data set");
-  cmd->add_option("--config", opts->config, "training preset (configs/train/bc_*.yaml)")->required();
-  cmd->add_option("--data", opts->data, "expert data set (.h5)")->required();
-  cmd->add_option("--out", opts->out, "run folder: metrics.csv, losses.png, checkpoints")->required();
-  cmd->add_flag("--resume", opts->resume, "continue the interrupted run in --out");
-  cmd->callback([opts] { train_behavior_cloning(opts->config, opts->data, opts->out, opts->resume); });
+  cmd->add_option("--config", opts->request.config_path, "training preset name (configs/train/) or YAML file")
+      ->required();
+  cmd->add_option("--data", opts->request.data, "expert data set (.h5)")->required();
+  cmd->add_option("--out", opts->request.out, "run folder: metrics.csv, losses.png, checkpoints")->required();
+  auto* threads = cmd->add_option("--threads", opts->threads, "worker threads, 1 to 256 (default: the config's)");
+  cmd->add_flag("--resume", opts->request.resume, "continue the run in --out (it may be given more epochs)");
+  cmd->add_flag("--force", opts->request.force, "remove the run files in --out and start over");
+  cmd->callback([opts, threads, &global] {
+    TrainBcRequest r = opts->request;
+    r.config_path = sim::ConfigPaths{global.configs_dir}.resolve("train", r.config_path);
+    if (threads->count() > 0) r.threads = opts->threads;
+    train_behavior_cloning(r);
+  });
 }
 
-void add_model_command(CLI::App& app, const GlobalOptions&) {
+void add_model_command(CLI::App& app, const GlobalOptions& global) {
   auto* cmd = app.add_subcommand("model", "the generator network");
   cmd->require_subcommand(1);
   struct Options {
@@ -107,24 +191,33 @@ void add_model_command(CLI::App& app, const GlobalOptions&) {
   };
   auto opts = std::make_shared<Options>();
   auto* info = cmd->add_subcommand("info", "parameters, FLOPs and single-sample latency of the generator");
-  info->add_option("--config", opts->config, "training preset whose model to describe");
-  info->add_option("--checkpoint", opts->checkpoint, "or a checkpoint's model");
-  info->add_option("--width", opts->width, "input width in pixels")->capture_default_str();
-  info->add_option("--height", opts->height, "input height in pixels")->capture_default_str();
-  info->add_option("--threads", opts->threads, "threads for the latency measurement")->capture_default_str();
-  info->callback([opts] {
+  info->add_option("--config", opts->config,
+                   "training preset name (configs/train/) or YAML file whose model to describe");
+  info->add_option("--checkpoint", opts->checkpoint, "or a checkpoint's model (its own input size)");
+  auto* width = info->add_option("--width", opts->width, "input width in pixels")->capture_default_str();
+  auto* height = info->add_option("--height", opts->height, "input height in pixels")->capture_default_str();
+  info->add_option("--threads", opts->threads, "threads for the latency measurement, 1 to 256")->capture_default_str();
+  info->callback([opts, width, height, &global] {
+    const int threads = checked_threads(opts->threads);
+    if (!opts->checkpoint.empty() && (!opts->config.empty() || width->count() > 0 || height->count() > 0)) {
+      throw Error("--checkpoint " + opts->checkpoint +
+                  ": a checkpoint has its own model and input size; leave out --config, --width and --height");
+    }
     learn::GeneratorConfig g;
-    if (!opts->config.empty()) g = learn::load_bc_config(opts->config).model;
+    if (!opts->config.empty()) {
+      g = learn::load_bc_config(sim::ConfigPaths{global.configs_dir}.resolve("train", opts->config)).model;
+    }
     g.width_px = opts->width;
     g.height_px = opts->height;
-    const learn::ModelInfo m = opts->checkpoint.empty() ? learn::describe(g, opts->threads)
-                                                        : learn::describe_checkpoint(opts->checkpoint, opts->threads);
+    g.validate();
+    const learn::ModelInfo m =
+        opts->checkpoint.empty() ? learn::describe(g, threads) : learn::describe_checkpoint(opts->checkpoint, threads);
     std::cout << fmt::format("generator for {} x {} depth + desired force\n", m.config.width_px, m.config.height_px);
     for (const auto& [name, count] : m.parameters_by_layer) std::cout << fmt::format("  {:<16} {:>8}\n", name, count);
     std::cout << fmt::format("parameters      {:>10}\nFLOPs/forward   {:>10}  ({:.1f} MFLOPs)\n", m.parameters, m.flops,
                              m.flops / 1e6);
     std::cout << fmt::format("latency         {:>10.3f} ms per decision (median of {}, batch 1, {} thread{})\n",
-                             m.latency_ms, m.latency_runs, opts->threads, opts->threads == 1 ? "" : "s");
+                             m.latency_ms, m.latency_runs, threads, threads == 1 ? "" : "s");
   });
 }
 

@@ -2,6 +2,7 @@
 // One function per subcommand registers its flags; flags live only in apps/.
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 
 namespace socnav::app {
@@ -13,8 +14,13 @@ struct GlobalOptions {
 /// The work behind `socnav collect` and `socnav train-bc`, which the demo runs too.
 void collect_dataset(const GlobalOptions& global, const std::string& config_path, const std::string& out, bool resume,
                      int threads);
-void train_behavior_cloning(const std::string& config_path, const std::string& data, const std::string& out,
-                            bool resume);
+struct TrainBcRequest {
+  std::string config_path, data, out;
+  bool resume = false;         ///< continue the run in `out`
+  bool force = false;          ///< remove the run files in `out` and start over
+  std::optional<int> threads;  ///< instead of the config's
+};
+void train_behavior_cloning(const TrainBcRequest& request);
 
 void add_scenarios_command(CLI::App& app, const GlobalOptions& global);
 void add_simulate_command(CLI::App& app, const GlobalOptions& global);

@@ -3,6 +3,7 @@
 // like blob left or right of centre pushes the social force sideways, and the action is
 // the desired force plus that push.
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
