@@ -4,6 +4,8 @@
 // 8,000 pairs in under 30 minutes, i.e. at least 890 samples/s; under 2 ms per decision.
 // BM_TrainBcShared: `train_bc` itself with 1 and 2 threads, on an idle machine and
 // beside a busy process (a forked child spinning on one core), as on a shared computer.
+// BM_IntraOpShared: the same steps the old way, whole batches on LibTorch's own threads,
+// for comparison on the same machine at the same time.
 
 #include <benchmark/benchmark.h>
 #include <malloc.h>
@@ -11,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "socnav/core/rng.h"
@@ -128,8 +131,43 @@ void BM_TrainBcShared(benchmark::State& state) {
   state.counters["busy_over_idle"] = busy / idle;
 }
 
+/// Samples per second of 16 training steps of 64 on LibTorch's `threads` intra-op threads.
+double intra_op_samples_per_s(int threads) {
+  torch::set_num_threads(threads);
+  torch::manual_seed(1);
+  Generator g(GeneratorConfig{});
+  torch::optim::RMSprop opt(g->parameters(), torch::optim::RMSpropOptions(1e-4));
+  const torch::Tensor depth = torch::rand({64, 1, 50, 80}) * 3.5, desired = torch::rand({64, 2});
+  const torch::Tensor action = torch::rand({64, 2}), force = torch::rand({64, 2});
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 16; ++i) {
+    const GeneratorOutput out = g->forward(depth, desired);
+    const torch::Tensor loss = torch::mse_loss(out.action_mean, action) + torch::mse_loss(out.social_force, force);
+    opt.zero_grad();
+    loss.backward();
+    opt.step();
+  }
+  return 16 * 64 / std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void BM_IntraOpShared(benchmark::State& state) {
+  const int threads = int(state.range(0));
+  intra_op_samples_per_s(threads);  // warm-up
+  double idle = 0, busy = 0;
+  for (auto _ : state) {
+    idle = intra_op_samples_per_s(threads);
+    const BusyProcess competitor;
+    busy = intra_op_samples_per_s(threads);
+  }
+  state.counters["threads"] = threads;
+  state.counters["idle_samples_per_s"] = idle;
+  state.counters["busy_samples_per_s"] = busy;
+  state.counters["busy_over_idle"] = busy / idle;
+}
+
 }  // namespace
 
+BENCHMARK(BM_IntraOpShared)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_TrainBcShared)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_TrainStep)
     ->Args({64, 2, 24})
