@@ -1,13 +1,14 @@
 #include "socnav/learn/behavior_cloning.h"
 
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "batch_stream.h"
 #include "socnav/core/error.h"
