@@ -23,10 +23,11 @@ target_include_directories(sensors_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 socnav_test(expert_test SOURCES expert/labels_test.cpp LIBS socnav::expert)
 socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect socnav::data)
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp
+                             learn/chunked_gradient_test.cpp
             LIBS socnav::learn socnav::data)
 socnav_test(app_test SOURCES app/cli_test.cpp app/collect_cli_test.cpp app/pipeline_test.cpp app/trajectory_test.cpp
-                            app/scenarios_cli_test.cpp
-            LIBS socnav::eval socnav::expert socnav_front_end nlohmann_json::nlohmann_json)
+                            app/scenarios_cli_test.cpp app/train_cli_test.cpp
+            LIBS socnav::eval socnav::expert socnav::data socnav_front_end nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE SOCNAV_LEARN_BINARY="$<TARGET_FILE:socnav-learn>"
                                             SOCNAV_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(app_test socnav socnav-learn)

@@ -110,7 +110,8 @@ void run_demo(const GlobalOptions& global, const DemoOptions& o) {
       collect_dataset(global, {o.collect, data, o.resume && fs::exists(data + ".partial"), false, 0});
     }
     const std::string bc = o.out + "/bc";
-    train_behavior_cloning(paths.resolve("train", o.train), data, bc, o.resume && fs::exists(bc + "/last.pt"));
+    train_behavior_cloning({paths.resolve("train", o.train), data, bc, o.resume && fs::exists(bc + "/last.pt"), false,
+                            std::nullopt});
   } catch (const Interrupted&) {
     throw Interrupted("demo stopped; `socnav demo --out " + o.out + " --resume` continues it");
   }

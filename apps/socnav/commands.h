@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "socnav/core/error.h"
@@ -41,8 +42,13 @@ struct CollectRequest {
 
 /// The work behind `socnav collect` and `socnav train-bc`, which the demo runs too.
 void collect_dataset(const GlobalOptions& global, const CollectRequest& request);
-void train_behavior_cloning(const std::string& config_path, const std::string& data, const std::string& out,
-                            bool resume);
+struct TrainBcRequest {
+  std::string config_path, data, out;
+  bool resume = false;         ///< continue the run in `out`
+  bool force = false;          ///< remove the run files in `out` and start over
+  std::optional<int> threads;  ///< instead of the config's
+};
+void train_behavior_cloning(const TrainBcRequest& request);
 
 // the commands of socnav (main.cpp), which links no LibTorch
 void add_scenarios_command(CLI::App& app, const GlobalOptions& global);

@@ -5,7 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <csignal>
+#include <signal.h>
 #include <cstring>
 #include <string>
 
@@ -18,12 +18,15 @@ class InterruptGuard {
   explicit InterruptGuard(const std::string& first_notice) {
     state().requests = 0;
     std::strncpy(state().notice, (first_notice + "\n").c_str(), sizeof state().notice - 1);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    struct sigaction action = {};
+    action.sa_handler = on_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
   }
   ~InterruptGuard() {
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
   }
   InterruptGuard(const InterruptGuard&) = delete;
   InterruptGuard& operator=(const InterruptGuard&) = delete;
@@ -40,6 +43,8 @@ class InterruptGuard {
     static State s;
     return s;
   }
+
+  struct sigaction old_int_ = {}, old_term_ = {};
 
   static void on_signal(int) {
     // only async-signal-safe calls here: write and _exit
