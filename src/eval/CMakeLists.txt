@@ -1,4 +1,5 @@
 socnav_module(eval
-  SOURCES line_plot.cpp trajectory_figure.cpp trajectory_io.cpp
+  SOURCES canvas.cpp figures.cpp line_plot.cpp metrics.cpp report.cpp statistics.cpp trajectory_figure.cpp
+          trajectory_io.cpp
   DEPENDS socnav::sim
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json PkgConfig::CAIRO)

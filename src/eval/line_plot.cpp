@@ -1,14 +1,11 @@
 #include "socnav/eval/line_plot.h"
 
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 
+#include "canvas.h"
 #include "socnav/core/error.h"
-#include "socnav/core/io.h"
 
 namespace socnav::eval {
 namespace {
@@ -48,30 +45,6 @@ Axes fit(const PlotPanel& p, double ox, double oy) {
   return {x0, x1, y0 - pad, y1 + pad, p.log_y, ox, oy};
 }
 
-void text(cairo_t* cr, double x, double y, const std::string& s, double size, double align = 0.0) {
-  cairo_set_font_size(cr, size);
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
-  cairo_move_to(cr, x - align * e.width, y);
-  cairo_show_text(cr, s.c_str());
-}
-
-// about five round tick values (1, 2 or 5 times a power of ten) covering [lo, hi]
-std::vector<double> nice_ticks(double lo, double hi) {
-  const double raw = (hi - lo) / 5.0;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  const double step = magnitude * (raw / magnitude < 1.5 ? 1.0 : raw / magnitude < 3.5 ? 2.0 : 5.0);
-  std::vector<double> ticks;
-  for (double t = std::ceil(lo / step) * step; t <= hi + 1e-9 * step; t += step) ticks.push_back(t);
-  return ticks;
-}
-
-std::string tick_label(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, std::abs(v) >= 1e4 || (std::abs(v) < 1e-2 && v != 0) ? "%.0e" : "%g", v);
-  return buf;
-}
-
 void draw_axes(cairo_t* cr, const PlotPanel& p, const Axes& a) {
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 1.0);
@@ -91,16 +64,16 @@ void draw_axes(cairo_t* cr, const PlotPanel& p, const Axes& a) {
     cairo_line_to(cr, a.ox + kPanelW - kRight, y);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    text(cr, a.ox + kLeft - 6, y + 4, tick_label(t), 11, 1.0);
+    draw_text(cr, a.ox + kLeft - 6, y + 4, tick_label(t), 11, 1.0);
   }
   for (const double v : nice_ticks(a.x0, a.x1))
-    text(cr, a.px(v), a.oy + kPanelH - kBottom + 16, tick_label(v), 11, 0.5);
-  text(cr, a.ox + kPanelW / 2, a.oy + 22, p.title, 15, 0.5);
-  text(cr, a.ox + (kLeft + kPanelW - kRight) / 2, a.oy + kPanelH - 12, p.x_label, 12, 0.5);
+    draw_text(cr, a.px(v), a.oy + kPanelH - kBottom + 16, tick_label(v), 11, 0.5);
+  draw_text(cr, a.ox + kPanelW / 2, a.oy + 22, p.title, 15, 0.5);
+  draw_text(cr, a.ox + (kLeft + kPanelW - kRight) / 2, a.oy + kPanelH - 12, p.x_label, 12, 0.5);
   cairo_save(cr);
   cairo_translate(cr, a.ox + 16, a.oy + (kTop + kPanelH - kBottom) / 2);
   cairo_rotate(cr, -0.5 * 3.14159265358979323846);
-  text(cr, 0, 0, p.y_label, 12, 0.5);
+  draw_text(cr, 0, 0, p.y_label, 12, 0.5);
   cairo_restore(cr);
 }
 
@@ -134,32 +107,22 @@ void draw_series(cairo_t* cr, const Series& s, const Axes& a) {
 
 void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels) {
   if (panels.empty()) throw Error(path + ": a plot needs at least one panel");
-  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, int(kPanelW * panels.size()), int(kPanelH)),
-      &cairo_surface_destroy);
-  cairo_t* cr = cairo_create(surface.get());
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  for (std::size_t i = 0; i < panels.size(); ++i) {
-    const Axes a = fit(panels[i], double(i) * kPanelW, 0.0);
-    draw_axes(cr, panels[i], a);
-    for (const Series& s : panels[i].series) draw_series(cr, s, a);
-    // legend, top right
-    double y = a.oy + kTop + 18;
-    for (const Series& s : panels[i].series) {
-      cairo_set_source_rgb(cr, s.r, s.g, s.b);
-      cairo_rectangle(cr, a.ox + kPanelW - kRight - 150, y - 9, 18, 10);
-      cairo_fill(cr);
-      cairo_set_source_rgb(cr, 0, 0, 0);
-      text(cr, a.ox + kPanelW - kRight - 126, y, s.name, 12);
-      y += 17;
+  write_canvas(path, int(kPanelW * panels.size()), int(kPanelH), [&](cairo_t* cr) {
+    for (std::size_t i = 0; i < panels.size(); ++i) {
+      const Axes a = fit(panels[i], double(i) * kPanelW, 0.0);
+      draw_axes(cr, panels[i], a);
+      for (const Series& s : panels[i].series) draw_series(cr, s, a);
+      // legend, top right
+      double y = a.oy + kTop + 18;
+      for (const Series& s : panels[i].series) {
+        cairo_set_source_rgb(cr, s.r, s.g, s.b);
+        cairo_rectangle(cr, a.ox + kPanelW - kRight - 150, y - 9, 18, 10);
+        cairo_fill(cr);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        draw_text(cr, a.ox + kPanelW - kRight - 126, y, s.name, 12);
+        y += 17;
+      }
     }
-  }
-  cairo_destroy(cr);
-  replace_file_atomically(path, [&](const std::string& tmp) {
-    const cairo_status_t status = cairo_surface_write_to_png(surface.get(), tmp.c_str());
-    if (status != CAIRO_STATUS_SUCCESS) throw Error(path + ": cannot write PNG: " + cairo_status_to_string(status));
   });
 }
 

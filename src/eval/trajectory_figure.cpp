@@ -1,13 +1,12 @@
 #include "socnav/eval/trajectory_figure.h"
 
-#include <cairo.h>
-
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
+#include "canvas.h"
 #include "socnav/core/error.h"
-#include "socnav/core/io.h"
 
 namespace socnav::eval {
 namespace {
@@ -20,6 +19,7 @@ struct Bounds {
   double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
   double max_x = -std::numeric_limits<double>::infinity(), max_y = max_x;
   void add(const Vec2& p) {
+    if (!p.allFinite()) return;
     min_x = std::min(min_x, p.x());
     max_x = std::max(max_x, p.x());
     min_y = std::min(min_y, p.y());
@@ -63,15 +63,35 @@ void draw_path(cairo_t* cr, const View& v, const sim::Trajectory& t, std::size_t
     cairo_set_line_width(cr, 1.0 + 5.0 * double(k) / double(n - 1));
     const Vec2& p0 = t.frames[k - 1][agent].position;
     const Vec2& p1 = t.frames[k][agent].position;
+    // a numerical error's last frame would put the whole drawing in cairo's error state
+    if (!p0.allFinite() || !p1.allFinite()) continue;
     cairo_move_to(cr, v.px(p0), v.py(p0));
     cairo_line_to(cr, v.px(p1), v.py(p1));
     cairo_stroke(cr);
   }
   // the final footprint, to scale
   const auto& last = t.frames.back()[agent];
+  if (!last.position.allFinite()) return;
   cairo_set_line_width(cr, 1.5);
   cairo_arc(cr, v.px(last.position), v.py(last.position), v.scale * last.radius_m, 0, 2 * kPi);
   cairo_stroke(cr);
+}
+
+// the longest round length (1, 2, 5 or 10 m) under a quarter of the panel, 0.5 m when even 1 m is longer
+void draw_scale_bar(cairo_t* cr, const View& v, double x0, double y0) {
+  double length_m = 0.5;
+  for (const double l : {1.0, 2.0, 5.0, 10.0}) {
+    if (l * v.scale <= 0.25 * kPanelWidthPx) length_m = l;
+  }
+  const double x = x0 + 12, y = y0 + kPanelHeightPx - 12, len = length_m * v.scale;
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_line_width(cr, 2.0);
+  cairo_move_to(cr, x, y - 4);
+  cairo_line_to(cr, x, y);
+  cairo_line_to(cr, x + len, y);
+  cairo_line_to(cr, x + len, y - 4);
+  cairo_stroke(cr);
+  draw_text(cr, x + len + 6, y + 4, tick_label(length_m) + " m", 12);
 }
 
 void draw_panel(cairo_t* cr, const FigurePanel& panel, double x0, double y0) {
@@ -104,46 +124,43 @@ void draw_panel(cairo_t* cr, const FigurePanel& panel, double x0, double y0) {
     cairo_line_to(cr, v.px(goal) + 6, v.py(goal) - 6);
     cairo_stroke(cr);
   }
-  // a one-metre scale bar
+  draw_scale_bar(cr, v, x0, y0);
   cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_line_width(cr, 2.0);
-  cairo_move_to(cr, x0 + 12, y0 + kPanelHeightPx - 12);
-  cairo_line_to(cr, x0 + 12 + v.scale, y0 + kPanelHeightPx - 12);
-  cairo_stroke(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 12);
-  cairo_move_to(cr, x0 + 16 + v.scale, y0 + kPanelHeightPx - 8);
-  cairo_show_text(cr, "1 m");
   cairo_set_font_size(cr, 16);
   cairo_move_to(cr, x0 + 10, y0 + 20);
   cairo_show_text(cr, panel.title.c_str());
   cairo_restore(cr);
 }
 
+int clamp_columns(int columns, std::size_t panels) { return std::max(1, std::min(columns, int(panels))); }
+
+Vec2 panel_origin(std::size_t index, int columns) {
+  return {double(index % std::size_t(columns)) * kPanelWidthPx + 1,
+          double(index / std::size_t(columns)) * kPanelHeightPx + 1};
+}
+
 }  // namespace
 
 void write_trajectory_figure(const std::string& path, const std::vector<FigurePanel>& panels, int columns) {
   if (panels.empty()) throw Error(path + ": a figure needs at least one panel");
-  columns = std::max(1, std::min(columns, int(panels.size())));
+  columns = clamp_columns(columns, panels.size());
   const int rows = (int(panels.size()) + columns - 1) / columns;
-  cairo_surface_t* surface =
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, columns * kPanelWidthPx, rows * kPanelHeightPx);
-  cairo_t* cr = cairo_create(surface);
-  cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
-  cairo_paint(cr);
-  for (std::size_t i = 0; i < panels.size(); ++i) {
-    const double x0 = double(i % columns) * kPanelWidthPx, y0 = double(i / columns) * kPanelHeightPx;
-    draw_panel(cr, panels[i], x0 + 1, y0 + 1);
-  }
-  cairo_destroy(cr);
-  replace_file_atomically(path, [&](const std::string& tmp) {
-    const cairo_status_t status = cairo_surface_write_to_png(surface, tmp.c_str());
-    if (status != CAIRO_STATUS_SUCCESS) {
-      cairo_surface_destroy(surface);
-      throw Error(path + ": cannot write PNG: " + cairo_status_to_string(status));
+  write_canvas(path, columns * kPanelWidthPx, rows * kPanelHeightPx, [&](cairo_t* cr) {
+    // grey shows between the panels as a frame
+    cairo_set_source_rgb(cr, 0.8, 0.8, 0.8);
+    cairo_paint(cr);
+    for (std::size_t i = 0; i < panels.size(); ++i) {
+      const Vec2 o = panel_origin(i, columns);
+      draw_panel(cr, panels[i], o.x(), o.y());
     }
   });
-  cairo_surface_destroy(surface);
+}
+
+Vec2 trajectory_figure_pixel(const std::vector<FigurePanel>& panels, int columns, std::size_t index, const Vec2& p) {
+  assert(index < panels.size());
+  const Vec2 o = panel_origin(index, clamp_columns(columns, panels.size()));
+  const View v = fit_view(panels[index], o.x(), o.y());
+  return {v.px(p), v.py(p)};
 }
 
 }  // namespace socnav::eval

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Line plots with shaded +- one standard deviation bands (Cairo PNG), e.g. the paper's
+/// Line plots with shaded +- one standard deviation bands (Cairo; PNG or SVG by the file's extension), e.g. the paper's
 /// Fig. 6 of training losses per epoch.
 
 #include <string>
@@ -22,7 +22,7 @@ struct PlotPanel {
   std::vector<Series> series;
 };
 
-/// Writes the panels side by side as one PNG, atomically.
+/// Writes the panels side by side as one PNG or SVG (by `path`'s extension), atomically.
 void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels);
 
 }  // namespace socnav::eval

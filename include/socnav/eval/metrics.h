@@ -1,0 +1,89 @@
+#pragma once
+/// @file
+/// Per-episode metrics of a recorded `sim::Trajectory`: outcome, closest approach,
+/// travel time, path length, time inside intimate and personal space, smoothness and the
+/// social force the robot exerted on pedestrians. Definitions and units: docs/evaluation.md.
+///
+/// Between two recorded frames every agent is taken to move in a straight line at
+/// constant speed (linear interpolation), so the distance metrics are exact for that
+/// motion and do not depend on the control period.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "socnav/sim/config.h"
+#include "socnav/sim/episode.h"
+
+namespace socnav::eval {
+
+/// How an episode ended; `sim::EpisodeOutcome::Collision` split by what the robot touched.
+enum class Outcome { ReachedGoal, PedestrianCollision, WallCollision, Timeout, NumericalError };
+
+/// "reached_goal", "collision_pedestrian", "collision_wall", "timeout", "numerical_error".
+const char* to_string(Outcome outcome);
+
+struct MetricsConfig {
+  /// Intimate space: body surface to body surface, metres (Hall's proxemics, as HuNavSim).
+  double intimate_m = 0.45;
+  /// Personal space: body surface to body surface, metres.
+  double personal_m = 1.2;
+  /// The pedestrians' social force model, for the force the robot exerts on them.
+  sim::SocialForceParams social_force;
+  /// Factor of the social force in the pedestrians' dynamics (`PedestrianDynamics::k_soc`).
+  double k_soc = 6.0;
+
+  /// The metrics for worlds run with `sim`: its social force model and k_soc.
+  static MetricsConfig for_sim(const sim::SimConfig& sim);
+  /// Throws socnav::Error naming the field when a threshold is not positive and finite,
+  /// k_soc is negative, or intimate_m exceeds personal_m.
+  void validate() const;
+};
+
+/// One episode's metrics. SI units; times in seconds of simulated time.
+struct EpisodeMetrics {
+  std::string policy;
+  std::string scenario;
+  std::uint64_t seed = 0;
+  Outcome outcome = Outcome::Timeout;
+  /// Contacts begun (robot-pedestrian and robot-wall), from the trajectory's summary.
+  int collisions = 0;
+  /// Control steps recorded (frames - 1).
+  int steps = 0;
+  /// Simulated time from the first to the last frame.
+  double duration_s = 0.0;
+  /// Closest centre-to-centre robot-pedestrian distance over the episode (the paper's
+  /// min-dist); absent when the scenario has no pedestrian.
+  std::optional<double> min_dist_m;
+  /// Time to the goal; present only when the episode reached it.
+  std::optional<double> travel_time_s;
+  /// Length of the robot centre's polyline through the frames.
+  double path_length_m = 0.0;
+  /// Time during which the gap between the robot's body and the nearest pedestrian's body
+  /// (centre distance minus both radii) is below `intimate_m` / `personal_m`.
+  double intimate_time_s = 0.0;
+  double personal_time_s = 0.0;
+  /// Smoothness: mean over steps of |omega_k - omega_(k-1)| / dt, where omega_k is the
+  /// robot's heading change over step k divided by its duration (mean absolute angular
+  /// acceleration, rad/s^2); 0 with fewer than three frames.
+  double angular_accel_rps2 = 0.0;
+  /// Disturbance of the crowd: the time integral of |k_soc * pair_force(pedestrian, robot)|
+  /// (the social force term the robot adds to each pedestrian's acceleration) summed over
+  /// pedestrians, m/s. The force of each step is taken at its start frame, as the
+  /// simulator integrates it.
+  double social_impulse_mps = 0.0;
+};
+
+/// The outcome of a finished trajectory. A collision is a pedestrian or a wall one by the
+/// last frame's geometry (the simulator stops at the substep of contact): whichever
+/// contact is deepest, gap = centre distance - radii for pedestrians and distance to the
+/// wall - robot radius for walls. Throws socnav::Error when the trajectory has no frame or
+/// its summary says the episode is still running.
+Outcome classify_outcome(const sim::Trajectory& trajectory);
+
+/// All metrics of one episode. Trailing frames with a non-finite state (a numerical error)
+/// are left out of the distances and times. Throws socnav::Error as `classify_outcome`.
+EpisodeMetrics compute_metrics(const sim::Trajectory& trajectory, const MetricsConfig& config,
+                               const std::string& policy);
+
+}  // namespace socnav::eval
