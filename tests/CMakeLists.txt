@@ -29,3 +29,5 @@ socnav_test(app_test SOURCES app/cli_test.cpp app/collect_cli_test.cpp app/pipel
             LIBS socnav::eval socnav::expert nlohmann_json::nlohmann_json)
 add_dependencies(app_test socnav)
 socnav_test(data_test SOURCES data/dataset_test.cpp LIBS socnav::data socnav::data_hdf5_for_tests)
+socnav_test(eval_test SOURCES eval/metrics_test.cpp eval/statistics_test.cpp eval/report_test.cpp eval/figures_test.cpp
+            LIBS socnav::eval nlohmann_json::nlohmann_json PkgConfig::CAIRO)

@@ -1,0 +1,127 @@
+#include "socnav/eval/figures.h"
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "socnav/core/error.h"
+#include "socnav/core/io.h"
+#include "socnav/eval/trajectory_figure.h"
+#include "test_trajectories.h"
+
+namespace socnav::eval {
+namespace {
+
+using testing::Mover;
+using testing::robot_pass;
+using testing::TempFolder;
+
+struct Rgb {
+  int r, g, b;
+};
+
+class Png {
+ public:
+  explicit Png(const std::string& path)
+      : surface_(cairo_image_surface_create_from_png(path.c_str()), &cairo_surface_destroy) {}
+  bool ok() const { return cairo_surface_status(surface_.get()) == CAIRO_STATUS_SUCCESS; }
+  int width() const { return cairo_image_surface_get_width(surface_.get()); }
+  int height() const { return cairo_image_surface_get_height(surface_.get()); }
+  Rgb at(int x, int y) const {
+    const unsigned char* row =
+        cairo_image_surface_get_data(surface_.get()) + y * cairo_image_surface_get_stride(surface_.get());
+    const uint32_t px = reinterpret_cast<const uint32_t*>(row)[x];
+    return {int(px >> 16 & 0xff), int(px >> 8 & 0xff), int(px & 0xff)};
+  }
+  template <typename Pred>
+  int count(Pred pred) const {
+    int n = 0;
+    cairo_surface_flush(surface_.get());
+    for (int y = 0; y < height(); ++y) {
+      for (int x = 0; x < width(); ++x) n += pred(at(x, y)) ? 1 : 0;
+    }
+    return n;
+  }
+
+ private:
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface_;
+};
+
+bool red(const Rgb& c) { return c.r > 150 && c.g < 110 && c.b < 110; }
+bool blue(const Rgb& c) { return c.b > 150 && c.r < 130 && c.b > c.g + 40; }
+bool white(const Rgb& c) { return c.r > 240 && c.g > 240 && c.b > 240; }
+
+void expect_svg(const std::string& path) {
+  const std::string svg = read_file(path);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  EXPECT_GT(svg.size(), 2000u) << "an SVG with drawing in it";
+}
+
+TEST(TrajectoryFigure, RobotPathIsRedAndPedestrianPathBlue) {
+  const TempFolder dir("trajectory_figure");
+  // robot along y = 0 from x = 0 to 10; a pedestrian walking back along y = 2
+  const sim::Trajectory t = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});
+  const std::vector<FigurePanel> panels = {{"passing", {&t}}};
+  write_trajectory_figure(dir.file("fig.png"), panels, 1);
+  const Png png(dir.file("fig.png"));
+  ASSERT_TRUE(png.ok());
+  for (double x = 0.5; x < 9.6; x += 0.5) {
+    const Vec2 robot_px = trajectory_figure_pixel(panels, 1, 0, Vec2(x, 0.0));
+    EXPECT_TRUE(red(png.at(int(robot_px.x()), int(robot_px.y())))) << "robot path at x = " << x;
+    const Vec2 ped_px = trajectory_figure_pixel(panels, 1, 0, Vec2(x, 2.0));
+    EXPECT_TRUE(blue(png.at(int(ped_px.x()), int(ped_px.y())))) << "pedestrian path at x = " << x;
+    const Vec2 between = trajectory_figure_pixel(panels, 1, 0, Vec2(x, 1.0));
+    EXPECT_TRUE(white(png.at(int(between.x()), int(between.y())))) << "nothing drawn between the paths";
+  }
+}
+
+TEST(TrajectoryFigure, SvgByExtensionAndUnknownExtensionRefused) {
+  const TempFolder dir("trajectory_svg");
+  const sim::Trajectory t = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});
+  write_trajectory_figure(dir.file("fig.svg"), {{"passing", {&t}}});
+  expect_svg(dir.file("fig.svg"));
+  EXPECT_THROW(write_trajectory_figure(dir.file("fig.jpg"), {{"passing", {&t}}}), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("fig.jpg")));
+}
+
+std::vector<EpisodeSet> sets() {
+  const Mover near{Vec2(5, 0.6), Vec2::Zero(), -0.5 * kPi};
+  const Mover far{Vec2(5, 1.2), Vec2::Zero(), -0.5 * kPi};
+  return {EpisodeSet{"bc", "passing", {robot_pass({near}), robot_pass({far})}},
+          EpisodeSet{"gail", "passing", {robot_pass({far}), robot_pass({far})}}};
+}
+
+TEST(PolicyTrajectories, OnePanelPerPolicyAndScenarioWithRobotRed) {
+  const TempFolder dir("policy_grid");
+  std::vector<EpisodeSet> s = sets();
+  s.push_back(EpisodeSet{"bc", "crossing", {robot_pass({}, sim::EpisodeOutcome::ReachedGoal)}});
+  s.back().trajectories[0].scenario = "crossing";
+  write_policy_trajectories(dir.file("fig8.png"), s);
+  const Png png(dir.file("fig8.png"));
+  ASSERT_TRUE(png.ok());
+  // two policies (rows) by two scenarios (columns) of 520 x 400 panels
+  EXPECT_EQ(png.width(), 2 * 520);
+  EXPECT_EQ(png.height(), 2 * 400);
+  EXPECT_GT(png.count(red), 200);
+  write_policy_trajectories(dir.file("fig8.svg"), s);
+  expect_svg(dir.file("fig8.svg"));
+}
+
+TEST(RatioBoxplot, BoxesInThePolicyColoursAndSvg) {
+  const TempFolder dir("boxplot");
+  const Evaluation ev = evaluate(sets(), MetricsConfig{});
+  write_ratio_boxplot(dir.file("fig7_min_dist.png"), ev, RatioMetric::MinDist);
+  const Png png(dir.file("fig7_min_dist.png"));
+  ASSERT_TRUE(png.ok());
+  // the reference is green, the second policy blue
+  EXPECT_GT(png.count([](const Rgb& c) { return c.g > c.r + 40 && c.g > c.b + 40; }), 100);
+  EXPECT_GT(png.count([](const Rgb& c) { return c.b > c.r + 40 && c.b > c.g + 20; }), 100);
+  write_ratio_boxplot(dir.file("fig7_travel_time.svg"), ev, RatioMetric::TravelTime);
+  expect_svg(dir.file("fig7_travel_time.svg"));
+}
+
+}  // namespace
+}  // namespace socnav::eval

@@ -1,0 +1,154 @@
+#include "socnav/eval/report.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "socnav/core/error.h"
+#include "socnav/core/io.h"
+#include "test_trajectories.h"
+
+namespace socnav::eval {
+namespace {
+
+using testing::Mover;
+using testing::robot_pass;
+using testing::TempFolder;
+
+EpisodeMetrics episode(const std::string& policy, const std::string& scenario, Outcome outcome, double min_dist,
+                       double time) {
+  EpisodeMetrics m;
+  m.policy = policy;
+  m.scenario = scenario;
+  m.outcome = outcome;
+  m.min_dist_m = min_dist;
+  m.duration_s = time;
+  if (outcome == Outcome::ReachedGoal) m.travel_time_s = time;
+  return m;
+}
+
+TEST(Summaries, RatesAndTravelTimeOverSuccessfulEpisodesOnly) {
+  const std::vector<EpisodeMetrics> episodes = {episode("bc", "passing", Outcome::ReachedGoal, 1.0, 10.0),
+                                                episode("bc", "passing", Outcome::ReachedGoal, 1.2, 12.0),
+                                                episode("bc", "passing", Outcome::Timeout, 0.8, 30.0),
+                                                episode("bc", "passing", Outcome::WallCollision, 0.6, 3.0)};
+  const auto s = summarise(episodes, {"bc"}, {"passing"}, "bc");
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].episodes, 4);
+  EXPECT_DOUBLE_EQ(s[0].success_rate, 0.5);
+  EXPECT_DOUBLE_EQ(s[0].timeout_rate, 0.25);
+  EXPECT_DOUBLE_EQ(s[0].collision_rate, 0.25);
+  EXPECT_EQ(s[0].wall_collisions, 1);
+  EXPECT_EQ(s[0].travel_time_s.n, 2);
+  EXPECT_DOUBLE_EQ(*s[0].travel_time_s.mean, 11.0) << "the timeout's 30 s is not averaged in";
+  EXPECT_EQ(s[0].min_dist_m.n, 4);
+  EXPECT_DOUBLE_EQ(*s[0].min_dist_m.mean, 0.9);
+}
+
+TEST(Summaries, RatiosAreMeansOverTheReferencePoliciesMeanOnTheSameScenario) {
+  const std::vector<EpisodeMetrics> episodes = {episode("bc", "passing", Outcome::ReachedGoal, 1.0, 10.0),
+                                                episode("bc", "passing", Outcome::ReachedGoal, 1.2, 12.0),
+                                                episode("gail", "passing", Outcome::ReachedGoal, 1.32, 8.8),
+                                                episode("gail", "passing", Outcome::ReachedGoal, 1.54, 8.8),
+                                                episode("bc", "crossing", Outcome::ReachedGoal, 2.0, 5.0),
+                                                episode("gail", "crossing", Outcome::Timeout, 1.0, 30.0)};
+  const auto s = summarise(episodes, {"bc", "gail"}, {"passing", "crossing"}, "bc");
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[0].scenario, "passing");
+  EXPECT_EQ(s[0].policy, "bc");
+  EXPECT_DOUBLE_EQ(*s[0].min_dist_ratio, 1.0);
+  EXPECT_EQ(s[1].policy, "gail");
+  EXPECT_NEAR(*s[1].min_dist_ratio, 1.43 / 1.1, 1e-12);
+  EXPECT_NEAR(*s[1].travel_time_ratio, 0.8, 1e-12);
+  EXPECT_NEAR(*s[3].min_dist_ratio, 0.5, 1e-12);
+  EXPECT_FALSE(s[3].travel_time_ratio.has_value()) << "gail never reached the goal on crossing";
+}
+
+std::vector<EpisodeSet> two_policies() {
+  const Mover near{Vec2(5, 0.6), Vec2::Zero(), -0.5 * kPi};
+  const Mover far{Vec2(5, 1.0), Vec2::Zero(), -0.5 * kPi};
+  return {EpisodeSet{"bc", "passing", {robot_pass({near}), robot_pass({near}, sim::EpisodeOutcome::Timeout)}},
+          EpisodeSet{"gail", "passing", {robot_pass({far}), robot_pass({far})}}};
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out(1);
+  for (const char c : s) {
+    if (c == sep) {
+      out.emplace_back();
+    } else {
+      out.back().push_back(c);
+    }
+  }
+  return out;
+}
+
+TEST(Report, EpisodesCsvParsesBackWithEmptyTravelTimeForFailures) {
+  const TempFolder dir("csv");
+  write_report(dir.path().string(), evaluate(two_policies(), MetricsConfig{}));
+  std::vector<std::string> lines = split(read_file(dir.file("episodes.csv")), '\n');
+  ASSERT_EQ(lines.back(), "");
+  lines.pop_back();
+  ASSERT_EQ(lines.size(), 5u);
+  const std::vector<std::string> header = split(lines[0], ',');
+  auto column = [&](const std::string& name) {
+    return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(column("travel_time_s"), header.size());
+  const std::vector<std::string> success = split(lines[1], ','), timeout = split(lines[2], ',');
+  ASSERT_EQ(success.size(), header.size());
+  EXPECT_EQ(success[column("policy")], "bc");
+  EXPECT_EQ(success[column("outcome")], "reached_goal");
+  EXPECT_NEAR(std::stod(success[column("travel_time_s")]), 10.0, 1e-6);
+  EXPECT_NEAR(std::stod(success[column("min_dist_m")]), 0.6, 1e-6);
+  EXPECT_NEAR(std::stod(success[column("intimate_time_s")]), 2.0 * std::sqrt(0.95 * 0.95 - 0.36), 1e-6);
+  EXPECT_EQ(timeout[column("outcome")], "timeout");
+  EXPECT_EQ(timeout[column("travel_time_s")], "");
+  EXPECT_NEAR(std::stod(timeout[column("duration_s")]), 10.0, 1e-6);
+}
+
+TEST(Report, SummaryJsonHoldsAggregatesAndRatios) {
+  const TempFolder dir("json");
+  write_report(dir.path().string(), evaluate(two_policies(), MetricsConfig{}));
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir.file("summary.json")));
+  EXPECT_EQ(j["format"], "socnav-evaluation-summary");
+  EXPECT_EQ(j["reference_policy"], "bc");
+  const nlohmann::json& bc = j["results"]["passing"]["bc"];
+  EXPECT_EQ(bc["episodes"], 2);
+  EXPECT_EQ(bc["counts"]["timeout"], 1);
+  EXPECT_DOUBLE_EQ(bc["rates"]["success"].get<double>(), 0.5);
+  EXPECT_EQ(bc["metrics"]["travel_time_s"]["n"], 1);
+  EXPECT_TRUE(bc["metrics"]["travel_time_s"]["std"].is_null()) << "one successful episode has no spread";
+  EXPECT_NEAR(bc["metrics"]["min_dist_m"]["mean"].get<double>(), 0.6, 1e-9);
+  EXPECT_NEAR(bc["metrics"]["min_dist_m"]["std"].get<double>(), 0.0, 1e-9);
+  const nlohmann::json& gail = j["results"]["passing"]["gail"];
+  EXPECT_NEAR(gail["ratios"]["min_dist"].get<double>(), 1.0 / 0.6, 1e-9);
+  EXPECT_NEAR(gail["ratios"]["travel_time"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(gail["metrics"]["personal_time_s"]["mean"].get<double>(), 2.0 * std::sqrt(1.7 * 1.7 - 1.0), 1e-9);
+}
+
+TEST(Report, TableHasARowPerScenarioAndPolicy) {
+  const std::string table = summary_table(evaluate(two_policies(), MetricsConfig{}));
+  const std::vector<std::string> lines = split(table, '\n');
+  ASSERT_GE(lines.size(), 4u);
+  EXPECT_EQ(lines[2].rfind("passing", 0), 0u);
+  EXPECT_NE(lines[2].find("bc"), std::string::npos);
+  EXPECT_NE(lines[3].find("gail"), std::string::npos);
+  EXPECT_NE(lines[3].find("1.67"), std::string::npos) << "gail's min-dist ratio 1.0 / 0.6\n" << table;
+}
+
+TEST(Report, BadSetsAreRefused) {
+  EXPECT_THROW(evaluate({}, MetricsConfig{}), Error);
+  EXPECT_THROW(evaluate({EpisodeSet{"bc", "passing", {}}}, MetricsConfig{}), Error);
+  std::vector<EpisodeSet> twice = two_policies();
+  twice[1].policy = "bc";
+  EXPECT_THROW(evaluate(twice, MetricsConfig{}), Error);
+  std::vector<EpisodeSet> wrong = two_policies();
+  wrong[0].scenario = "crossing";
+  EXPECT_THROW(evaluate(wrong, MetricsConfig{}), Error);
+}
+
+}  // namespace
+}  // namespace socnav::eval
