@@ -58,17 +58,26 @@ void draw_path(cairo_t* cr, const View& v, const sim::Trajectory& t, std::size_t
   if (n < 2) return;
   cairo_set_source_rgba(cr, r, g, b, alpha);
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  // thickness grows with time, as in the paper's figure, in bands of a quarter pixel: one
+  // polyline per band keeps SVGs small and translucent joints free of darker dots
+  constexpr double kBandPx = 0.25;
+  double band_width = -1.0;
   for (std::size_t k = 1; k < n; ++k) {
-    // thickness grows with time, as in the paper's figure
-    cairo_set_line_width(cr, 1.0 + 5.0 * double(k) / double(n - 1));
+    const double width = 1.0 + kBandPx * std::round(5.0 / kBandPx * double(k) / double(n - 1));
     const Vec2& p0 = t.frames[k - 1][agent].position;
     const Vec2& p1 = t.frames[k][agent].position;
     // a numerical error's last frame would put the whole drawing in cairo's error state
     if (!p0.allFinite() || !p1.allFinite()) continue;
-    cairo_move_to(cr, v.px(p0), v.py(p0));
+    if (width != band_width) {
+      cairo_stroke(cr);
+      cairo_set_line_width(cr, width);
+      cairo_move_to(cr, v.px(p0), v.py(p0));
+      band_width = width;
+    }
     cairo_line_to(cr, v.px(p1), v.py(p1));
-    cairo_stroke(cr);
   }
+  cairo_stroke(cr);
   // the final footprint, to scale
   const auto& last = t.frames.back()[agent];
   if (!last.position.allFinite()) return;
