@@ -24,6 +24,7 @@ class Worker {
  public:
   Worker(const std::vector<sim::WorldSpec>& specs, const sensors::SensorConfig& sensors, const Policy& policy)
       : observer_(sensors), policy_(policy.clone()) {
+    policy_->prepare_thread();
     for (const sim::WorldSpec& spec : specs) worlds_.emplace_back(spec);
   }
 

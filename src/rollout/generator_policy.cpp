@@ -7,10 +7,18 @@
 
 #include "socnav/core/rng.h"
 #include "socnav/learn/checkpoint.h"
+#include "socnav/learn/chunked_gradient.h"
 #include "socnav/learn/generator.h"
 
 namespace socnav::rollout {
 namespace {
+
+/// Rollout workers are the parallelism; LibTorch's own threads would only contend with
+/// them (learn/chunked_gradient.h says why). OpenMP's thread count is per thread.
+void single_torch_thread() {
+  learn::use_single_threaded_kernels();
+  at::init_num_threads();
+}
 
 /// A generator deciding one frame at a time: the Gaussian's mean, or a draw from it.
 class GeneratorPolicy : public Policy {
@@ -26,6 +34,7 @@ class GeneratorPolicy : public Policy {
     learn::Generator copy(std::dynamic_pointer_cast<learn::GeneratorImpl>(model_->clone()));
     return std::make_unique<GeneratorPolicy>(copy, name_, stochastic_);
   }
+  void prepare_thread() override { single_torch_thread(); }
   void begin_episode(std::uint64_t seed) override { rng_ = Rng(Rng::derive(seed, 0x5eed)); }
   int input_width() const override { return model_->config().width_px; }
   int input_height() const override { return model_->config().height_px; }
@@ -64,9 +73,6 @@ class GeneratorPolicy : public Policy {
   bool stochastic_;
   Rng rng_{0};
 };
-
-/// Rollout workers are the parallelism; LibTorch's own threads would only contend with them.
-void single_torch_thread() { torch::set_num_threads(1); }
 
 /// "bc" for runs/bc/best.pt, the file's stem for anything else.
 std::string name_of(const std::string& checkpoint) {

@@ -36,6 +36,9 @@ class Policy {
   virtual std::string name() const = 0;
   /// An independent copy for another worker thread.
   virtual std::unique_ptr<Policy> clone() const = 0;
+  /// Called on each worker thread before its first decision (learned policies set
+  /// LibTorch's threads there: each thread has its own OpenMP setting).
+  virtual void prepare_thread() {}
   /// Called before each episode: stochastic policies reseed from it, so an episode's
   /// draws do not depend on which worker ran it.
   virtual void begin_episode(std::uint64_t /*episode_seed*/) {}
