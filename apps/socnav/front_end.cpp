@@ -89,6 +89,7 @@ const std::vector<CommandSummary>& learning_commands() {
       {"demo", "the main job: the expert on every scenario, the expert data set, behavior cloning"},
       {"train-bc", "behavior cloning of the generator from the expert data set"},
       {"model", "the generator network"},
+      {"evaluate", "drive the robot with policies on the test seeds and measure them"},
   };
   return commands;
 }

@@ -1,0 +1,185 @@
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include "commands.h"
+#include "interrupt.h"
+#include "socnav/core/error.h"
+#include "socnav/core/output.h"
+#include "socnav/core/rng.h"
+#include "socnav/eval/figures.h"
+#include "socnav/eval/report.h"
+#include "socnav/eval/trajectory_io.h"
+#include "socnav/rollout/engine.h"
+
+namespace socnav::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// randomized evaluation episodes draw from their own stream, apart from collection's
+constexpr std::uint64_t kRandomSeedBase = 0x5eed0e7a1ull;
+
+struct EvaluateOptions {
+  std::vector<std::string> policies, scenarios;
+  std::string out, sim_config = "paper", sensor_config = "paper", platform;
+  int seeds = 0, threads = 2;
+  bool force = false, stochastic = false;
+};
+
+/// `seeds` randomized seeds per world, none of them a test seed.
+std::vector<rollout::EpisodeRequest> randomized(const std::vector<sim::WorldSpec>& worlds, int seeds) {
+  std::vector<rollout::EpisodeRequest> requests;
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    const auto& test = worlds[w].scenario.test_seeds;
+    for (int k = 0; k < seeds; ++k) {
+      std::uint64_t seed = Rng::derive(Rng::derive(kRandomSeedBase, w), std::uint64_t(k));
+      while (std::find(test.begin(), test.end(), seed) != test.end()) seed = Rng::derive(seed, 1);
+      requests.push_back({w, seed});
+    }
+  }
+  return requests;
+}
+
+std::vector<rollout::EpisodeRequest> test_episodes(const std::vector<sim::WorldSpec>& worlds) {
+  std::vector<rollout::EpisodeRequest> requests;
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    for (const std::uint64_t seed : worlds[w].scenario.test_seeds) requests.push_back({w, seed});
+  }
+  return requests;
+}
+
+/// The policies, with names made unique for tables and folders.
+std::vector<std::unique_ptr<rollout::Policy>> load_policies(const EvaluateOptions& o,
+                                                            const sensors::SensorConfig& sensors,
+                                                            std::vector<std::string>& names) {
+  rollout::PolicyOptions po;
+  po.stochastic = o.stochastic;
+  po.width_px = sensors.camera.width_px;
+  po.height_px = sensors.camera.height_px;
+  std::vector<std::unique_ptr<rollout::Policy>> policies;
+  std::map<std::string, int> seen;
+  for (const std::string& spec : o.policies) {
+    policies.push_back(rollout::make_policy(spec, po));
+    const std::string base = policies.back()->name();
+    const int n = ++seen[base];
+    names.push_back(n == 1 ? base : fmt::format("{}_{}", base, n));
+  }
+  return policies;
+}
+
+/// Runs every policy on `requests` and writes the report, figures and trajectories to `folder`.
+void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>& worlds,
+                   const sensors::SensorConfig& sensors, const std::vector<std::unique_ptr<rollout::Policy>>& policies,
+                   const std::vector<std::string>& names, const std::vector<rollout::EpisodeRequest>& requests,
+                   const EvaluateOptions& o, const InterruptGuard& interrupt) {
+  std::vector<eval::EpisodeSet> sets;
+  for (std::size_t p = 0; p < policies.size(); ++p) {
+    rollout::RolloutOptions ro;
+    ro.threads = o.threads;
+    ro.should_stop = [&] { return interrupt.requested(); };
+    auto last = std::chrono::steady_clock::now();
+    ro.on_progress = [&](std::size_t done, std::size_t total) {
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last < std::chrono::seconds(2) && done < total) return;
+      last = now;
+      spdlog::info("evaluate: {:<12} {:>5}/{} episodes", names[p], done, total);
+    };
+    std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds, sensors, *policies[p], requests, ro);
+    if (interrupt.requested()) throw Interrupted("evaluate stopped; nothing was written to " + folder);
+    std::vector<eval::EpisodeSet> by_world(worlds.size());
+    for (std::size_t w = 0; w < worlds.size(); ++w) by_world[w] = {names[p], worlds[w].scenario.name, {}};
+    for (rollout::EpisodeResult& r : results) by_world[r.request.world].trajectories.push_back(std::move(r.trajectory));
+    for (eval::EpisodeSet& s : by_world) {
+      if (!s.trajectories.empty()) sets.push_back(std::move(s));
+    }
+  }
+  // scenario-major, as the figures read best: every policy of a scenario together
+  std::stable_sort(sets.begin(), sets.end(), [&](const eval::EpisodeSet& a, const eval::EpisodeSet& b) {
+    auto index = [&](const std::string& scenario) {
+      for (std::size_t w = 0; w < worlds.size(); ++w) {
+        if (worlds[w].scenario.name == scenario) return w;
+      }
+      return worlds.size();
+    };
+    return index(a.scenario) < index(b.scenario);
+  });
+  const eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim));
+  eval::write_report(folder, ev);
+  for (const char* ext : {".png", ".svg"}) {
+    eval::write_ratio_boxplot(folder + "/fig7_min_dist" + ext, ev, eval::RatioMetric::MinDist);
+    eval::write_ratio_boxplot(folder + "/fig7_travel_time" + ext, ev, eval::RatioMetric::TravelTime);
+    eval::write_policy_trajectories(folder + "/fig8_trajectories" + ext, sets);
+  }
+  for (const eval::EpisodeSet& s : sets) {
+    for (const sim::Trajectory& t : s.trajectories) {
+      eval::write_trajectory(fmt::format("{}/trajectories/{}/{}_{}.json", folder, s.policy, s.scenario, t.seed), t);
+    }
+  }
+  std::cout << eval::summary_table(ev) << std::flush;
+}
+
+void run_evaluate(const GlobalOptions& global, const EvaluateOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const sim::ConfigPaths paths{global.configs_dir};
+  check_output_folder(o.out);
+  const OutputLock lock(o.out, OutputLock::Target::Folder);
+  if (const std::string there = list_folder(o.out); !there.empty()) {
+    if (!o.force) {
+      throw Error(o.out + " already holds files (" + there +
+                  "): add --force to replace the evaluation there, or choose another --out");
+    }
+    for (const char* item : {"episodes.csv", "summary.json", "trajectories", "random"})
+      fs::remove_all(fs::path(o.out) / item);
+  }
+  std::vector<std::string> scenarios = o.scenarios.empty() ? paths.scenario_names() : o.scenarios;
+  std::vector<sim::WorldSpec> worlds;
+  for (const std::string& s : scenarios) worlds.push_back(sim::load_world_spec(paths, s, o.sim_config, o.platform));
+  const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", o.sensor_config));
+  std::vector<std::string> names;
+  const auto policies = load_policies(o, sensors, names);
+  const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
+  spdlog::info("evaluate: {} policies on {} scenarios, {} test episodes per policy{}", policies.size(), worlds.size(),
+               test_episodes(worlds).size(),
+               o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "");
+  evaluate_into(o.out, worlds, sensors, policies, names, test_episodes(worlds), o, interrupt);
+  if (o.seeds > 0) {
+    std::cout << "\nrandomized seeds:\n";
+    evaluate_into(o.out + "/random", worlds, sensors, policies, names, randomized(worlds, o.seeds), o, interrupt);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  spdlog::info("evaluate: done in {:.1f} s -> {}/summary.json, episodes.csv, fig7_*.png, fig8_trajectories.png",
+               seconds, o.out);
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
+  auto o = std::make_shared<EvaluateOptions>();
+  auto* cmd = app.add_subcommand("evaluate", "drive the robot with policies on the test seeds and measure them");
+  cmd->add_option("--policy", o->policies,
+                  "a checkpoint (e.g. runs/bc/best.pt), expert, straight or untrained; repeat for more; the first "
+                  "is the reference of the ratios")
+      ->required();
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_option("--scenario", o->scenarios, "scenario name or YAML file; repeat for more (default: all six)");
+  cmd->add_option("--seeds", o->seeds, "randomized episodes per scenario besides the test seeds, 0 to 100000")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  cmd->add_option("--threads", o->threads, "worker threads, 1 to 256")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--sim-config", o->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
+  cmd->add_option("--sensor-config", o->sensor_config, "sensor preset or YAML file")->capture_default_str();
+  cmd->add_option("--platform", o->platform, "robot platform preset or YAML file (default: each scenario's)");
+  cmd->add_flag("--stochastic", o->stochastic, "checkpoints draw actions from their Gaussian (seeded per episode)");
+  cmd->add_flag("--force", o->force, "replace an earlier evaluation in --out");
+  cmd->callback([o, &global] { run_evaluate(global, *o); });
+}
+
+}  // namespace socnav::app
