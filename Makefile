@@ -27,6 +27,7 @@ bench: build
 	@$(BUILD)/bench/sensor_bench
 	@$(BUILD)/bench/collect_bench
 	@$(BUILD)/bench/learn_bench
+	@$(BUILD)/bench/rollout_bench
 
 clean:
 	rm -rf $(BUILD)

@@ -12,3 +12,7 @@ target_compile_definitions(collect_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_S
 
 add_executable(learn_bench learn_bench.cpp)
 target_link_libraries(learn_bench PRIVATE socnav::learn socnav::data benchmark::benchmark socnav_warnings)
+
+add_executable(rollout_bench rollout_bench.cpp)
+target_link_libraries(rollout_bench PRIVATE socnav::rollout benchmark::benchmark socnav_warnings)
+target_compile_definitions(rollout_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")

@@ -1,0 +1,45 @@
+// The closed loop with rendering and inference: a generator (the paper's size, untrained
+// weights cost the same as trained ones) driving the robot from its own 80 x 50 depth
+// frames on all six scenarios' test seeds, on 1 and 2 worker threads. Target (issue 8):
+// at least 2,500 closed-loop steps per second on the 2-core machine; and the expert
+// (no rendering, no network) for the simulator's share.
+
+#include <benchmark/benchmark.h>
+
+#include "socnav/rollout/engine.h"
+
+namespace {
+
+using namespace socnav;
+
+void run(benchmark::State& state, const std::string& policy_name) {
+  const sim::ConfigPaths paths{SOCNAV_CONFIGS_DIR};
+  std::vector<sim::WorldSpec> worlds;
+  std::vector<rollout::EpisodeRequest> requests;
+  for (const std::string& name : paths.scenario_names()) {
+    worlds.push_back(sim::load_world_spec(paths, name));
+    for (const std::uint64_t seed : worlds.back().scenario.test_seeds) requests.push_back({worlds.size() - 1, seed});
+  }
+  const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", "paper"));
+  const std::unique_ptr<rollout::Policy> policy = rollout::make_policy(policy_name);
+  rollout::RolloutOptions options;
+  options.threads = int(state.range(0));
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    for (const rollout::EpisodeResult& r : rollout::run_rollouts(worlds, sensors, *policy, requests, options)) {
+      steps += r.trajectory.summary.steps;
+    }
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+  state.counters["us_per_step"] =
+      benchmark::Counter(double(steps) / 1e6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_ClosedLoopGenerator(benchmark::State& state) { run(state, "untrained"); }
+void BM_ClosedLoopExpert(benchmark::State& state) { run(state, "expert"); }
+
+}  // namespace
+
+BENCHMARK(BM_ClosedLoopGenerator)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_ClosedLoopExpert)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();
