@@ -40,8 +40,4 @@ int parse_and_run(CLI::App& app, int argc, char** argv);
 /// exit code 130 (socnav::Interrupted), 2 (socnav::Error) or 3 (anything else).
 int exit_code_of(const std::function<int()>& work);
 
-/// The optimal string alignment distance: insertions, deletions, substitutions and swaps
-/// of two neighbours count one each.
-std::size_t edit_distance(const std::string& a, const std::string& b);
-
 }  // namespace socnav::app

@@ -111,18 +111,30 @@ class Recorder {
     // an episode over at step 0 records nothing, and a quota could never fill
     sim::require_valid_start(world, p.seed);
     const std::vector<std::size_t> who = recording_agents(world, p.seed);
+    Rng noise(Rng::derive(p.seed, 0xda27));
     std::vector<data::Sample> samples;
     for (int step = 0; !world.state().done(); ++step) {
       if (step % config_.record_every_steps == 0) {
         if (render) observer_.update(world);
         for (std::size_t i = 0; i < who.size(); ++i) samples.push_back(frame(world, p, step, who[i], i, render));
       }
-      world.step(expert_.command(world));
+      world.step(driven(world, noise));
     }
     return samples;
   }
 
  private:
+  /// The expert's command, with DART's noise when configured (labels never see it).
+  sim::VelocityCommand driven(const sim::World& world, Rng& noise) const {
+    sim::VelocityCommand c = expert_.command(world);
+    if (config_.expert_noise_std > 0.0) {
+      const double sigma = config_.expert_noise_std * world.spec().platform.max_speed_mps;
+      c.forward_mps += sigma * noise.normal();
+      c.left_mps += sigma * noise.normal();
+    }
+    return c;
+  }
+
   // the robot, and a seeded choice of pedestrians
   std::vector<std::size_t> recording_agents(const sim::World& world, std::uint64_t seed) const {
     std::vector<std::size_t> pedestrians;
@@ -410,6 +422,7 @@ CollectConfig load_collect_config(const std::string& path) {
   c.eval_every_episodes = int(n.integer("eval_every_episodes", 2, 1000));
   c.record_every_steps = int(n.integer("record_every_steps", 1, 1000));
   c.pedestrian_perspectives = int(n.integer("pedestrian_perspectives", 0, 100));
+  c.expert_noise_std = n.number("expert_noise_std", 0.0, 1.0, 0.0);
   c.threads = int(n.integer("threads", 1, 256));
   n.reject_unknown_keys();
   return c;

@@ -18,6 +18,7 @@
 #include "run_socnav.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/text.h"
 
 namespace {
 
@@ -219,7 +220,7 @@ TEST(Cli, MistypedSubcommandSuggestsTheNearest) {
 }
 
 TEST(Cli, EditDistanceCountsEditsAndNeighbourSwaps) {
-  using socnav::app::edit_distance;
+  using socnav::edit_distance;
   EXPECT_EQ(edit_distance("", ""), 0u);
   EXPECT_EQ(edit_distance("", "info"), 4u);
   EXPECT_EQ(edit_distance("scenarioss", "scenarios"), 1u);

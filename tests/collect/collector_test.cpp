@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -209,6 +210,44 @@ TEST(Collect, OnlyAFinishedDataSetIsComplete) {
   resume.resume = true;
   collect(small(), kPaths, path, resume);
   EXPECT_TRUE(data::DatasetReader(path).complete());
+}
+
+TEST(Collect, DartNoiseMovesTheRobotButNeverTheLabels) {
+  CollectConfig clean = small(), noisy = small();
+  // quotas of several whole episodes each, so that every episode's step 0 is kept
+  clean.record_every_steps = noisy.record_every_steps = 1;
+  clean.pairs = noisy.pairs = 2400;
+  clean.eval_pairs = noisy.eval_pairs = 300;
+  noisy.expert_noise_std = 0.3;
+  const std::string a = temp_path("dart_off"), b = temp_path("dart_on");
+  collect(clean, kPaths, a);
+  collect(noisy, kPaths, b);
+  // the robot's rows by (episode, step): the two runs thin their quota-filling episodes differently
+  auto robot_rows = [](const std::string& path) {
+    const auto c = data::DatasetReader(path).columns();
+    std::map<std::pair<int, int>, std::pair<std::array<float, 2>, std::array<float, 2>>> rows;
+    for (std::size_t i = 0; i < c.step.size(); ++i) {
+      if (c.perspective[i] == 0) rows[{c.episode[i], c.step[i]}] = {c.action[i], c.position[i]};
+    }
+    return rows;
+  };
+  const auto x = robot_rows(a), y = robot_rows(b);
+  int first_steps = 0, moved = 0, later = 0;
+  for (const auto& [key, row] : x) {
+    const auto other = y.find(key);
+    if (other == y.end()) continue;
+    if (key.second == 0) {
+      // the same state before any noise acted: the same expert label
+      EXPECT_EQ(row.first, other->second.first) << "episode " << key.first;
+      ++first_steps;
+    } else if (key.second >= 20) {
+      ++later;
+      moved += row.second != other->second.second;
+    }
+  }
+  EXPECT_GE(first_steps, 3);
+  ASSERT_GT(later, 20);
+  EXPECT_EQ(moved, later) << "the noise changes where the robot goes";
 }
 
 TEST(Collect, ConfigErrorsNameFileAndKey) {

@@ -33,6 +33,12 @@ struct CollectConfig {
   int record_every_steps = 1;
   /// Pedestrians whose cameras record in each episode, besides the robot's.
   int pedestrian_perspectives = 1;
+  /// DART (Laskey et al. 2017): the robot executes the expert's command plus Gaussian
+  /// noise of this standard deviation (a fraction of the platform's top speed, per axis,
+  /// seeded by the episode), while every label stays the noise-free expert's. The data
+  /// then holds the states a learner's own small errors lead to, and how to recover.
+  /// 0 (the paper's recipe): the expert drives as it is.
+  double expert_noise_std = 0.0;
   /// Worker threads simulating and rendering episodes, in [1, 256]; at most one per core
   /// is started (the data set does not depend on the count).
   int threads = 2;

@@ -1,0 +1,14 @@
+#pragma once
+/// @file
+/// Small text helpers for messages users read.
+
+#include <cstddef>
+#include <string>
+
+namespace socnav {
+
+/// Edits (insert, delete, replace, swap of two neighbours) that turn `a` into `b`: how
+/// close a typo is to what was meant, for "did you mean" hints.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace socnav
