@@ -72,10 +72,11 @@ void expert_episodes(const sim::ConfigPaths& paths, const std::string& out, cons
 namespace {
 
 // the demo's own outputs in its folder; nothing else there is touched
-const char* const kDemoOutputs[] = {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial", "bc"};
+const char* const kDemoOutputs[] = {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial", "bc",
+                                    "eval"};
 
 struct DemoOptions {
-  std::string out = "runs/demo", sim_config = "paper", collect = "paper", train = "bc_quick";
+  std::string out = "runs/demo", sim_config = "paper", collect = "dart", train = "bc_quick";
   bool expert_only = false, force = false, resume = false;
 };
 
@@ -110,8 +111,16 @@ void run_demo(const GlobalOptions& global, const DemoOptions& o) {
       collect_dataset(global, {o.collect, data, o.resume && fs::exists(data + ".partial"), false, 0});
     }
     const std::string bc = o.out + "/bc";
-    train_behavior_cloning({paths.resolve("train", o.train), data, bc, o.resume && fs::exists(bc + "/last.pt"), false,
-                            std::nullopt});
+    train_behavior_cloning(
+        {paths.resolve("train", o.train), data, bc, o.resume && fs::exists(bc + "/last.pt"), false, std::nullopt});
+    // the measure that counts: how the learned policy walks among people, beside the
+    // expert and the blind straight line
+    EvaluateRequest evaluation;
+    evaluation.policies = {bc + "/best.pt", "expert", "straight"};
+    evaluation.out = o.out + "/eval";
+    evaluation.sim_config = o.sim_config;
+    evaluation.force = true;
+    evaluate_policies(global, evaluation);
   } catch (const Interrupted&) {
     throw Interrupted("demo stopped; `socnav demo --out " + o.out + " --resume` continues it");
   }
@@ -121,8 +130,8 @@ void run_demo(const GlobalOptions& global, const DemoOptions& o) {
 
 void add_demo_command(CLI::App& app, const GlobalOptions& global) {
   auto opts = std::make_shared<DemoOptions>();
-  auto* cmd =
-      app.add_subcommand("demo", "the main job: the expert on every scenario, the expert data set, behavior cloning");
+  auto* cmd = app.add_subcommand(
+      "demo", "the main job: the expert on every scenario, the expert data set, behavior cloning, its evaluation");
   cmd->add_option("--out", opts->out, "output folder")->capture_default_str();
   cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
   cmd->add_option("--collect", opts->collect, "collection preset (configs/collect/) or YAML file")

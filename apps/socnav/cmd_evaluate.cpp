@@ -25,13 +25,6 @@ namespace fs = std::filesystem;
 // randomized evaluation episodes draw from their own stream, apart from collection's
 constexpr std::uint64_t kRandomSeedBase = 0x5eed0e7a1ull;
 
-struct EvaluateOptions {
-  std::vector<std::string> policies, scenarios;
-  std::string out, sim_config = "paper", sensor_config = "paper", platform;
-  int seeds = 0, threads = 2;
-  bool force = false, stochastic = false;
-};
-
 /// `seeds` randomized seeds per world, none of them a test seed.
 std::vector<rollout::EpisodeRequest> randomized(const std::vector<sim::WorldSpec>& worlds, int seeds) {
   std::vector<rollout::EpisodeRequest> requests;
@@ -55,7 +48,7 @@ std::vector<rollout::EpisodeRequest> test_episodes(const std::vector<sim::WorldS
 }
 
 /// The policies, with names made unique for tables and folders.
-std::vector<std::unique_ptr<rollout::Policy>> load_policies(const EvaluateOptions& o,
+std::vector<std::unique_ptr<rollout::Policy>> load_policies(const EvaluateRequest& o,
                                                             const sensors::SensorConfig& sensors,
                                                             std::vector<std::string>& names) {
   rollout::PolicyOptions po;
@@ -77,7 +70,7 @@ std::vector<std::unique_ptr<rollout::Policy>> load_policies(const EvaluateOption
 void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>& worlds,
                    const sensors::SensorConfig& sensors, const std::vector<std::unique_ptr<rollout::Policy>>& policies,
                    const std::vector<std::string>& names, const std::vector<rollout::EpisodeRequest>& requests,
-                   const EvaluateOptions& o, const InterruptGuard& interrupt) {
+                   const EvaluateRequest& o, const InterruptGuard& interrupt) {
   std::vector<eval::EpisodeSet> sets;
   for (std::size_t p = 0; p < policies.size(); ++p) {
     rollout::RolloutOptions ro;
@@ -124,7 +117,9 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
   std::cout << eval::summary_table(ev) << std::flush;
 }
 
-void run_evaluate(const GlobalOptions& global, const EvaluateOptions& o) {
+}  // namespace
+
+void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   const auto start = std::chrono::steady_clock::now();
   const sim::ConfigPaths paths{global.configs_dir};
   check_output_folder(o.out);
@@ -157,10 +152,8 @@ void run_evaluate(const GlobalOptions& global, const EvaluateOptions& o) {
                seconds, o.out);
 }
 
-}  // namespace
-
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
-  auto o = std::make_shared<EvaluateOptions>();
+  auto o = std::make_shared<EvaluateRequest>();
   auto* cmd = app.add_subcommand("evaluate", "drive the robot with policies on the test seeds and measure them");
   cmd->add_option("--policy", o->policies,
                   "a checkpoint (e.g. runs/bc/best.pt), expert, straight or untrained; repeat for more; the first "
@@ -179,7 +172,7 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--platform", o->platform, "robot platform preset or YAML file (default: each scenario's)");
   cmd->add_flag("--stochastic", o->stochastic, "checkpoints draw actions from their Gaussian (seeded per episode)");
   cmd->add_flag("--force", o->force, "replace an earlier evaluation in --out");
-  cmd->callback([o, &global] { run_evaluate(global, *o); });
+  cmd->callback([o, &global] { evaluate_policies(global, *o); });
 }
 
 }  // namespace socnav::app

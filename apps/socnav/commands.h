@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "socnav/core/error.h"
 
@@ -49,6 +50,15 @@ struct TrainBcRequest {
   std::optional<int> threads;  ///< instead of the config's
 };
 void train_behavior_cloning(const TrainBcRequest& request);
+
+/// What `socnav evaluate` is asked to do (the demo asks it too).
+struct EvaluateRequest {
+  std::vector<std::string> policies, scenarios;  ///< scenarios empty: all
+  std::string out, sim_config = "paper", sensor_config = "paper", platform;
+  int seeds = 0, threads = 2;
+  bool force = false, stochastic = false;
+};
+void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& request);
 
 // the commands of socnav (main.cpp), which links no LibTorch
 void add_scenarios_command(CLI::App& app, const GlobalOptions& global);

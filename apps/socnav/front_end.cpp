@@ -87,7 +87,7 @@ bool report_command_word(const CLI::App& root, const std::vector<std::string>& a
 const std::vector<CommandSummary>& learning_commands() {
   // the descriptions that cmd_demo.cpp and cmd_train.cpp give; app_test checks they agree
   static const std::vector<CommandSummary> commands{
-      {"demo", "the main job: the expert on every scenario, the expert data set, behavior cloning"},
+      {"demo", "the main job: the expert on every scenario, the expert data set, behavior cloning, its evaluation"},
       {"train-bc", "behavior cloning of the generator from the expert data set"},
       {"model", "the generator network"},
       {"evaluate", "drive the robot with policies on the test seeds and measure them"},

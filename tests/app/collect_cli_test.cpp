@@ -169,4 +169,23 @@ TEST_F(CollectCli, DemoRefusesAnEarlierDemosOutputsUnlessForcedOrResumed) {
   EXPECT_EQ(run("demo --expert-only --resume --out " + out).exit_code, 0);
 }
 
+TEST_F(CollectCli, DemoRunsEveryStageEndToEndOnTinyPresets) {
+  socnav::write_file_atomically(path("configs/train/tiny.yaml"),
+                                "model: {stem_channels: 4, stream_channels: 4, hidden: 16}\n"
+                                "optimizer: {learning_rate: 1.0e-3, rmsprop_alpha: 0.99, decay_every_epochs: 2, "
+                                "decay_factor: 0.5}\nloss: {action_weight: 1.0, social_force_weight: 1.0}\n"
+                                "epochs: 1\nbatch_size: 16\nseed: 1\nthreads: 2\ncheckpoint_every_epochs: 1\n"
+                                "shuffle_buffer: 1000\n");
+  const std::string out = path("demo");
+  const CommandRun r = run("demo --collect tiny --train tiny --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"expert_trajectories.png", "expert.h5", "bc/best.pt", "eval/summary.json", "eval/episodes.csv",
+                        "eval/fig7_min_dist.png", "eval/fig8_trajectories.png"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+  // the evaluation's table: the learned policy first, then the expert and the floor
+  EXPECT_NE(r.output.find("ratios to 'bc'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("straight"), std::string::npos) << r.output;
+}
+
 }  // namespace
