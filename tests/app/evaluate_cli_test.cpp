@@ -25,11 +25,30 @@ fs::path scratch(const std::string& name) {
   return dir;
 }
 
+/// A tiny behavior-cloning checkpoint: one epoch on a small data set.
+std::string tiny_checkpoint(const fs::path& dir) {
+  socnav::write_file_atomically((dir / "collect.yaml").string(),
+                                "scenarios: [passing, overtaking]\nseed: 3\npairs: 120\neval_pairs: 20\n"
+                                "eval_every_episodes: 2\nrecord_every_steps: 4\npedestrian_perspectives: 1\n"
+                                "threads: 2\n");
+  socnav::write_file_atomically((dir / "train.yaml").string(),
+                                "model: {stem_channels: 4, stream_channels: 4, hidden: 16}\n"
+                                "optimizer: {learning_rate: 1.0e-3, rmsprop_alpha: 0.99, decay_every_epochs: 2, "
+                                "decay_factor: 0.5}\nloss: {action_weight: 1.0, social_force_weight: 1.0}\n"
+                                "epochs: 1\nbatch_size: 16\nseed: 1\nthreads: 2\ncheckpoint_every_epochs: 1\n"
+                                "shuffle_buffer: 1000\n");
+  const std::string data = (dir / "data.h5").string(), run = (dir / "bc").string();
+  EXPECT_EQ(socnav("collect --config " + (dir / "collect.yaml").string() + " --out " + data).exit_code, 0);
+  EXPECT_EQ(
+      socnav("train-bc --config " + (dir / "train.yaml").string() + " --data " + data + " --out " + run).exit_code, 0);
+  return run + "/best.pt";
+}
+
 TEST(EvaluateCli, WritesTheReportAndIsByteIdenticalForOneAndTwoThreads) {
   const fs::path dir = scratch("threads");
-  const std::string base =
-      "evaluate --policy untrained --policy expert --policy straight --scenario passing "
-      "--scenario overtaking --seeds 2 --out ";
+  const std::string base = "evaluate --policy " + tiny_checkpoint(dir) +
+                           " --policy expert --policy straight --policy untrained --scenario passing "
+                           "--scenario overtaking --seeds 2 --out ";
   const CommandRun one = socnav(base + (dir / "one").string() + " --threads 1");
   ASSERT_EQ(one.exit_code, 0) << one.output;
   const CommandRun two = socnav(base + (dir / "two").string() + " --threads 2");
@@ -38,12 +57,12 @@ TEST(EvaluateCli, WritesTheReportAndIsByteIdenticalForOneAndTwoThreads) {
             socnav::read_file((dir / "two/episodes.csv").string()));
   EXPECT_EQ(socnav::read_file((dir / "one/random/episodes.csv").string()),
             socnav::read_file((dir / "two/random/episodes.csv").string()));
-  // 3 policies x 2 scenarios x 10 test seeds, one header line
+  // 4 policies x 2 scenarios x 10 test seeds, one header line
   const std::string csv = socnav::read_file((dir / "one/episodes.csv").string());
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 61);
-  for (const char* f :
-       {"summary.json", "fig7_min_dist.png", "fig7_min_dist.svg", "fig7_travel_time.png", "fig8_trajectories.png",
-        "fig8_trajectories.svg", "trajectories/expert/passing_1001.json", "random/summary.json"}) {
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 81);
+  for (const char* f : {"summary.json", "fig7_min_dist.png", "fig7_min_dist.svg", "fig7_travel_time.png",
+                        "fig8_trajectories.png", "fig8_trajectories.svg", "trajectories/expert/passing_1001.json",
+                        "trajectories/bc/overtaking_2001.json", "random/summary.json"}) {
     EXPECT_TRUE(fs::exists(dir / "one" / f)) << f;
   }
   // the table names every policy, the expert reaches the goal in every passing episode
