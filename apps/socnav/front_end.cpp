@@ -135,7 +135,10 @@ int parse_and_run(CLI::App& app, int argc, char** argv) {
       return 0;
     } catch (const CLI::ParseError& e) {
       if (e.get_exit_code() == 0) return app.exit(e);  // --help or --version
-      if (!report_command_word(app, {argv + 1, argv + argc})) app.exit(e);
+      // one line, as every other bad input
+      if (!report_command_word(app, {argv + 1, argv + argc})) {
+        std::cerr << "socnav: error: " << e.what() << " (--help lists the options)\n";
+      }
       return 2;
     }
   });

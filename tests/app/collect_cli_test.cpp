@@ -59,7 +59,7 @@ TEST_F(CollectCli, AcceptsAPresetNameAndRefusesToReplaceWithoutForce) {
 TEST_F(CollectCli, ThreadCountsAreRangeChecked) {
   for (const char* threads : {"0", "-1", "100000"}) {
     EXPECT_TRUE(failed_as_bad_input(run("collect --config tiny --out " + path("x.h5") + " --threads " + threads),
-                                    "--threads", 2));
+                                    "--threads"));
   }
   EXPECT_FALSE(fs::exists(path("x.h5.partial")));
 }
@@ -146,9 +146,9 @@ TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130AndASecondQuitsAtOnce) {
 TEST_F(CollectCli, RenderRejectsSizesStepsSeedsAndPrefixesItCannotHonour) {
   const std::string prefix = path("frame");
   const std::string base = "render --scenario passing --seed 1001 ";
-  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --width 0 --out " + prefix), "--width", 2));
-  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --height -5 --out " + prefix), "--height", 2));
-  EXPECT_TRUE(failed_as_bad_input(run(base + "--step -1 --out " + prefix), "--step", 2));
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --width 0 --out " + prefix), "--width"));
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step 0 --height -5 --out " + prefix), "--height"));
+  EXPECT_TRUE(failed_as_bad_input(run(base + "--step -1 --out " + prefix), "--step"));
   EXPECT_TRUE(failed_as_bad_input(run(base + "--step 1000 --out " + prefix), "this episode ends at step"));
   EXPECT_TRUE(failed_as_bad_input(run("render --scenario passing --seed -1 --step 0 --out " + prefix),
                                   "--seed -1 is outside the allowed range"));

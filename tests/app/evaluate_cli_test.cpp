@@ -78,7 +78,7 @@ TEST(EvaluateCli, PoliciesAndScenariosItCannotUseAreOneLineErrors) {
   std::ofstream(truncated) << "PK not a checkpoint";
   EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy " + truncated + out), truncated));
   EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --scenario passng" + out), "passng"));
-  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --threads 0" + out), "--threads", 2));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --threads 0" + out), "--threads"));
   std::string scenario = socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/scenarios/passing.yaml");
   scenario.replace(scenario.find("timeout_s"), 9, "timeout_ss");
   socnav::write_file_atomically((dir / "typo.yaml").string(), scenario);

@@ -23,10 +23,9 @@ inline CommandRun socnav(const std::string& args) {
   return {WEXITSTATUS(pclose(pipe)), out};
 }
 
-/// The run failed as bad input: exit code 2, a message naming `fragment`, in one line
-/// (CLI11's flag errors add a second, "Run with --help for more information").
-inline ::testing::AssertionResult failed_as_bad_input(const CommandRun& r, const std::string& fragment,
-                                                      int max_lines = 1) {
+/// The run failed as bad input: exit code 2, a message naming `fragment`, in one line.
+inline ::testing::AssertionResult failed_as_bad_input(const CommandRun& r, const std::string& fragment) {
+  const int max_lines = 1;
   const long lines = std::count(r.output.begin(), r.output.end(), '\n');
   if (r.exit_code != 2 || lines > max_lines || r.output.find(fragment) == std::string::npos) {
     return ::testing::AssertionFailure() << "exit " << r.exit_code << ", " << lines << " lines, expected '" << fragment
