@@ -85,10 +85,11 @@ std::string write_bench_dataset(int pairs) {
 }
 
 /// One epoch of `train_bc` on `data`; returns its training samples per second.
-double bc_samples_per_s(const std::string& data, int threads) {
+double bc_samples_per_s(const std::string& data, int threads, int chunk_size) {
   BcConfig c;
   c.epochs = 1;
   c.threads = threads;
+  c.chunk_size = chunk_size;
   c.checkpoint_every_epochs = 1000;
   const std::string out = (fs::temp_directory_path() / "socnav_learn_bench_run").string();
   fs::remove_all(out);
@@ -116,16 +117,17 @@ class BusyProcess {
 };
 
 void BM_TrainBcShared(benchmark::State& state) {
-  const int threads = int(state.range(0));
+  const int threads = int(state.range(0)), chunk = int(state.range(1));
   static const std::string data = write_bench_dataset(1000);
-  bc_samples_per_s(data, threads);  // warm-up: oneDNN builds its kernels, the data set is cached
+  bc_samples_per_s(data, threads, chunk);  // warm-up: oneDNN builds its kernels, the data set is cached
   double idle = 0, busy = 0;
   for (auto _ : state) {
-    idle = bc_samples_per_s(data, threads);
+    idle = bc_samples_per_s(data, threads, chunk);
     const BusyProcess competitor;
-    busy = bc_samples_per_s(data, threads);
+    busy = bc_samples_per_s(data, threads, chunk);
   }
   state.counters["threads"] = threads;
+  state.counters["chunk_size"] = chunk;
   state.counters["idle_samples_per_s"] = idle;
   state.counters["busy_samples_per_s"] = busy;
   state.counters["busy_over_idle"] = busy / idle;
@@ -168,7 +170,13 @@ void BM_IntraOpShared(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_IntraOpShared)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
-BENCHMARK(BM_TrainBcShared)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_TrainBcShared)
+    ->Args({1, 32})
+    ->Args({2, 32})
+    ->Args({2, 16})
+    ->Args({2, 8})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 BENCHMARK(BM_TrainStep)
     ->Args({64, 2, 24})
     ->Args({64, 1, 24})
