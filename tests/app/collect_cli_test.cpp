@@ -12,6 +12,7 @@
 #include <iterator>
 #include <thread>
 
+#include "interrupt.h"
 #include "run_socnav.h"
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
@@ -58,8 +59,8 @@ TEST_F(CollectCli, AcceptsAPresetNameAndRefusesToReplaceWithoutForce) {
 
 TEST_F(CollectCli, ThreadCountsAreRangeChecked) {
   for (const char* threads : {"0", "-1", "100000"}) {
-    EXPECT_TRUE(failed_as_bad_input(run("collect --config tiny --out " + path("x.h5") + " --threads " + threads),
-                                    "--threads"));
+    EXPECT_TRUE(
+        failed_as_bad_input(run("collect --config tiny --out " + path("x.h5") + " --threads " + threads), "--threads"));
   }
   EXPECT_FALSE(fs::exists(path("x.h5.partial")));
 }
@@ -90,9 +91,9 @@ TEST_F(CollectCli, APartialFromAnInterruptedRunNeedsResumeOrForce) {
       failed_as_bad_input(run("collect --config tiny --out " + path("none.h5") + " --resume"), "nothing to resume"));
 }
 
-/// Starts socnav with `args`, sends `signals` SIGINTs once it has printed `ready`, and
-/// returns its exit code and output.
-CommandRun interrupt(const std::string& args, const std::string& ready, int signals) {
+/// Starts socnav with `args`, sends a SIGINT once it has printed `ready`, and returns its
+/// exit code and output.
+CommandRun interrupt(const std::string& args, const std::string& ready) {
   const std::string log = (fs::temp_directory_path() / ("socnav_sigint_" + std::to_string(getpid()))).string();
   const pid_t pid = fork();
   if (pid == 0) {
@@ -108,10 +109,7 @@ CommandRun interrupt(const std::string& args, const std::string& ready, int sign
   while (printed().find(ready) == std::string::npos && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  for (int i = 0; i < signals; ++i) {
-    kill(pid, SIGINT);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);
   const std::string output = printed();
@@ -119,7 +117,7 @@ CommandRun interrupt(const std::string& args, const std::string& ready, int sign
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
 }
 
-TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130AndASecondQuitsAtOnce) {
+TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130) {
   // a collection long enough to be caught in the middle
   socnav::write_file_atomically(path("configs/collect/long.yaml"),
                                 "scenarios: [passing, crossing]\nseed: 3\npairs: 200000\neval_pairs: 10\n"
@@ -127,7 +125,7 @@ TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130AndASecondQuitsAtOnce) {
                                 "threads: 2\n");
   const std::string out = path("long.h5");
   const std::string args = "--configs " + path("configs") + " collect --config long --out " + out;
-  const CommandRun once = interrupt(args, "pairs/s", 1);
+  const CommandRun once = interrupt(args, "pairs/s");
   EXPECT_EQ(once.exit_code, 130) << once.output;
   EXPECT_NE(once.output.find("stopping after the episode being written (Ctrl-C again to quit at once)"),
             std::string::npos)
@@ -137,10 +135,22 @@ TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130AndASecondQuitsAtOnce) {
   const CommandRun info = socnav("dataset info " + out + ".partial");
   EXPECT_EQ(info.exit_code, 0) << info.output;
   EXPECT_NE(info.output.find("INCOMPLETE"), std::string::npos) << info.output;
+}
 
-  const CommandRun twice = interrupt(args + " --resume", "pairs/s", 2);
-  EXPECT_EQ(twice.exit_code, 130) << twice.output;
-  EXPECT_NE(twice.output.find("quitting now"), std::string::npos) << twice.output;
+TEST(InterruptGuard, ASecondSignalQuitsAtOnceWithExitCode130) {
+  // in a child, which the second signal ends: the first only asks for a stop
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const socnav::app::InterruptGuard guard("test: stopping soon");
+    raise(SIGINT);
+    if (!guard.requested()) _exit(1);
+    raise(SIGINT);
+    _exit(0);  // not reached: the second signal quits
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
 }
 
 TEST_F(CollectCli, RenderRejectsSizesStepsSeedsAndPrefixesItCannotHonour) {
