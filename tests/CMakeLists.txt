@@ -5,6 +5,8 @@ function(socnav_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main socnav_warnings)
+  # shared test helpers (error_of.h)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     SOCNAV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"

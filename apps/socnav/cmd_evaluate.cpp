@@ -71,7 +71,8 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
                    const sensors::SensorConfig& sensors, const std::vector<std::unique_ptr<rollout::Policy>>& policies,
                    const std::vector<std::string>& names, const std::vector<rollout::EpisodeRequest>& requests,
                    const EvaluateRequest& o, const InterruptGuard& interrupt) {
-  std::vector<eval::EpisodeSet> sets;
+  // grid[w][p]: policy p's episodes on world w
+  std::vector<std::vector<eval::EpisodeSet>> grid(worlds.size(), std::vector<eval::EpisodeSet>(policies.size()));
   for (std::size_t p = 0; p < policies.size(); ++p) {
     rollout::RolloutOptions ro;
     ro.threads = o.threads;
@@ -85,23 +86,16 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
     };
     std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds, sensors, *policies[p], requests, ro);
     if (interrupt.requested()) throw Interrupted("evaluate stopped; nothing was written to " + folder);
-    std::vector<eval::EpisodeSet> by_world(worlds.size());
-    for (std::size_t w = 0; w < worlds.size(); ++w) by_world[w] = {names[p], worlds[w].scenario.name, {}};
-    for (rollout::EpisodeResult& r : results) by_world[r.request.world].trajectories.push_back(std::move(r.trajectory));
-    for (eval::EpisodeSet& s : by_world) {
-      if (!s.trajectories.empty()) sets.push_back(std::move(s));
-    }
+    for (std::size_t w = 0; w < worlds.size(); ++w) grid[w][p] = {names[p], worlds[w].scenario.name, {}};
+    for (rollout::EpisodeResult& r : results) grid[r.request.world][p].trajectories.push_back(std::move(r.trajectory));
   }
   // scenario-major, as the figures read best: every policy of a scenario together
-  std::stable_sort(sets.begin(), sets.end(), [&](const eval::EpisodeSet& a, const eval::EpisodeSet& b) {
-    auto index = [&](const std::string& scenario) {
-      for (std::size_t w = 0; w < worlds.size(); ++w) {
-        if (worlds[w].scenario.name == scenario) return w;
-      }
-      return worlds.size();
-    };
-    return index(a.scenario) < index(b.scenario);
-  });
+  std::vector<eval::EpisodeSet> sets;
+  for (std::vector<eval::EpisodeSet>& row : grid) {
+    for (eval::EpisodeSet& set : row) {
+      if (!set.trajectories.empty()) sets.push_back(std::move(set));
+    }
+  }
   const eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim));
   eval::write_report(folder, ev);
   for (const char* ext : {".png", ".svg"}) {
@@ -139,10 +133,11 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   std::vector<std::string> names;
   const auto policies = load_policies(o, sensors, names);
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
+  const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
   spdlog::info("evaluate: {} policies on {} scenarios, {} test episodes per policy{}", policies.size(), worlds.size(),
-               test_episodes(worlds).size(),
+               tests.size(),
                o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "");
-  evaluate_into(o.out, worlds, sensors, policies, names, test_episodes(worlds), o, interrupt);
+  evaluate_into(o.out, worlds, sensors, policies, names, tests, o, interrupt);
   if (o.seeds > 0) {
     std::cout << "\nrandomized seeds:\n";
     evaluate_into(o.out + "/random", worlds, sensors, policies, names, randomized(worlds, o.seeds), o, interrupt);

@@ -2,21 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.h"
 #include "socnav/core/error.h"
 
 namespace socnav {
 namespace {
 
-// The error text a user sees, or "" when nothing was thrown.
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using socnav::testing::error_of;
 
 TEST(Config, OutOfRangeNamesFileKeyAndRange) {
   const ConfigNode root = ConfigNode::parse("dynamics:\n  k_soc: -1\n", "sim.yaml");

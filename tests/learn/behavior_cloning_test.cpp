@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "error_of.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
@@ -35,14 +36,7 @@ BcConfig tiny_config(int epochs) {
   return c;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using socnav::testing::error_of;
 
 BcOptions resuming() {
   BcOptions o;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "error_of.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 
@@ -17,14 +18,7 @@ namespace fs = std::filesystem;
 
 std::string temp(const std::string& name) { return (fs::temp_directory_path() / ("socnav_ckpt_" + name)).string(); }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using socnav::testing::error_of;
 
 CheckpointMeta meta_for_test() {
   CheckpointMeta m;

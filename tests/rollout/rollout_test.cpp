@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "error_of.h"
 #include "socnav/collect/collector.h"
 #include "socnav/core/error.h"
 #include "socnav/core/rng.h"
@@ -161,24 +162,17 @@ TEST(Rollout, StepsKnowHowTheEpisodeEnded) {
 }
 
 TEST(Rollout, BadPoliciesAreOneLineErrors) {
-  auto message = [](auto&& f) {
-    try {
-      f();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  EXPECT_NE(message([] { make_policy("expret"); }).find("neither a policy name"), std::string::npos);
+  using socnav::testing::error_of;
+  EXPECT_NE(error_of([] { make_policy("expret"); }).find("neither a policy name"), std::string::npos);
   const std::string truncated = (fs::temp_directory_path() / "socnav_truncated.pt").string();
   std::ofstream(truncated) << "PK\x03\x04 not really a checkpoint";
-  EXPECT_NE(message([&] { make_policy(truncated); }).find(truncated), std::string::npos);
+  EXPECT_NE(error_of([&] { make_policy(truncated); }).find(truncated), std::string::npos);
   PolicyOptions small;
   small.width_px = 40;
   small.height_px = 25;
   const std::unique_ptr<Policy> policy = make_policy("untrained", small);
   std::vector<sim::WorldSpec> worlds{sim::load_world_spec(kPaths, "passing")};
-  EXPECT_NE(message([&] {
+  EXPECT_NE(error_of([&] {
               run_rollouts(worlds, paper_sensors(), *policy, {{0, 1}}, {});
             }).find("was built for 40 x 25 depth frames but the camera renders 80 x 50"),
             std::string::npos);
