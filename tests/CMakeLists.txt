@@ -25,7 +25,7 @@ target_include_directories(sensors_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 socnav_test(expert_test SOURCES expert/labels_test.cpp LIBS socnav::expert)
 socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect socnav::data)
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp
-                             learn/chunked_gradient_test.cpp
+                             learn/chunked_gradient_test.cpp learn/critic_test.cpp learn/trpo_test.cpp
             LIBS socnav::learn socnav::data)
 socnav_test(app_test SOURCES app/cli_test.cpp app/collect_cli_test.cpp app/pipeline_test.cpp app/trajectory_test.cpp
                             app/scenarios_cli_test.cpp app/train_cli_test.cpp app/evaluate_cli_test.cpp
@@ -38,3 +38,5 @@ socnav_test(rollout_test SOURCES rollout/rollout_test.cpp
             LIBS socnav::rollout socnav::collect socnav::data socnav::expert)
 socnav_test(eval_test SOURCES eval/metrics_test.cpp eval/statistics_test.cpp eval/report_test.cpp eval/figures_test.cpp
             LIBS socnav::eval nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+socnav_test(gail_test SOURCES gail/gail_test.cpp
+            LIBS socnav::gail socnav::rollout socnav::collect socnav::learn socnav::data)

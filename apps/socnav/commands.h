@@ -50,6 +50,12 @@ struct TrainBcRequest {
   std::optional<int> threads;  ///< instead of the config's
 };
 void train_behavior_cloning(const TrainBcRequest& request);
+struct TrainGailRequest {
+  std::string config_path, bc, data, out;
+  bool resume = false, force = false;
+  std::optional<int> threads;
+};
+void train_gail(const GlobalOptions& global, const TrainGailRequest& request);
 
 /// What `socnav evaluate` is asked to do (the demo asks it too).
 struct EvaluateRequest {
@@ -71,6 +77,7 @@ void add_dataset_command(CLI::App& app, const GlobalOptions& global);
 // goes in learning_commands() (front_end.cpp) too
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
 void add_train_bc_command(CLI::App& app, const GlobalOptions& global);
+void add_train_gail_command(CLI::App& app, const GlobalOptions& global);
 void add_model_command(CLI::App& app, const GlobalOptions& global);
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global);
 

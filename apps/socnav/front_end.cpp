@@ -89,6 +89,7 @@ const std::vector<CommandSummary>& learning_commands() {
   static const std::vector<CommandSummary> commands{
       {"demo", "the main job: the expert on every scenario, the expert data set, behavior cloning, its evaluation"},
       {"train-bc", "behavior cloning of the generator from the expert data set"},
+      {"train-gail", "GAIL from a behavior-cloning start: Wasserstein critic and TRPO"},
       {"model", "the generator network"},
       {"evaluate", "drive the robot with policies on the test seeds and measure them"},
   };

@@ -4,6 +4,9 @@
 #include <cstring>
 #include <numeric>
 
+#include "socnav/core/error.h"
+#include "socnav/core/output.h"
+
 namespace socnav::learn {
 namespace {
 
@@ -132,6 +135,30 @@ bool BatchStream::next(Batch& out) {
     std::memcpy(social + 2 * i, &social_[2 * r], 2 * sizeof(float));
   }
   return true;
+}
+
+namespace {
+
+std::string partial_suffix_removed(const std::string& path) {
+  const std::string suffix = ".partial";
+  if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    return path.substr(0, path.size() - suffix.size());
+  }
+  return path;
+}
+
+}  // namespace
+
+data::DatasetReader open_complete_dataset(const std::string& path) {
+  check_input_file(path, "the expert data set");
+  data::DatasetReader reader(path);
+  const auto complete = reader.attributes().find("complete");
+  if (complete == reader.attributes().end() || complete->second != "true") {
+    throw Error(path + ": an unfinished collection (the collector has not marked it complete); finish it with " +
+                "`socnav collect --config <its config> --out " + partial_suffix_removed(path) +
+                " --resume`, then train on " + partial_suffix_removed(path));
+  }
+  return reader;
 }
 
 std::string dataset_fingerprint(const data::DatasetReader& reader) {

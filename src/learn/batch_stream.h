@@ -60,6 +60,10 @@ class BatchStream {
   bool cached_ = false, loaded_ = false;
 };
 
+/// The data set at `path`, refused with a message saying how to finish it unless its
+/// collection finished.
+data::DatasetReader open_complete_dataset(const std::string& path);
+
 /// A fingerprint of a data set (shape, provenance and every label column), to tie a
 /// checkpoint to the data it was trained on.
 std::string dataset_fingerprint(const data::DatasetReader& reader);

@@ -106,27 +106,6 @@ std::string number_text(double v) {
   return text;
 }
 
-std::string partial_suffix_removed(const std::string& path) {
-  const std::string suffix = ".partial";
-  if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) {
-    return path.substr(0, path.size() - suffix.size());
-  }
-  return path;
-}
-
-/// The data set, refused unless its collection finished.
-data::DatasetReader open_complete_dataset(const std::string& path) {
-  check_input_file(path, "the expert data set");
-  data::DatasetReader reader(path);
-  const auto complete = reader.attributes().find("complete");
-  if (complete == reader.attributes().end() || complete->second != "true") {
-    throw Error(path + ": an unfinished collection (the collector has not marked it complete); finish it with " +
-                "`socnav collect --config <its config> --out " + partial_suffix_removed(path) +
-                " --resume`, then train on " + partial_suffix_removed(path));
-  }
-  return reader;
-}
-
 std::vector<fs::path> run_files_in(const std::string& dir) {
   std::vector<fs::path> found;
   std::error_code ec;

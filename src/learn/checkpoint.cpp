@@ -104,7 +104,7 @@ bool same_shape(const GeneratorConfig& a, const GeneratorConfig& b) {
 }  // namespace
 
 void save_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
-                     const CheckpointMeta& meta) {
+                     const CheckpointMeta& meta, const ExtraWriter& extra) {
   torch::serialize::OutputArchive archive;
   archive.write("format", c10::IValue(std::string(kFormat)));
   archive.write("version", c10::IValue(kVersion));
@@ -133,6 +133,7 @@ void save_checkpoint(const std::string& path, Generator& model, torch::optim::Op
     optimizer->save(optimizer_archive);
     archive.write("optimizer", optimizer_archive);
   }
+  if (extra) extra(archive);
   replace_file_atomically(path, [&](const std::string& tmp) {
     try {
       archive.save_to(tmp);
@@ -147,7 +148,8 @@ CheckpointMeta read_checkpoint_meta(const std::string& path) {
   return read_meta(archive, path);
 }
 
-CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer) {
+CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
+                               const ExtraReader& extra) {
   torch::serialize::InputArchive archive = open_archive(path);
   const CheckpointMeta meta = read_meta(archive, path);
   if (!same_shape(meta.model, model->config())) {
@@ -167,6 +169,7 @@ CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch:
       if (!archive.try_read("optimizer", optimizer_archive)) throw Error(path + ": checkpoint has no optimizer state");
       optimizer->load(optimizer_archive);
     }
+    if (extra) extra(archive);
   } catch (const c10::Error& e) {
     throw Error(path + ": checkpoint does not fit the model: " + e.what_without_backtrace());
   }

@@ -1,5 +1,6 @@
 #include "socnav/learn/generator.h"
 
+#include "convolve.h"
 #include "socnav/core/error.h"
 
 namespace socnav::learn {
@@ -7,28 +8,6 @@ namespace {
 
 using torch::nn::Conv2d;
 using torch::nn::Conv2dOptions;
-
-Conv2d conv(int in, int out, int kernel, int stride) {
-  return Conv2d(Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2));
-}
-
-// LibTorch 1.13 on this CPU picks slow paths for two cases that matter here: batches
-// under 16 go to its im2col convolution (0.35 ms for one 16->24 layer, against 0.04 ms in
-// oneDNN), and oneDNN itself is slow for a single input channel (the stem: 18 ms forward
-// for a batch of 64, against 2 ms through im2col and OpenBLAS; a training step takes half
-// the time). Route those two by hand.
-torch::Tensor convolve(Conv2d& conv, const torch::Tensor& x) {
-  const auto& o = conv->options;
-  const auto& padding = c10::get<torch::ExpandingArray<2>>(o.padding());
-  if (o.in_channels() == 1) {
-    return at::thnn_conv2d(x, conv->weight, *o.kernel_size(), conv->bias, *o.stride(), *padding);
-  }
-  if (x.size(0) >= 16 || torch::GradMode::is_enabled() || !at::hasMKLDNN()) return conv->forward(x);
-  return at::mkldnn_convolution(x, conv->weight, conv->bias, *padding, *o.stride(), *o.dilation(), o.groups());
-}
-
-// output size of a convolution along one axis
-int conv_out(int size, int kernel, int stride) { return (size + 2 * (kernel / 2) - kernel) / stride + 1; }
 
 struct Sizes {
   int stem_h, stem_w, stream_h, stream_w, merge_h, merge_w;

@@ -1,4 +1,4 @@
-#include "generator_policy.h"
+#include "socnav/rollout/generator_policy.h"
 
 #include <torch/torch.h>
 
@@ -87,6 +87,13 @@ std::string name_of(const std::string& checkpoint) {
 std::unique_ptr<Policy> make_generator_policy(const std::string& checkpoint, const PolicyOptions& options) {
   single_torch_thread();
   return std::make_unique<GeneratorPolicy>(learn::load_generator(checkpoint), name_of(checkpoint), options.stochastic);
+}
+
+std::unique_ptr<Policy> make_generator_policy(const learn::Generator& model, const std::string& name, bool stochastic) {
+  single_torch_thread();
+  torch::NoGradGuard no_grad;
+  learn::Generator copy(std::dynamic_pointer_cast<learn::GeneratorImpl>(model->clone()));
+  return std::make_unique<GeneratorPolicy>(copy, name, stochastic);
 }
 
 std::unique_ptr<Policy> make_untrained_generator(const PolicyOptions& options) {

@@ -1,6 +1,6 @@
 #include <filesystem>
 
-#include "generator_policy.h"
+#include "socnav/rollout/generator_policy.h"
 #include "socnav/core/error.h"
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/rollout/policy.h"

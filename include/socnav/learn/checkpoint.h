@@ -8,6 +8,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,15 +32,22 @@ struct CheckpointMeta {
   std::vector<std::vector<double>> partial;
 };
 
+/// What a trainer keeps beside the generator in the same file (GAIL: its critic, value
+/// network and their optimizers), written and read under the trainer's own keys.
+using ExtraWriter = std::function<void(torch::serialize::OutputArchive&)>;
+using ExtraReader = std::function<void(torch::serialize::InputArchive&)>;
+
 void save_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
-                     const CheckpointMeta& meta);
+                     const CheckpointMeta& meta, const ExtraWriter& extra = {});
 
 /// Reads only the metadata (the model's size among it).
 CheckpointMeta read_checkpoint_meta(const std::string& path);
 
 /// Loads parameters (and the optimizer's state when given) into `model`, which must have
 /// the checkpoint's shape; returns the metadata.
-CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer);
+/// `extra` reads what `save_checkpoint`'s `extra` wrote; a missing or misfitting entry is an error naming the file.
+CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
+                               const ExtraReader& extra = {});
 
 /// A new generator built and loaded from a checkpoint.
 Generator load_generator(const std::string& path);

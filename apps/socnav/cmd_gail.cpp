@@ -1,0 +1,135 @@
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "commands.h"
+#include "interrupt.h"
+#include "socnav/core/error.h"
+#include "socnav/eval/line_plot.h"
+#include "socnav/gail/gail.h"
+#include "socnav/sim/config.h"
+
+namespace socnav::app {
+namespace {
+
+using gail::IterationMetrics;
+
+eval::Series series(const std::string& name, double r, double g, double b, const std::vector<IterationMetrics>& h,
+                    double IterationMetrics::*field) {
+  eval::Series s{name, r, g, b, {}, {}, {}};
+  for (const IterationMetrics& m : h) {
+    if (!std::isfinite(m.*field)) continue;
+    s.x.push_back(m.iteration);
+    s.mean.push_back(m.*field);
+  }
+  return s;
+}
+
+/// GAIL's training curves: the critic, the episodes, their closest approaches, the step.
+void write_curves(const std::string& path, const std::vector<IterationMetrics>& h) {
+  using M = IterationMetrics;
+  eval::PlotPanel critic{"critic", "iteration", "Wasserstein estimate", false,
+                         {series("E_policy D - E_expert D", 0.1, 0.45, 0.8, h, &M::wasserstein)}};
+  eval::PlotPanel episodes{"sampled episodes", "iteration", "rate", false,
+                           {series("success", 0.1, 0.6, 0.2, h, &M::success_rate),
+                            series("collision", 0.85, 0.15, 0.1, h, &M::collision_rate),
+                            series("timeout", 0.6, 0.6, 0.6, h, &M::timeout_rate),
+                            series("held-out success", 0.1, 0.3, 0.1, h, &M::eval_success_rate)}};
+  eval::PlotPanel distance{"closest approach", "iteration", "mean min-dist (m)", false,
+                           {series("sampled", 0.1, 0.45, 0.8, h, &M::mean_min_dist_m),
+                            series("held out", 0.9, 0.4, 0.1, h, &M::eval_min_dist_m)}};
+  eval::PlotPanel step{"TRPO step", "iteration", "KL / entropy", false,
+                       {series("KL(old || new)", 0.1, 0.45, 0.8, h, &M::kl),
+                        series("entropy / 100", 0.9, 0.4, 0.1, h, &M::entropy)}};
+  for (double& v : step.series[1].mean) v /= 100.0;
+  eval::write_line_plot(path, {critic, episodes, distance, step});
+}
+
+std::string rate(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : "n/a"; }
+
+void report(const IterationMetrics& m, int iterations, double seconds_left) {
+  std::string eval;
+  if (std::isfinite(m.eval_score)) {
+    eval = fmt::format("  held out: success {} collision {} min-dist {:.2f} m", rate(m.eval_success_rate),
+                       rate(m.eval_collision_rate), m.eval_min_dist_m);
+  }
+  spdlog::info(
+      "train-gail: iter {:>3}/{}  W {:+.5f}  cost {:+.3f}  KL {:.4f}{}  entropy {:+.2f}  success {} collision {} "
+      "timeout {}  min-dist {:.2f} m  {:.1f} s (sampling {:.1f}, critic {:.1f}, TRPO {:.1f}, value {:.1f})  {:.0f} s "
+      "left{}",
+      m.iteration, iterations, m.wasserstein, m.mean_cost, m.kl, m.accepted ? "" : " (rejected)", m.entropy,
+      rate(m.success_rate), rate(m.collision_rate), rate(m.timeout_rate), m.mean_min_dist_m, m.total_s, m.sampling_s,
+      m.critic_s, m.trpo_s, m.value_s, seconds_left, eval);
+}
+
+}  // namespace
+
+void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
+  gail::GailConfig config = gail::load_gail_config(r.config_path);
+  if (r.threads) {
+    if (*r.threads < 1 || *r.threads > 256) {
+      throw Error("--threads " + std::to_string(*r.threads) + " is outside the allowed range [1, 256]");
+    }
+    config.threads = *r.threads;
+  }
+  const sim::ConfigPaths paths{global.configs_dir};
+  gail::GailInputs inputs;
+  const std::vector<std::string> scenarios = config.scenarios.empty() ? paths.scenario_names() : config.scenarios;
+  for (const std::string& s : scenarios) {
+    inputs.worlds.push_back(sim::load_world_spec(paths, s, config.sim_config, config.platform));
+  }
+  inputs.sensors = sensors::load_sensor_config(paths.resolve("sensors", config.sensor_config));
+  inputs.bc_checkpoint = r.bc;
+  inputs.data = r.data;
+
+  const InterruptGuard stop("train-gail: stopping after the current iteration (Ctrl-C again to quit at once)");
+  gail::GailOptions options;
+  options.resume = r.resume;
+  options.force = r.force;
+  options.should_stop = [&] { return stop.requested(); };
+  options.on_start = [&](const gail::GailStart& s) {
+    if (s.iterations_done > 0) spdlog::info("train-gail: resuming after iteration {}", s.iterations_done);
+    spdlog::info("train-gail: {} expert pairs, {} scenarios, {} iterations of {} x {} episodes, {} thread{}",
+                 s.expert_pairs, inputs.worlds.size(), config.iterations, config.draws, config.episodes_per_draw,
+                 config.threads, config.threads == 1 ? "" : "s");
+  };
+  options.on_iteration = [&](const std::vector<IterationMetrics>& h, double seconds_left) {
+    report(h.back(), config.iterations, seconds_left);
+    write_curves(r.out + "/curves.png", h);
+  };
+  const gail::GailSummary s = gail::train_gail(config, inputs, r.out, options);
+  if (!s.complete) {
+    throw Interrupted(fmt::format("train-gail: stopped after iteration {} ({}/last.pt); add --resume to continue",
+                                  s.iterations_done, r.out));
+  }
+  spdlog::info("train-gail: done; best held-out iteration {} (score {:.3f}{}) -> {}/best.pt, {}/metrics.csv, "
+               "{}/curves.png",
+               s.best_iteration, s.best_score, s.best_iteration == 0 ? ", the BC start" : "", r.out, r.out, r.out);
+}
+
+void add_train_gail_command(CLI::App& app, const GlobalOptions& global) {
+  struct Options {
+    TrainGailRequest request;
+    int threads = 0;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("train-gail", "GAIL from a behavior-cloning start: Wasserstein critic and TRPO");
+  cmd->add_option("--config", opts->request.config_path, "training preset name (configs/train/) or YAML file")
+      ->required();
+  cmd->add_option("--bc", opts->request.bc, "behavior-cloning checkpoint to start from (e.g. runs/bc/best.pt)")
+      ->required();
+  cmd->add_option("--data", opts->request.data, "expert data set (.h5) the critic learns from")->required();
+  cmd->add_option("--out", opts->request.out, "run folder: metrics.csv, curves.png, best.pt, last.pt")->required();
+  auto* threads = cmd->add_option("--threads", opts->threads, "worker threads, 1 to 256 (default: the config's)");
+  cmd->add_flag("--resume", opts->request.resume, "continue the run in --out (it may be given more iterations)");
+  cmd->add_flag("--force", opts->request.force, "remove the run files in --out and start over");
+  cmd->callback([opts, threads, &global] {
+    TrainGailRequest r = opts->request;
+    r.config_path = sim::ConfigPaths{global.configs_dir}.resolve("train", r.config_path);
+    if (threads->count() > 0) r.threads = opts->threads;
+    train_gail(global, r);
+  });
+}
+
+}  // namespace socnav::app

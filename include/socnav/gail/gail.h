@@ -1,0 +1,144 @@
+#pragma once
+/// @file
+/// Generative adversarial imitation learning as the paper trains it (Sec. III-B,
+/// Algorithm 1): the generator starts from a behavior-cloning checkpoint; every iteration
+/// samples episodes from randomly drawn scenario simulations with stochastic actions
+/// (the closed-loop engine's worker threads), trains the Wasserstein critic on them and
+/// on the expert data set's training split, turns the critic's score into a cost
+/// (returns.h), and takes one TRPO step on the policy, then fits the value network.
+///
+/// The social-force head is frozen: the policy's action does not use it, and an
+/// auxiliary loss would pull the shared layers inside the trust region with a gradient
+/// TRPO's KL bound does not account for. It is kept so that a GAIL checkpoint is a whole
+/// generator that every tool reads like a BC one.
+///
+/// Every random draw of an iteration derives from (seed, iteration): the scenarios and
+/// episode seeds, the stochastic actions (seeded per episode), the critic's minibatches.
+/// With the chunked work of chunked_gradient.h, the same seed gives the same run bit
+/// for bit with any thread count, and a run resumed from a checkpoint equals one that
+/// never stopped.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "socnav/learn/adversarial_config.h"
+#include "socnav/sensors/camera.h"
+#include "socnav/sim/config.h"
+
+namespace socnav::gail {
+
+struct GailConfig {
+  int iterations = 300;
+  std::uint64_t seed = 1;
+  /// Worker threads for sampling and the updates; the result does not depend on it.
+  int threads = 2;
+
+  /// The worlds: scenario names (empty: all six), sim and sensor presets, platform
+  /// (empty: each scenario's own). The app resolves them.
+  std::vector<std::string> scenarios;
+  std::string sim_config = "paper", sensor_config = "paper", platform;
+
+  /// Algorithm 1: per iteration, `draws` scenario simulations drawn at random (with
+  /// replacement), `episodes_per_draw` episodes from each.
+  int draws = 6;
+  int episodes_per_draw = 3;
+  /// Fixed horizon, seconds; 0: each scenario's own time limit.
+  double horizon_s = 0.0;
+
+  /// Added to the normalised critic cost of a step that touches a pedestrian or a wall.
+  double collision_cost = 5.0;
+  double gamma = 0.995;
+  double lambda = 0.97;
+
+  learn::CriticConfig critic;
+  learn::TrpoConfig trpo;
+  learn::ValueConfig value;
+
+  /// A deterministic evaluation on held-out seeds (apart from the test seeds) every n
+  /// iterations picks best.pt.
+  int evaluate_every = 10;
+  int evaluation_episodes = 5;  ///< per scenario
+  int checkpoint_every = 10;
+
+  /// The YAML text the config came from.
+  std::string source;
+};
+
+/// Reads configs/train/gail_*.yaml; errors name the file and key.
+GailConfig load_gail_config(const std::string& path);
+GailConfig parse_gail_config(const std::string& text, const std::string& origin);
+
+/// What a run trains in and from.
+struct GailInputs {
+  std::vector<sim::WorldSpec> worlds;
+  sensors::SensorConfig sensors;
+  std::string bc_checkpoint;
+  std::string data;
+};
+
+/// One iteration's numbers (a row of metrics.csv).
+struct IterationMetrics {
+  int iteration = 0;
+  double wasserstein = 0.0;       ///< the critic's estimate E_policy[D] - E_expert[D] (last step)
+  double critic_score = 0.0;      ///< mean raw score of the iteration's pairs
+  double mean_cost = 0.0;         ///< mean per-step cost (normalised score + collisions)
+  double kl = 0.0, entropy = 0.0, surrogate_gain = 0.0;
+  bool accepted = false;
+  int backtracks = 0;
+  int episodes = 0, samples = 0;
+  double success_rate = 0.0, collision_rate = 0.0, timeout_rate = 0.0;
+  double mean_min_dist_m = 0.0;
+  /// Seconds: sampling, critic, TRPO (of it: surrogate gradient, Fisher-vector products
+  /// with conjugate gradient, line search), value fit, whole iteration.
+  double sampling_s = 0.0, critic_s = 0.0, trpo_s = 0.0, gradient_s = 0.0, fvp_s = 0.0, line_search_s = 0.0,
+         value_s = 0.0, total_s = 0.0;
+  /// The held-out evaluation of this iteration (NaN when none ran).
+  double eval_success_rate = 0.0, eval_collision_rate = 0.0, eval_min_dist_m = 0.0, eval_score = 0.0;
+};
+
+struct GailStart {
+  std::int64_t expert_pairs = 0;
+  int iterations_done = 0;
+};
+
+struct GailOptions {
+  bool resume = false;  ///< continue from last.pt in the folder
+  bool force = false;   ///< remove the run files and start over
+  std::function<void(const GailStart&)> on_start;
+  /// After every iteration, with the history and an estimate of the seconds left.
+  std::function<void(const std::vector<IterationMetrics>&, double seconds_left)> on_iteration;
+  /// Polled during sampling and after every iteration; true saves last.pt and stops.
+  std::function<bool()> should_stop;
+};
+
+struct GailSummary {
+  bool complete = false;
+  std::vector<IterationMetrics> history;
+  int best_iteration = 0;  ///< 0: the BC start was never beaten on the held-out seeds
+  double best_score = 0.0;
+  int iterations_done = 0;
+};
+
+/// The files a run writes into its folder.
+inline const std::vector<std::string>& gail_run_files() {
+  static const std::vector<std::string> files{"config.yaml", "metrics.csv", "best.pt", "last.pt", "curves.png"};
+  return files;
+}
+
+/// The held-out score best.pt is picked by: success rate - collision rate + 0.01 x mean
+/// min-dist (m), so that min-dist decides only between equal success and collision counts.
+double evaluation_score(double success_rate, double collision_rate, double mean_min_dist_m);
+
+/// Trains into `out_dir`: config.yaml, metrics.csv (every iteration), last.pt (every
+/// checkpoint_every iterations, at the end and on a stop), best.pt (a generator
+/// checkpoint `evaluate` reads). Locks the folder; refuses one with run files unless
+/// `resume` or `force`.
+GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const std::string& out_dir,
+                       const GailOptions& options = {});
+
+/// metrics.csv, written atomically.
+void write_gail_metrics_csv(const std::string& path, const std::vector<IterationMetrics>& history);
+
+}  // namespace socnav::gail

@@ -1,0 +1,20 @@
+#pragma once
+/// @file
+/// Generator policies (LibTorch in this header alone; policy.h has none): from a
+/// checkpoint, untrained, or from a generator in memory (GAIL samples with the policy it
+/// is training).
+
+#include <memory>
+#include <string>
+
+#include "socnav/learn/generator.h"
+#include "socnav/rollout/policy.h"
+
+namespace socnav::rollout {
+
+std::unique_ptr<Policy> make_generator_policy(const std::string& checkpoint, const PolicyOptions& options);
+std::unique_ptr<Policy> make_untrained_generator(const PolicyOptions& options);
+/// Drives with a copy of `model`'s current parameters (later changes to `model` do not reach it).
+std::unique_ptr<Policy> make_generator_policy(const learn::Generator& model, const std::string& name, bool stochastic);
+
+}  // namespace socnav::rollout

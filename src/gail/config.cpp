@@ -1,0 +1,70 @@
+#include <cmath>
+
+#include "socnav/core/io.h"
+#include "socnav/core/output.h"
+#include "socnav/gail/gail.h"
+
+namespace socnav::gail {
+
+GailConfig parse_gail_config(const std::string& text, const std::string& origin) {
+  const ConfigNode n = ConfigNode::parse(text, origin);
+  GailConfig c;
+  c.source = text;
+  c.iterations = int(n.integer("iterations", 1, 1000000));
+  c.seed = std::uint64_t(n.integer("seed", 0, std::int64_t(1) << 62));
+  c.threads = int(n.integer("threads", 1, 256));
+  if (n.has("world")) {
+    const ConfigNode w = n.child("world");
+    c.scenarios = w.texts("scenarios");
+    c.sim_config = w.text("sim", c.sim_config);
+    c.sensor_config = w.text("sensors", c.sensor_config);
+    c.platform = w.text("platform", c.platform);
+    w.reject_unknown_keys();
+  }
+  const ConfigNode s = n.child("sampling");
+  c.draws = int(s.integer("draws", 1, 100000));
+  c.episodes_per_draw = int(s.integer("episodes_per_draw", 1, 100000));
+  c.horizon_s = s.number("horizon_s", 0.0, 1e6, c.horizon_s);
+  s.reject_unknown_keys();
+  const ConfigNode cost = n.child("cost");
+  c.collision_cost = cost.number("collision", 0.0, 1e6);
+  c.gamma = cost.number("gamma", 0.0, 1.0);
+  c.lambda = cost.number("lambda", 0.0, 1.0);
+  cost.reject_unknown_keys();
+  if (n.has("critic")) {
+    const ConfigNode k = n.child("critic");
+    c.critic = learn::parse_critic_config(k, c.critic);
+    k.reject_unknown_keys();
+  }
+  if (n.has("trpo")) {
+    const ConfigNode t = n.child("trpo");
+    c.trpo = learn::parse_trpo_config(t);
+    t.reject_unknown_keys();
+  }
+  if (n.has("value")) {
+    const ConfigNode v = n.child("value");
+    c.value = learn::parse_value_config(v, c.value);
+    v.reject_unknown_keys();
+  }
+  c.value.network.merged_inputs = 1;
+  if (n.has("evaluation")) {
+    const ConfigNode e = n.child("evaluation");
+    c.evaluate_every = int(e.integer("every", 1, 1000000, c.evaluate_every));
+    c.evaluation_episodes = int(e.integer("episodes_per_scenario", 1, 10000, c.evaluation_episodes));
+    e.reject_unknown_keys();
+  }
+  c.checkpoint_every = int(n.integer("checkpoint_every", 1, 1000000, c.checkpoint_every));
+  n.reject_unknown_keys();
+  return c;
+}
+
+GailConfig load_gail_config(const std::string& path) {
+  check_input_file(path, "a training config");
+  return parse_gail_config(read_file(path), path);
+}
+
+double evaluation_score(double success_rate, double collision_rate, double mean_min_dist_m) {
+  return success_rate - collision_rate + 0.01 * (std::isfinite(mean_min_dist_m) ? mean_min_dist_m : 0.0);
+}
+
+}  // namespace socnav::gail

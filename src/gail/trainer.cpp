@@ -1,0 +1,594 @@
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "socnav/core/config.h"
+#include "socnav/core/error.h"
+#include "socnav/core/io.h"
+#include "socnav/core/output.h"
+#include "socnav/core/rng.h"
+#include "socnav/gail/gail.h"
+#include "socnav/gail/returns.h"
+#include "socnav/learn/checkpoint.h"
+#include "socnav/learn/chunked_gradient.h"
+#include "socnav/learn/critic.h"
+#include "socnav/learn/trpo.h"
+#include "socnav/rollout/engine.h"
+#include "socnav/rollout/generator_policy.h"
+
+namespace socnav::gail {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// independent streams of the run's seed
+constexpr std::uint64_t kSamplingStream = 0x6a110001;
+constexpr std::uint64_t kHeldOutStream = 0x6a110002;
+constexpr std::uint64_t kCriticStream = 0x6a110003;
+constexpr std::uint64_t kValueStream = 0x6a110004;
+// initial weights: seeded apart, since cloning a LibTorch module draws from its generator
+// (so the number of worker replicas would otherwise shift every later draw)
+constexpr std::uint64_t kCriticInitStream = 0x6a110005;
+constexpr std::uint64_t kValueInitStream = 0x6a110006;
+
+/// The policy's social-force head: frozen (gail.h says why).
+const std::vector<std::string> kFrozenHead{"force_hidden.", "force_out."};
+
+// ---- metrics rows (checkpoint history, metrics.csv) ----
+
+using M = IterationMetrics;
+const std::vector<std::pair<const char*, double M::*>>& real_columns() {
+  static const std::vector<std::pair<const char*, double M::*>> c{
+      {"wasserstein", &M::wasserstein},
+      {"critic_score", &M::critic_score},
+      {"mean_cost", &M::mean_cost},
+      {"kl", &M::kl},
+      {"entropy", &M::entropy},
+      {"surrogate_gain", &M::surrogate_gain},
+      {"success_rate", &M::success_rate},
+      {"collision_rate", &M::collision_rate},
+      {"timeout_rate", &M::timeout_rate},
+      {"mean_min_dist_m", &M::mean_min_dist_m},
+      {"sampling_s", &M::sampling_s},
+      {"critic_s", &M::critic_s},
+      {"trpo_s", &M::trpo_s},
+      {"trpo_gradient_s", &M::gradient_s},
+      {"trpo_fvp_s", &M::fvp_s},
+      {"trpo_line_search_s", &M::line_search_s},
+      {"value_s", &M::value_s},
+      {"total_s", &M::total_s},
+      {"eval_success_rate", &M::eval_success_rate},
+      {"eval_collision_rate", &M::eval_collision_rate},
+      {"eval_min_dist_m", &M::eval_min_dist_m},
+      {"eval_score", &M::eval_score}};
+  return c;
+}
+
+std::vector<double> to_row(const M& m) {
+  std::vector<double> r{double(m.iteration), m.accepted ? 1.0 : 0.0, double(m.backtracks), double(m.episodes),
+                        double(m.samples)};
+  for (const auto& [name, field] : real_columns()) r.push_back(m.*field);
+  return r;
+}
+
+M from_row(const std::vector<double>& r) {
+  M m;
+  m.iteration = int(r.at(0));
+  m.accepted = r.at(1) != 0.0;
+  m.backtracks = int(r.at(2));
+  m.episodes = int(r.at(3));
+  m.samples = int(r.at(4));
+  std::size_t k = 5;
+  for (const auto& [name, field] : real_columns()) m.*field = r.at(k++);
+  return m;
+}
+
+// ---- episodes ----
+
+bool is_test_seed(const sim::WorldSpec& w, std::uint64_t seed) {
+  const auto& t = w.scenario.test_seeds;
+  return std::find(t.begin(), t.end(), seed) != t.end();
+}
+
+/// Held-out evaluation episodes: per world, `n` seeds of their own stream, no test seed.
+std::vector<rollout::EpisodeRequest> held_out_requests(const std::vector<sim::WorldSpec>& worlds, int n,
+                                                       std::uint64_t seed) {
+  std::vector<rollout::EpisodeRequest> r;
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    for (int k = 0; k < n; ++k) {
+      std::uint64_t s = Rng::derive(Rng::derive(Rng::derive(seed, kHeldOutStream), w), std::uint64_t(k));
+      while (is_test_seed(worlds[w], s)) s = Rng::derive(s, 1);
+      r.push_back({w, s});
+    }
+  }
+  return r;
+}
+
+/// Algorithm 1's draws for one iteration: scenario simulations at random, episodes from
+/// each; no seed is a test seed or a held-out one.
+std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::WorldSpec>& worlds,
+                                                       const GailConfig& c, int iteration,
+                                                       const std::vector<rollout::EpisodeRequest>& held_out) {
+  Rng rng(Rng::derive(Rng::derive(c.seed, kSamplingStream), std::uint64_t(iteration)));
+  auto taken = [&](std::size_t w, std::uint64_t s) {
+    if (is_test_seed(worlds[w], s)) return true;
+    for (const auto& h : held_out) {
+      if (h.world == w && h.seed == s) return true;
+    }
+    return false;
+  };
+  std::vector<rollout::EpisodeRequest> r;
+  for (int d = 0; d < c.draws; ++d) {
+    const std::size_t w = std::size_t(rng.below(worlds.size()));
+    for (int e = 0; e < c.episodes_per_draw; ++e) {
+      std::uint64_t s = rng.next_u64();
+      while (taken(w, s)) s = Rng::derive(s, 1);
+      r.push_back({w, s});
+    }
+  }
+  return r;
+}
+
+/// The iteration's samples as tensors, and what its episodes did.
+struct Samples {
+  learn::PairTensors pairs;
+  torch::Tensor time_fraction;  // N x 1
+  std::vector<bool> collision, episode_end;
+  int episodes = 0, successes = 0, collisions = 0, timeouts = 0;
+  double min_dist_sum = 0.0;
+  int min_dist_count = 0;
+};
+
+struct EpisodeCounts {
+  int episodes = 0, successes = 0, collisions = 0, timeouts = 0, min_dist_count = 0;
+  double min_dist_sum = 0.0;
+
+  void add(const sim::EpisodeSummary& s) {
+    ++episodes;
+    successes += s.outcome == sim::EpisodeOutcome::ReachedGoal;
+    collisions += s.outcome == sim::EpisodeOutcome::Collision;
+    timeouts += s.outcome == sim::EpisodeOutcome::Timeout;
+    if (std::isfinite(s.min_dist_m)) min_dist_sum += s.min_dist_m, ++min_dist_count;
+  }
+  double rate(int n) const { return episodes > 0 ? double(n) / episodes : kNaN; }
+  double mean_min_dist() const { return min_dist_count > 0 ? min_dist_sum / min_dist_count : kNaN; }
+};
+
+/// Control steps of the fixed horizon of each world.
+std::vector<int> horizon_steps(const std::vector<sim::WorldSpec>& worlds) {
+  std::vector<int> h;
+  for (const sim::WorldSpec& w : worlds) h.push_back(std::max(1, int(std::lround(sim::episode_timeout_s(w) / w.sim.control_dt_s))));
+  return h;
+}
+
+Samples gather(const std::vector<rollout::EpisodeResult>& results, const std::vector<int>& horizon, int height,
+               int width, EpisodeCounts& counts) {
+  std::int64_t n = 0;
+  for (const auto& r : results) n += std::int64_t(r.steps.size());
+  Samples s;
+  const std::int64_t pixels = std::int64_t(height) * width;
+  s.pairs.depth = torch::empty({n, 1, height, width});
+  s.pairs.desired_force = torch::empty({n, 2});
+  s.pairs.action = torch::empty({n, 2});
+  s.time_fraction = torch::empty({n, 1});
+  float* depth = s.pairs.depth.data_ptr<float>();
+  float* desired = s.pairs.desired_force.data_ptr<float>();
+  float* action = s.pairs.action.data_ptr<float>();
+  float* time = s.time_fraction.data_ptr<float>();
+  std::int64_t i = 0;
+  for (const auto& r : results) {
+    counts.add(r.trajectory.summary);
+    const double h = horizon.at(r.request.world);
+    for (std::size_t t = 0; t < r.steps.size(); ++t, ++i) {
+      const rollout::StepRecord& step = r.steps[t];
+      std::memcpy(depth + i * pixels, step.observation.depth.data(), std::size_t(pixels) * sizeof(float));
+      std::memcpy(desired + 2 * i, step.observation.desired_force.data(), 2 * sizeof(float));
+      std::memcpy(action + 2 * i, step.decision.action.data(), 2 * sizeof(float));
+      time[i] = float(double(t) / h);
+      s.collision.push_back(step.collision);
+      s.episode_end.push_back(t + 1 == r.steps.size());
+    }
+  }
+  return s;
+}
+
+std::vector<double> to_vector(const torch::Tensor& t) {
+  const torch::Tensor c = t.to(torch::kDouble).contiguous();
+  return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
+}
+
+torch::Tensor to_tensor(const std::vector<double>& v) {
+  return torch::tensor(std::vector<float>(v.begin(), v.end()), torch::kFloat32);
+}
+
+std::vector<fs::path> run_files_in(const std::string& dir) {
+  std::vector<fs::path> found;
+  for (const std::string& f : gail_run_files()) {
+    if (fs::exists(fs::path(dir) / f)) found.push_back(fs::path(dir) / f);
+  }
+  return found;
+}
+
+/// Everything a run holds, and one iteration of Algorithm 1.
+class Run {
+ public:
+  Run(const GailConfig& c, const GailInputs& in, learn::ExpertPairs expert)
+      : config_(c),
+        inputs_(in),
+        worlds_(in.worlds),
+        expert_(std::move(expert)),
+        policy_(learn::load_generator(in.bc_checkpoint)),
+        critic_(critic_config(c, in.sensors), c.threads, Rng::derive(c.seed, kCriticInitStream)),
+        value_(learn::make_score_network(value_config(c, in.sensors), Rng::derive(c.seed, kValueInitStream))),
+        value_optimizer_(value_->parameters(), torch::optim::AdamOptions(c.value.learning_rate)),
+        value_gradient_(value_.ptr(), c.threads, c.value.chunk_size),
+        trpo_(learn::GaussianPolicy{policy_.ptr(),
+                                    [this](torch::nn::Module& m, const torch::Tensor& rows) {
+                                      auto& g = dynamic_cast<learn::GeneratorImpl&>(m);
+                                      return g.forward(current_->pairs.depth.index_select(0, rows),
+                                                       current_->pairs.desired_force.index_select(0, rows))
+                                          .action_mean;
+                                    },
+                                    "log_std", kFrozenHead},
+              c.trpo, c.threads) {
+    if (c.horizon_s > 0) {
+      for (sim::WorldSpec& w : worlds_) w.scenario.timeout_s = c.horizon_s;
+    }
+    horizon_ = horizon_steps(worlds_);
+    held_out_ = held_out_requests(worlds_, c.evaluation_episodes, c.seed);
+  }
+
+  learn::Generator& policy() { return policy_; }
+  const std::string& fingerprint() const { return expert_.fingerprint; }
+  std::int64_t expert_pairs() const { return expert_.pairs.size(); }
+
+  /// One iteration; nullopt when a stop request cut the sampling short (nothing changed then).
+  std::optional<IterationMetrics> iterate(int iteration, const std::function<bool()>& should_stop) {
+    const auto start = Clock::now();
+    IterationMetrics m;
+    m.iteration = iteration;
+    const std::vector<rollout::EpisodeRequest> requests = sampling_requests(worlds_, config_, iteration, held_out_);
+    const auto sampler = rollout::make_generator_policy(policy_, "gail", true);
+    rollout::RolloutOptions ro;
+    ro.threads = config_.threads;
+    ro.keep_steps = true;
+    ro.should_stop = should_stop;
+    const auto results = rollout::run_rollouts(worlds_, inputs_.sensors, *sampler, requests, ro);
+    if (results.size() < requests.size()) return std::nullopt;
+    EpisodeCounts counts;
+    Samples samples =
+        gather(results, horizon_, inputs_.sensors.camera.height_px, inputs_.sensors.camera.width_px, counts);
+    current_ = &samples;
+    m.sampling_s = seconds_since(start);
+
+    auto t = Clock::now();
+    m.wasserstein = train_critic(samples, iteration);
+    const std::vector<double> scores = to_vector(critic_.score(samples.pairs));
+    m.critic_s = seconds_since(t);
+
+    const std::vector<double> costs = step_costs(scores, samples.collision, config_.collision_cost);
+    std::vector<double> rewards(costs.size());
+    for (std::size_t i = 0; i < costs.size(); ++i) rewards[i] = -costs[i];
+    const Advantages adv = generalized_advantages(rewards, predict_values(samples), samples.episode_end,
+                                                  config_.gamma, config_.lambda);
+
+    t = Clock::now();
+    const learn::TrpoStats ts = trpo_.step({samples.pairs.action, to_tensor(standardized(adv.advantages))});
+    m.trpo_s = seconds_since(t);
+    t = Clock::now();
+    fit_value(samples, adv.returns, iteration);
+    m.value_s = seconds_since(t);
+    current_ = nullptr;
+
+    double score_sum = 0, cost_sum = 0;
+    for (std::size_t i = 0; i < scores.size(); ++i) score_sum += scores[i], cost_sum += costs[i];
+    m.critic_score = score_sum / double(scores.size());
+    m.mean_cost = cost_sum / double(costs.size());
+    m.kl = ts.kl;
+    m.entropy = ts.entropy;
+    m.surrogate_gain = ts.surrogate_gain;
+    m.accepted = ts.accepted;
+    m.backtracks = ts.backtracks;
+    m.gradient_s = ts.gradient_s;
+    m.fvp_s = ts.fvp_s;
+    m.line_search_s = ts.line_search_s;
+    m.episodes = counts.episodes;
+    m.samples = int(scores.size());
+    m.success_rate = counts.rate(counts.successes);
+    m.collision_rate = counts.rate(counts.collisions);
+    m.timeout_rate = counts.rate(counts.timeouts);
+    m.mean_min_dist_m = counts.mean_min_dist();
+    m.eval_success_rate = m.eval_collision_rate = m.eval_min_dist_m = m.eval_score = kNaN;
+    m.total_s = seconds_since(start);
+    return m;
+  }
+
+  /// The deterministic policy on the held-out seeds: fills the eval_* fields of `m`.
+  void evaluate(IterationMetrics& m) {
+    const auto start = Clock::now();
+    const auto driver = rollout::make_generator_policy(policy_, "gail", false);
+    rollout::RolloutOptions ro;
+    ro.threads = config_.threads;
+    EpisodeCounts counts;
+    for (const auto& r : rollout::run_rollouts(worlds_, inputs_.sensors, *driver, held_out_, ro)) {
+      counts.add(r.trajectory.summary);
+    }
+    m.eval_success_rate = counts.rate(counts.successes);
+    m.eval_collision_rate = counts.rate(counts.collisions);
+    m.eval_min_dist_m = counts.mean_min_dist();
+    m.eval_score = evaluation_score(m.eval_success_rate, m.eval_collision_rate, m.eval_min_dist_m);
+    m.total_s += seconds_since(start);
+  }
+
+  void save(const std::string& path, const learn::CheckpointMeta& meta, bool full) {
+    if (!full) {
+      learn::save_checkpoint(path, policy_, nullptr, meta);
+      return;
+    }
+    learn::save_checkpoint(path, policy_, nullptr, meta, [&](torch::serialize::OutputArchive& a) {
+      auto put = [&](const char* key, auto& thing) {
+        torch::serialize::OutputArchive sub;
+        thing.save(sub);
+        a.write(key, sub);
+      };
+      put("gail/critic", *critic_.network());
+      put("gail/critic_optimizer", critic_.optimizer());
+      put("gail/value", *value_);
+      put("gail/value_optimizer", value_optimizer_);
+    });
+  }
+
+  learn::CheckpointMeta load(const std::string& path) {
+    return learn::load_checkpoint(path, policy_, nullptr, [&](torch::serialize::InputArchive& a) {
+      auto get = [&](const char* key, auto& thing) {
+        torch::serialize::InputArchive sub;
+        if (!a.try_read(key, sub)) throw Error(path + ": not a GAIL checkpoint (no '" + key + "'); cannot resume");
+        thing.load(sub);
+      };
+      get("gail/critic", *critic_.network());
+      get("gail/critic_optimizer", critic_.optimizer());
+      get("gail/value", *value_);
+      get("gail/value_optimizer", value_optimizer_);
+    });
+  }
+
+ private:
+  static learn::CriticConfig critic_config(const GailConfig& c, const sensors::SensorConfig& s) {
+    learn::CriticConfig k = c.critic;
+    k.network.height_px = s.camera.height_px;
+    k.network.width_px = s.camera.width_px;
+    k.network.merged_inputs = 2;
+    return k;
+  }
+  static learn::ScoreNetworkConfig value_config(const GailConfig& c, const sensors::SensorConfig& s) {
+    learn::ScoreNetworkConfig v = c.value.network;
+    v.height_px = s.camera.height_px;
+    v.width_px = s.camera.width_px;
+    v.merged_inputs = 1;
+    return v;
+  }
+
+  double train_critic(const Samples& s, int iteration) {
+    const learn::CriticConfig& k = config_.critic;
+    const int steps = iteration <= k.warmup_iterations ? k.warmup_steps : k.steps;
+    Rng rng(Rng::derive(Rng::derive(config_.seed, kCriticStream), std::uint64_t(iteration)));
+    const std::int64_t np = s.pairs.size(), ne = expert_.pairs.size();
+    double w = kNaN;
+    for (int step = 0; step < steps; ++step) {
+      std::vector<std::int64_t> p(static_cast<std::size_t>(k.batch_size)), e(static_cast<std::size_t>(k.batch_size));
+      for (auto& i : p) i = std::int64_t(rng.below(std::uint64_t(np)));
+      for (auto& i : e) i = std::int64_t(rng.below(std::uint64_t(ne)));
+      w = critic_.step(s.pairs.rows(torch::tensor(p)), expert_.pairs.rows(torch::tensor(e)));
+    }
+    return w;
+  }
+
+  std::vector<double> predict_values(const Samples& s) {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> parts;
+    const std::int64_t n = s.pairs.size(), chunk = 200;
+    for (std::int64_t first = 0; first < n; first += chunk) {
+      const std::int64_t count = std::min(chunk, n - first);
+      parts.push_back(value_->forward(s.pairs.depth.narrow(0, first, count),
+                                      s.pairs.desired_force.narrow(0, first, count),
+                                      s.time_fraction.narrow(0, first, count)));
+    }
+    return to_vector(torch::cat(parts, 0));
+  }
+
+  void fit_value(const Samples& s, const std::vector<double>& returns, int iteration) {
+    const torch::Tensor target = to_tensor(returns);
+    const std::int64_t n = s.pairs.size();
+    const learn::ValueConfig& v = config_.value;
+    for (int epoch = 0; epoch < v.epochs; ++epoch) {
+      Rng rng(Rng::derive(Rng::derive(Rng::derive(config_.seed, kValueStream), std::uint64_t(iteration)),
+                          std::uint64_t(epoch)));
+      std::vector<std::int64_t> order(static_cast<std::size_t>(n));
+      for (std::int64_t i = 0; i < n; ++i) order[std::size_t(i)] = i;
+      for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
+      for (std::int64_t first = 0; first < n; first += v.batch_size) {
+        const std::int64_t count = std::min<std::int64_t>(v.batch_size, n - first);
+        const torch::Tensor rows = torch::tensor(std::vector<std::int64_t>(order.begin() + first, order.begin() + first + count));
+        const torch::Tensor depth = s.pairs.depth.index_select(0, rows);
+        const torch::Tensor desired = s.pairs.desired_force.index_select(0, rows);
+        const torch::Tensor time = s.time_fraction.index_select(0, rows);
+        const torch::Tensor y = target.index_select(0, rows);
+        value_gradient_.backward(count, [&](torch::nn::Module& replica, std::int64_t f, std::int64_t c) {
+          auto& net = dynamic_cast<learn::ScoreNetworkImpl&>(replica);
+          const torch::Tensor pred = net.forward(depth.narrow(0, f, c), desired.narrow(0, f, c), time.narrow(0, f, c));
+          return std::vector<torch::Tensor>{torch::mse_loss(pred, y.narrow(0, f, c))};
+        });
+        value_optimizer_.step();
+      }
+    }
+  }
+
+  const GailConfig& config_;
+  const GailInputs& inputs_;
+  std::vector<sim::WorldSpec> worlds_;
+  learn::ExpertPairs expert_;
+  learn::Generator policy_;
+  learn::WassersteinCritic critic_;
+  learn::ScoreNetwork value_;
+  torch::optim::Adam value_optimizer_;
+  learn::ChunkedGradient value_gradient_;
+  learn::Trpo trpo_;
+  std::vector<int> horizon_;
+  std::vector<rollout::EpisodeRequest> held_out_;
+  const Samples* current_ = nullptr;
+};
+
+void check_inputs(const GailConfig& c, const GailInputs& in, const learn::ExpertPairs& expert) {
+  if (in.worlds.empty()) throw Error("train-gail: no scenarios to sample from");
+  const auto& cam = in.sensors.camera;
+  const learn::GeneratorConfig g = learn::read_checkpoint_meta(in.bc_checkpoint).model;
+  if (g.width_px != cam.width_px || g.height_px != cam.height_px) {
+    throw Error(in.bc_checkpoint + ": the generator takes " + std::to_string(g.width_px) + " x " +
+                std::to_string(g.height_px) + " depth frames but the camera renders " + std::to_string(cam.width_px) +
+                " x " + std::to_string(cam.height_px) + ": use the sensor config it was trained with");
+  }
+  if (expert.width_px != cam.width_px || expert.height_px != cam.height_px) {
+    throw Error(in.data + ": the data set holds " + std::to_string(expert.width_px) + " x " +
+                std::to_string(expert.height_px) + " depth frames but the camera renders " +
+                std::to_string(cam.width_px) + " x " + std::to_string(cam.height_px));
+  }
+  if (c.evaluate_every < 1 || c.checkpoint_every < 1) throw Error("train-gail: evaluate_every and checkpoint_every must be positive");
+}
+
+}  // namespace
+
+void write_gail_metrics_csv(const std::string& path, const std::vector<IterationMetrics>& history) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "iteration,accepted,backtracks,episodes,samples";
+  for (const auto& [name, field] : real_columns()) out << ',' << name;
+  out << '\n';
+  for (const IterationMetrics& m : history) {
+    const std::vector<double> row = to_row(m);
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      if (k > 0) out << ',';
+      if (std::isfinite(row[k])) out << row[k];
+    }
+    out << '\n';
+  }
+  write_file_atomically(path, out.str());
+}
+
+GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const std::string& out_dir,
+                       const GailOptions& options) {
+  check_output_folder(out_dir);
+  const OutputLock lock(out_dir, OutputLock::Target::Folder);
+  const std::string last = out_dir + "/last.pt", best = out_dir + "/best.pt";
+  const std::vector<fs::path> existing = run_files_in(out_dir);
+  if (!existing.empty() && !options.resume) {
+    if (!options.force) {
+      throw Error(out_dir + " holds a GAIL run (" + list_folder(out_dir) +
+                  "): add --resume to continue it or --force to start over");
+    }
+    for (const fs::path& p : existing) fs::remove(p);
+  }
+  if (options.resume && !fs::exists(last)) throw Error(last + ": no run to resume (no last.pt)");
+
+  learn::use_single_threaded_kernels();
+  check_input_file(inputs.bc_checkpoint, "the behavior-cloning checkpoint");
+  learn::ExpertPairs expert = learn::load_expert_pairs(inputs.data);
+  check_inputs(config, inputs, expert);
+  Run run(config, inputs, std::move(expert));
+
+  GailSummary summary;
+  learn::CheckpointMeta meta;
+  meta.kind = "gail";
+  meta.config = config.source;
+  meta.data_fingerprint = run.fingerprint();
+  meta.model = run.policy()->config();
+  int done = 0;
+  if (options.resume) {
+    const learn::CheckpointMeta stored = run.load(last);
+    if (stored.data_fingerprint != meta.data_fingerprint) {
+      throw Error(last + ": was trained on another data set (fingerprint " + stored.data_fingerprint + ", " +
+                  inputs.data + " has " + meta.data_fingerprint + "); cannot resume");
+    }
+    const YamlDifference d = yaml_difference(stored.config, config.source, {"iterations", "threads"});
+    if (d.differs) {
+      throw Error(last + ": the run was made with another config (" + d.key + ": " + d.first + " there, " + d.second +
+                  " now); only iterations and threads may change on --resume");
+    }
+    done = int(stored.epoch);
+    for (const auto& row : stored.history) summary.history.push_back(from_row(row));
+    summary.best_iteration = int(stored.best_epoch);
+    summary.best_score = stored.best_eval;
+  }
+  if (options.on_start) options.on_start({run.expert_pairs(), done});
+  write_file_atomically(out_dir + "/config.yaml", config.source);
+
+  auto save_last = [&](int iterations_done) {
+    meta.epoch = iterations_done;
+    meta.history.clear();
+    for (const IterationMetrics& m : summary.history) meta.history.push_back(to_row(m));
+    meta.best_eval = summary.best_score;
+    meta.best_epoch = summary.best_iteration;
+    run.save(last, meta, true);
+  };
+  if (done == 0) {
+    // the BC start is the one to beat: iteration 0 of the held-out evaluation
+    IterationMetrics start;
+    start.wasserstein = start.critic_score = start.mean_cost = start.kl = start.entropy = start.surrogate_gain = kNaN;
+    start.success_rate = start.collision_rate = start.timeout_rate = start.mean_min_dist_m = kNaN;
+    run.evaluate(start);
+    summary.best_iteration = 0;
+    summary.best_score = start.eval_score;
+    meta.best_eval = start.eval_score;
+    run.save(best, meta, false);
+  }
+  const auto started = Clock::now();
+  int ran = 0;
+  bool stopped = false;
+  for (int it = done + 1; it <= config.iterations; ++it) {
+    std::optional<IterationMetrics> m = run.iterate(it, options.should_stop);
+    if (!m) {
+      stopped = true;
+      break;
+    }
+    if (it % config.evaluate_every == 0 || it == config.iterations) {
+      run.evaluate(*m);
+      if (m->eval_score > summary.best_score) {
+        summary.best_score = m->eval_score;
+        summary.best_iteration = it;
+        meta.best_eval = m->eval_score;
+        meta.best_epoch = it;
+        meta.epoch = it;
+        run.save(best, meta, false);
+      }
+    }
+    summary.history.push_back(*m);
+    done = it;
+    ++ran;
+    write_gail_metrics_csv(out_dir + "/metrics.csv", summary.history);
+    const bool stop = options.should_stop && options.should_stop();
+    if (it % config.checkpoint_every == 0 || it == config.iterations || stop) save_last(it);
+    if (options.on_iteration) {
+      options.on_iteration(summary.history, seconds_since(started) / ran * (config.iterations - it));
+    }
+    if (stop) {
+      stopped = true;
+      break;
+    }
+  }
+  if (stopped) save_last(done);
+  summary.iterations_done = done;
+  summary.complete = done >= config.iterations;
+  return summary;
+}
+
+}  // namespace socnav::gail
