@@ -79,6 +79,8 @@ void add_demo_command(CLI::App& app, const GlobalOptions& global);
 void add_train_bc_command(CLI::App& app, const GlobalOptions& global);
 void add_train_gail_command(CLI::App& app, const GlobalOptions& global);
 void add_model_command(CLI::App& app, const GlobalOptions& global);
+/// `pipeline` and `report`.
+void add_pipeline_command(CLI::App& app, const GlobalOptions& global);
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace socnav::app

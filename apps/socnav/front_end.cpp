@@ -90,11 +90,15 @@ const std::vector<CommandSummary>& learning_commands() {
       {"demo", "the main job: the expert on every scenario, the expert data set, behavior cloning, its evaluation"},
       {"train-bc", "behavior cloning of the generator from the expert data set"},
       {"train-gail", "GAIL from a behavior-cloning start: Wasserstein critic and TRPO"},
+      {"pipeline", "the paper in one command: data set, BC, GAIL, evaluation, report page"},
+      {"report", "rebuild a pipeline run's report.html from its folder"},
       {"model", "the generator network"},
       {"evaluate", "drive the robot with policies on the test seeds and measure them"},
   };
   return commands;
 }
+
+std::string software_version() { return std::string(SOCNAV_VERSION) + " (git " + SOCNAV_GIT_COMMIT + ")"; }
 
 bool is_learning_command(const std::string& name) {
   const std::vector<CommandSummary>& commands = learning_commands();
@@ -111,7 +115,7 @@ void add_global_options(CLI::App& app, GlobalOptions& global) {
   global.configs_dir = env_configs ? env_configs : SOCNAV_DEFAULT_CONFIGS;
   app.add_option("--configs", global.configs_dir, "folder with sim/, platforms/ and scenarios/ (env SOCNAV_CONFIGS)")
       ->capture_default_str();
-  app.set_version_flag("--version", std::string("socnav ") + SOCNAV_VERSION + " (git " + SOCNAV_GIT_COMMIT + ")",
+  app.set_version_flag("--version", "socnav " + software_version(),
                        "print the version and exit");
 }
 

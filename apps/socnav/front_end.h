@@ -20,6 +20,8 @@ struct CommandSummary {
 /// The commands that need LibTorch. They live in socnav-learn: loading LibTorch took
 /// 0.6-1 s, which socnav spent on every command before, `--help` included.
 const std::vector<CommandSummary>& learning_commands();
+/// "0.4.0 (git 1a2b3c4)": the version `--version` prints.
+std::string software_version();
 bool is_learning_command(const std::string& name);
 
 /// The root of either executable: its description, `--configs` (accepted before or after

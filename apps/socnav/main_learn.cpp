@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add_demo_command(app, global);
   add_train_bc_command(app, global);
   add_train_gail_command(app, global);
+  add_pipeline_command(app, global);
   add_model_command(app, global);
   add_evaluate_command(app, global);
   return parse_and_run(app, argc, argv);

@@ -1,0 +1,275 @@
+// `socnav pipeline`: the paper in one command (collect, BC, GAIL, evaluate, report), each
+// stage skipped when its output exists and was made from the same inputs; and
+// `socnav report`, which rebuilds the run's page.
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "front_end.h"
+#include "socnav/core/config.h"
+#include "socnav/core/error.h"
+#include "socnav/core/io.h"
+#include "socnav/core/output.h"
+#include "socnav/eval/report_page.h"
+#include "socnav/sim/config.h"
+
+namespace socnav::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// configs/pipeline/*.yaml: which preset each stage uses.
+struct PipelinePreset {
+  std::string collect, bc, gail;
+  int seeds = 10;  ///< randomized evaluation episodes per scenario besides the test seeds
+  std::vector<std::string> scenarios;
+  int threads = 2;
+  std::string source;
+};
+
+PipelinePreset load_preset(const std::string& path) {
+  check_input_file(path, "a pipeline preset");
+  PipelinePreset p;
+  p.source = read_file(path);
+  const ConfigNode n = ConfigNode::parse(p.source, path);
+  p.collect = n.text("collect");
+  p.bc = n.text("bc");
+  p.gail = n.text("gail");
+  const ConfigNode e = n.child("evaluate");
+  p.seeds = int(e.integer("seeds", 0, 100000));
+  p.scenarios = e.texts("scenarios");
+  p.threads = int(e.integer("threads", 1, 256, p.threads));
+  e.reject_unknown_keys();
+  n.reject_unknown_keys();
+  return p;
+}
+
+/// FNV-1a over the parts, each prefixed by its length so that no two lists collide.
+std::string fingerprint(const std::vector<std::string>& parts) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&](const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+  };
+  for (const std::string& part : parts) {
+    const std::uint64_t n = part.size();
+    mix(&n, sizeof n);
+    mix(part.data(), part.size());
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+/// The worlds every stage simulates: every file of the scenario, sim, sensor and platform folders.
+std::string world_text(const std::string& configs_dir) {
+  std::string all;
+  for (const char* folder : {"scenarios", "sim", "sensors", "platforms"}) {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(fs::path(configs_dir) / folder, ec)) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files) all += f.filename().string() + "\n" + read_file(f.string()) + "\n";
+  }
+  return all;
+}
+
+/// stages.json: per stage, the fingerprint of its inputs, whether it finished, its seconds
+/// and its config text. Rewritten atomically at each stage's start and end, so a stage
+/// killed mid-way is never recorded as done.
+class StageLog {
+ public:
+  explicit StageLog(std::string path) : path_(std::move(path)) {
+    if (!fs::exists(path_)) return;
+    try {
+      log_ = json::parse(read_file(path_));
+    } catch (const json::exception&) {
+      throw Error(path_ + ": not a readable pipeline log; remove it to rerun every stage");
+    }
+  }
+  json& stage(const std::string& name) { return log_["stages"][name]; }
+  void save() {
+    log_["format"] = "socnav-pipeline";
+    log_["version"] = 1;
+    write_file_atomically(path_, log_.dump(1) + "\n");
+  }
+  const json& data() const { return log_; }
+  json& root() { return log_; }
+
+ private:
+  std::string path_;
+  json log_ = json::object();
+};
+
+using Clock = std::chrono::steady_clock;
+
+/// Runs a stage unless it already finished with the same fingerprint and its output is
+/// there; a stage that started with the same fingerprint but did not finish is resumed.
+/// Fingerprints cover the inputs (configs, the world's files, upstream stages), not the
+/// software version, which each stage records: a rebuilt socnav keeps finished stages.
+void run_stage(StageLog& log, const std::string& name, const std::string& fp, const std::string& output,
+               const std::string& config_text, const std::function<void(bool resume)>& body) {
+  json& s = log.stage(name);
+  if (!s.is_object()) s = json::object();
+  const bool same = s.value("fingerprint", "") == fp;
+  if (same && s.value("state", "") == "done" && fs::exists(output)) {
+    spdlog::info("pipeline: {:<8} skipped: made from the same inputs ({})", name, output);
+    s["ran"] = false;
+    log.save();
+    return;
+  }
+  const bool resume = same && s.value("state", "") == "started";
+  const std::string why = resume ? "resuming where it was interrupted"
+                          : !s.contains("fingerprint") ? "no earlier output"
+                          : !same ? "its inputs changed"
+                                  : "its output is missing";
+  spdlog::info("pipeline: {:<8} runs: {}", name, why);
+  s = {{"fingerprint", fp}, {"state", "started"}, {"config", config_text}, {"software", software_version()}};
+  log.save();
+  const auto t0 = Clock::now();
+  body(resume);
+  json& done = log.stage(name);
+  done["state"] = "done";
+  done["ran"] = true;
+  done["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  log.save();
+}
+
+std::string seconds_text(double s) {
+  return s < 120 ? fmt::format("{:.0f} s", s) : fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
+}
+
+}  // namespace
+
+void build_report(const std::string& run_dir) {
+  const std::string log_path = run_dir + "/stages.json";
+  check_input_file(log_path, "the pipeline log of a run folder");
+  const StageLog log(log_path);
+  const json& stages = log.data().at("stages");
+  eval::RunReport r;
+  r.title = "socnav run " + fs::path(run_dir).filename().string();
+  r.software_version = log.data().value("software", software_version());
+  if (log.data().contains("preset")) r.facts.push_back({"preset", log.data().value("preset", "")});
+  double total = 0;
+  for (const char* name : {"collect", "bc", "gail", "evaluate"}) {
+    if (!stages.contains(name)) continue;
+    const json& s = stages.at(name);
+    const double sec = s.value("seconds", 0.0);
+    total += sec;
+    r.facts.push_back({std::string("stage ") + name, s.value("state", "") == "done" ? seconds_text(sec) : "not finished"});
+  }
+  r.facts.push_back({"stages in all", seconds_text(total)});
+  const std::string eval = run_dir + "/eval";
+  if (fs::exists(eval + "/summary.json")) r.evaluations.push_back({"Test seeds (10 per scenario)", eval + "/summary.json"});
+  if (fs::exists(eval + "/random/summary.json")) {
+    r.evaluations.push_back({"Randomized seeds", eval + "/random/summary.json"});
+  }
+  r.figures = {
+      {"Behavior cloning losses (the paper's Fig. 6)", "mean +- one standard deviation over batches, per task and split",
+       run_dir + "/bc/losses.png"},
+      {"GAIL training curves", "critic, sampled episodes, closest approach, the TRPO step", run_dir + "/gail/curves.png"},
+      {"Min-dist ratio over BC (the paper's Fig. 7)", "test seeds", eval + "/fig7_min_dist.png"},
+      {"Travel-time ratio over BC (the paper's Fig. 7)", "test seeds", eval + "/fig7_travel_time.png"},
+      {"Trajectories (the paper's Fig. 8)", "robot red, pedestrians blue, lines thickening with time",
+       eval + "/fig8_trajectories.png"},
+      {"Min-dist ratio over BC, randomized seeds", "", eval + "/random/fig7_min_dist.png"},
+      {"Travel-time ratio over BC, randomized seeds", "", eval + "/random/fig7_travel_time.png"},
+  };
+  if (log.data().contains("preset_text")) r.texts.push_back({"pipeline preset", log.data().value("preset_text", "")});
+  for (const char* name : {"collect", "bc", "gail", "evaluate"}) {
+    if (stages.contains(name)) r.texts.push_back({std::string("stage ") + name, stages.at(name).value("config", "")});
+  }
+  eval::write_report_page(run_dir + "/report.html", r);
+}
+
+void run_pipeline(const GlobalOptions& global, const std::string& preset_name, const std::string& out) {
+  const auto start = Clock::now();
+  const sim::ConfigPaths paths{global.configs_dir};
+  const std::string preset_path = paths.resolve("pipeline", preset_name);
+  const PipelinePreset p = load_preset(preset_path);
+  const std::string collect_path = paths.resolve("collect", p.collect), bc_path = paths.resolve("train", p.bc),
+                    gail_path = paths.resolve("train", p.gail);
+  for (const auto& [what, path] : {std::pair{"collect", collect_path}, {"bc", bc_path}, {"gail", gail_path}}) {
+    check_input_file(path, std::string("the ") + what + " preset of " + preset_path);
+  }
+  check_output_folder(out);
+  fs::create_directories(out);
+  StageLog log(out + "/stages.json");
+  const std::string version = software_version(), world = world_text(global.configs_dir);
+  log.root()["preset"] = preset_name;
+  log.root()["preset_text"] = p.source;
+  log.root()["software"] = version;
+
+  const std::string data = out + "/expert.h5";
+  const std::string collect_text = read_file(collect_path);
+  const std::string fp_collect = fingerprint({"collect", collect_text, world});
+  run_stage(log, "collect", fp_collect, data, collect_text, [&](bool resume) {
+    const bool partial = resume && fs::exists(data + ".partial");
+    collect_dataset(global, CollectRequest{collect_path, data, partial, !partial, 0});
+  });
+
+  const std::string bc_text = read_file(bc_path);
+  const std::string fp_bc = fingerprint({"bc", bc_text, fp_collect});
+  run_stage(log, "bc", fp_bc, out + "/bc/best.pt", bc_text, [&](bool resume) {
+    const bool started = resume && fs::exists(out + "/bc/last.pt");
+    train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", started, !started, std::nullopt});
+  });
+
+  const std::string gail_text = read_file(gail_path);
+  const std::string fp_gail = fingerprint({"gail", gail_text, world, fp_collect, fp_bc});
+  run_stage(log, "gail", fp_gail, out + "/gail/best.pt", gail_text, [&](bool resume) {
+    const bool started = resume && fs::exists(out + "/gail/last.pt");
+    train_gail(global, TrainGailRequest{gail_path, out + "/bc/best.pt", data, out + "/gail", started, !started,
+                                        std::nullopt});
+  });
+
+  EvaluateRequest e;
+  e.policies = {out + "/bc/best.pt", out + "/gail/best.pt", "expert", "straight"};
+  e.scenarios = p.scenarios;
+  e.out = out + "/eval";
+  e.seeds = p.seeds;
+  e.threads = p.threads;
+  e.force = true;
+  std::string scenarios_text;
+  for (const std::string& s : p.scenarios) scenarios_text += s + " ";
+  const std::string eval_text = fmt::format("policies: bc, gail, expert, straight\nseeds: {}\nscenarios: [{}]\n",
+                                            p.seeds, scenarios_text);
+  const std::string fp_eval = fingerprint({"evaluate", eval_text, world, fp_bc, fp_gail});
+  run_stage(log, "evaluate", fp_eval, e.out + "/summary.json", eval_text,
+            [&](bool) { evaluate_policies(global, e); });
+
+  const std::string fp_report = fingerprint({"report", fp_collect, fp_bc, fp_gail, fp_eval, p.source});
+  run_stage(log, "report", fp_report, out + "/report.html", "", [&](bool) { build_report(out); });
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  spdlog::info("pipeline: done in {} -> {}/report.html", seconds_text(seconds), out);
+}
+
+void add_pipeline_command(CLI::App& app, const GlobalOptions& global) {
+  struct Options {
+    std::string preset = "quick", out;
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("pipeline", "the paper in one command: data set, BC, GAIL, evaluation, report page");
+  cmd->add_option("--preset", o->preset, "quick, paper (configs/pipeline/) or a YAML file")->capture_default_str();
+  cmd->add_option("--out", o->out, "run folder (stages whose output is there and up to date are skipped)")->required();
+  cmd->callback([o, &global] { run_pipeline(global, o->preset, o->out); });
+
+  auto dir = std::make_shared<std::string>();
+  auto* report = app.add_subcommand("report", "rebuild a pipeline run's report.html from its folder");
+  report->add_option("run_dir", *dir, "the run folder (with stages.json)")->required();
+  report->callback([dir] {
+    build_report(*dir);
+    spdlog::info("report: {}/report.html", *dir);
+  });
+}
+
+}  // namespace socnav::app

@@ -1,0 +1,10 @@
+# The main job (`make demo`): every stage of the paper at a scale that runs in minutes on
+# 2 cores. The data set is the full 10,000-pair DART set (collection takes seconds); BC
+# and GAIL are short.
+collect: dart        # configs/collect/
+bc: bc_quick         # configs/train/
+gail: gail_quick     # configs/train/
+evaluate:
+  seeds: 10          # randomized episodes per scenario, besides the 10 test seeds
+  scenarios: []      # all six
+  threads: 2

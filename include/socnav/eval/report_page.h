@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// One self-contained HTML page for a run (figures embedded as data URIs, styles inline,
+/// no network): the evaluation tables, figures, configuration texts, timings and the
+/// software version. A small script on the page writes the rendered size of every figure
+/// into `<pre id="layout-check">` and counts script errors, so a headless browser can
+/// check the page as a person sees it.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace socnav::eval {
+
+struct ReportFigure {
+  std::string title, caption;
+  std::string png_path;  ///< embedded; a missing file is listed as missing, not an error
+};
+
+struct ReportEvaluation {
+  std::string title;
+  std::string summary_json_path;  ///< an evaluation's summary.json (docs/evaluation.md)
+};
+
+struct ReportText {
+  std::string title, text;
+};
+
+struct RunReport {
+  std::string title;
+  std::string software_version;
+  /// Short facts shown as a table near the top (stage timings, data set size, ...).
+  std::vector<std::pair<std::string, std::string>> facts;
+  std::vector<ReportEvaluation> evaluations;
+  std::vector<ReportFigure> figures;
+  std::vector<ReportText> texts;
+};
+
+/// The page's HTML; throws socnav::Error naming a summary.json it cannot read.
+std::string report_html(const RunReport& report);
+
+/// Writes report_html(report) to `path` atomically.
+void write_report_page(const std::string& path, const RunReport& report);
+
+}  // namespace socnav::eval

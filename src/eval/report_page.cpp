@@ -1,0 +1,163 @@
+#include "socnav/eval/report_page.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "socnav/core/error.h"
+#include "socnav/core/io.h"
+
+namespace socnav::eval {
+namespace {
+
+std::string escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8 | (unsigned char)bytes[i + 2];
+    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += table[v >> 6 & 63], out += table[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16;
+    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (unsigned char)bytes[i] << 16 | (unsigned char)bytes[i + 1] << 8;
+    out += table[v >> 18 & 63], out += table[v >> 12 & 63], out += table[v >> 6 & 63], out += '=';
+  }
+  return out;
+}
+
+std::string number(const nlohmann::json& v, const char* format) {
+  if (!v.is_number()) return "&ndash;";
+  char text[32];
+  std::snprintf(text, sizeof text, format, v.get<double>());
+  return text;
+}
+
+/// One row per (scenario, policy): outcomes, the two metrics and the paper's ratios.
+std::string evaluation_table(const ReportEvaluation& e) {
+  nlohmann::json s;
+  try {
+    s = nlohmann::json::parse(read_file(e.summary_json_path));
+  } catch (const nlohmann::json::exception& x) {
+    throw Error(e.summary_json_path + ": not a readable evaluation summary: " + x.what());
+  }
+  if (s.value("format", "") != "socnav-evaluation-summary") {
+    throw Error(e.summary_json_path + ": not a socnav evaluation summary");
+  }
+  std::ostringstream h;
+  h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
+    << "<th>episodes</th><th>success</th><th>collision</th><th>timeout</th><th>min-dist (m)</th>"
+    << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th></tr></thead><tbody>\n";
+  for (const auto& scenario : s.at("scenarios")) {
+    const std::string name = scenario.get<std::string>();
+    bool first = true;
+    for (const auto& policy : s.at("policies")) {
+      const std::string p = policy.get<std::string>();
+      if (!s.at("results").contains(name) || !s.at("results").at(name).contains(p)) continue;
+      const auto& r = s.at("results").at(name).at(p);
+      const auto& m = r.at("metrics");
+      h << "<tr" << (first ? " class=\"first\"" : "") << "><td>" << (first ? escaped(name) : "") << "</td><td>"
+        << escaped(p) << "</td><td>" << r.at("episodes").get<int>() << "</td><td>"
+        << number(r.at("rates").at("success"), "%.2f") << "</td><td>"
+        << number(r.at("rates").at("collision"), "%.2f") << "</td><td>"
+        << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>"
+        << number(m.at("min_dist_m").value("mean", nlohmann::json()), "%.3f") << "</td><td>"
+        << number(m.at("travel_time_s").value("mean", nlohmann::json()), "%.2f") << "</td><td>"
+        << number(r.at("ratios").value("min_dist", nlohmann::json()), "%.3f") << "</td><td>"
+        << number(r.at("ratios").value("travel_time", nlohmann::json()), "%.3f") << "</td></tr>\n";
+      first = false;
+    }
+  }
+  h << "</tbody></table>\n<p class=\"note\">Ratios: the policy's mean over the mean of <b>"
+    << escaped(s.value("reference_policy", "")) << "</b> on the same scenario (the paper's Fig. 7).</p>\n";
+  return h.str();
+}
+
+const char* kStyle = R"css(
+body { font-family: sans-serif; margin: 2em auto; max-width: 1200px; color: #222; line-height: 1.4; }
+h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
+table { border-collapse: collapse; margin: .5em 0; font-size: .9em; }
+td, th { padding: .25em .7em; text-align: right; border-bottom: 1px solid #eee; }
+td:first-child, th:first-child, td:nth-child(2), th:nth-child(2) { text-align: left; }
+tr.first td { border-top: 1px solid #bbb; }
+table.facts td { text-align: left; }
+figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: .9em; color: #555; }
+pre { background: #f6f6f6; padding: .7em; overflow-x: auto; font-size: .8em; }
+.note { font-size: .85em; color: #555; } .missing { color: #a00; }
+#layout-check { display: none; }
+)css";
+
+// fills #layout-check with each figure's rendered size once the page has loaded
+const char* kLayoutCheck = R"js(
+var errors = 0;
+window.addEventListener('error', function () { errors++; });
+window.addEventListener('load', function () {
+  var lines = [];
+  document.querySelectorAll('figure img').forEach(function (img) {
+    var r = img.getBoundingClientRect();
+    lines.push('figure ' + img.dataset.name + ' ' + Math.round(r.width) + 'x' + Math.round(r.height) +
+               ' natural ' + img.naturalWidth + 'x' + img.naturalHeight);
+  });
+  lines.push('errors ' + errors);
+  document.getElementById('layout-check').textContent = lines.join('\n');
+});
+)js";
+
+}  // namespace
+
+std::string report_html(const RunReport& r) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escaped(r.title)
+    << "</title>\n<style>" << kStyle << "</style>\n<script>" << kLayoutCheck << "</script></head><body>\n";
+  h << "<h1>" << escaped(r.title) << "</h1>\n<p class=\"note\">socnav " << escaped(r.software_version) << "</p>\n";
+  if (!r.facts.empty()) {
+    h << "<table class=\"facts\">";
+    for (const auto& [k, v] : r.facts) h << "<tr><td>" << escaped(k) << "</td><td>" << escaped(v) << "</td></tr>";
+    h << "</table>\n";
+  }
+  if (!r.evaluations.empty()) {
+    h << "<h2>Results</h2>\n";
+    for (const ReportEvaluation& e : r.evaluations) h << evaluation_table(e);
+  }
+  if (!r.figures.empty()) h << "<h2>Figures</h2>\n";
+  for (const ReportFigure& f : r.figures) {
+    h << "<h3>" << escaped(f.title) << "</h3>\n";
+    if (!std::filesystem::exists(f.png_path)) {
+      h << "<p class=\"missing\">missing: " << escaped(f.png_path) << "</p>\n";
+      continue;
+    }
+    h << "<figure><img data-name=\"" << escaped(std::filesystem::path(f.png_path).stem().string())
+      << "\" alt=\"" << escaped(f.title) << "\" src=\"data:image/png;base64," << base64(read_file(f.png_path))
+      << "\"><figcaption>" << escaped(f.caption) << "</figcaption></figure>\n";
+  }
+  if (!r.texts.empty()) h << "<h2>Configuration</h2>\n";
+  for (const ReportText& t : r.texts) h << "<h3>" << escaped(t.title) << "</h3>\n<pre>" << escaped(t.text) << "</pre>\n";
+  h << "<pre id=\"layout-check\"></pre>\n</body></html>\n";
+  return h.str();
+}
+
+void write_report_page(const std::string& path, const RunReport& report) {
+  write_file_atomically(path, report_html(report));
+}
+
+}  // namespace socnav::eval

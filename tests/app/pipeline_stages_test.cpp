@@ -1,0 +1,161 @@
+// `socnav pipeline` end to end on a tiny preset: every stage runs, a second run skips
+// them all, a changed stage config reruns that stage and those after it only, a stage
+// killed mid-way is never taken for finished output; and the report page as headless
+// Chromium renders it.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "run_socnav.h"
+#include "socnav/core/io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using socnav::testing::CommandRun;
+using socnav::testing::socnav;
+
+class PipelineStages : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("socnav_stages_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write_presets();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void write_presets() {
+    write("collect.yaml",
+          "scenarios: [passing]\nseed: 3\npairs: 120\neval_pairs: 30\neval_every_episodes: 2\n"
+          "record_every_steps: 4\npedestrian_perspectives: 1\nthreads: 2\n");
+    write("bc.yaml",
+          "model: {stem_channels: 8, stream_channels: 8, hidden: 32}\n"
+          "optimizer: {learning_rate: 1.0e-3, rmsprop_alpha: 0.99, decay_every_epochs: 2, decay_factor: 0.5}\n"
+          "loss: {action_weight: 1.0, social_force_weight: 1.0}\n"
+          "epochs: 2\nbatch_size: 32\nseed: 1\nthreads: 2\ncheckpoint_every_epochs: 1\nshuffle_buffer: 1000\n");
+    write("gail.yaml",
+          "iterations: " + std::to_string(gail_iterations_) +
+              "\nseed: 1\nthreads: 2\nworld: {scenarios: [passing]}\n"
+              "sampling: {draws: 1, episodes_per_draw: 2}\ncost: {collision: 10, gamma: 0.99, lambda: 0.95}\n"
+              "critic: {channels: 4, hidden: 16, batch_size: 32, steps: 2, warmup_iterations: 0}\n"
+              "value: {channels: 4, hidden: 16, epochs: 1}\nevaluation: {every: 1, episodes_per_scenario: 1}\n"
+              "checkpoint_every: 1\n");
+    write("tiny.yaml",
+          "collect: " + path("collect.yaml") + "\nbc: " + path("bc.yaml") + "\ngail: " + path("gail.yaml") +
+              "\nevaluate: {seeds: 1, scenarios: [passing], threads: 2}\n");
+  }
+
+  void write(const std::string& name, const std::string& text) { socnav::write_file_atomically(path(name), text); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  CommandRun pipeline(const std::string& out) { return socnav("pipeline --preset " + path("tiny.yaml") + " --out " + out); }
+
+  static bool ran(const CommandRun& r, const std::string& stage) {
+    return std::regex_search(r.output, std::regex("pipeline: " + stage + " +runs"));
+  }
+  static bool skipped(const CommandRun& r, const std::string& stage) {
+    return std::regex_search(r.output, std::regex("pipeline: " + stage + " +skipped"));
+  }
+
+  fs::path dir_;
+  int gail_iterations_ = 2;
+};
+
+const std::vector<std::string> kStages{"collect", "bc", "gail", "evaluate", "report"};
+
+TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReaches) {
+  const std::string out = path("run");
+  const CommandRun first = pipeline(out);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  for (const std::string& s : kStages) EXPECT_TRUE(ran(first, s)) << s << "\n" << first.output;
+  for (const char* f : {"expert.h5", "bc/best.pt", "gail/best.pt", "gail/metrics.csv", "eval/summary.json",
+                        "eval/random/summary.json", "report.html", "stages.json"}) {
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  }
+  const CommandRun second = pipeline(out);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  for (const std::string& s : kStages) EXPECT_TRUE(skipped(second, s)) << s << "\n" << second.output;
+
+  // a changed BC config: BC and everything after it rerun, collection does not
+  write("bc.yaml", socnav::read_file(path("bc.yaml")) + "chunk_size: 16\n");
+  const CommandRun third = pipeline(out);
+  ASSERT_EQ(third.exit_code, 0) << third.output;
+  EXPECT_TRUE(skipped(third, "collect")) << third.output;
+  for (const char* s : {"bc", "gail", "evaluate", "report"}) EXPECT_TRUE(ran(third, s)) << s << "\n" << third.output;
+
+  // a changed GAIL config: GAIL, evaluation and report only
+  write("gail.yaml", socnav::read_file(path("gail.yaml")) + "# a comment changes the text\n");
+  const CommandRun fourth = pipeline(out);
+  ASSERT_EQ(fourth.exit_code, 0) << fourth.output;
+  EXPECT_TRUE(skipped(fourth, "collect") && skipped(fourth, "bc")) << fourth.output;
+  for (const char* s : {"gail", "evaluate", "report"}) EXPECT_TRUE(ran(fourth, s)) << s << "\n" << fourth.output;
+}
+
+TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
+  gail_iterations_ = 40;  // long enough to be caught in the middle
+  write_presets();
+  const std::string out = path("killed");
+  // start the pipeline in the background and kill it hard once GAIL has written an iteration
+  FILE* p = popen(("sh -c '" + std::string(SOCNAV_BINARY) + " pipeline --preset " + path("tiny.yaml") + " --out " +
+                   out + " > " + path("killed.log") + " 2>&1 & echo $!'")
+                      .c_str(),
+                  "r");
+  int pid = 0;
+  ASSERT_EQ(fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  while (!fs::exists(fs::path(out) / "gail" / "metrics.csv") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(fs::exists(fs::path(out) / "gail" / "metrics.csv")) << socnav::read_file(path("killed.log"));
+  kill(pid, SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "report.html"));
+
+  // the next run keeps the finished stages and resumes the killed one from its last checkpoint
+  const CommandRun again = pipeline(out);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_TRUE(skipped(again, "collect") && skipped(again, "bc")) << again.output;
+  EXPECT_NE(again.output.find("pipeline: gail     runs: resuming where it was interrupted"), std::string::npos)
+      << again.output;
+  EXPECT_NE(again.output.find("train-gail: resuming after iteration"), std::string::npos) << again.output;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));
+}
+
+TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible) {
+  if (system("command -v chromium > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "chromium is not installed (scripts/bootstrap installs it)";
+  }
+  const std::string out = path("shown");
+  const CommandRun r = pipeline(out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string page = (fs::path(out) / "report.html").string();
+  const std::string html = socnav::read_file(page);
+  EXPECT_EQ(html.find("http://"), std::string::npos) << "the page must need no network";
+  EXPECT_EQ(html.find("https://"), std::string::npos);
+  // the DOM after the page's load handler has measured every figure
+  const std::string dom_path = path("dom.html");
+  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --window-size=1280,2000 "
+                          "--virtual-time-budget=5000 --dump-dom file://" + page + " > " + dom_path + " 2> " +
+                          path("chromium.log");
+  ASSERT_EQ(system(cmd.c_str()), 0) << socnav::read_file(path("chromium.log"));
+  const std::string dom = socnav::read_file(dom_path);
+  const std::regex figure("figure (\\S+) (\\d+)x(\\d+) natural (\\d+)x(\\d+)");
+  int figures = 0;
+  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), figure); it != std::sregex_iterator(); ++it) {
+    ++figures;
+    for (int k = 2; k <= 5; ++k) EXPECT_GT(std::stoi((*it)[k]), 0) << (*it)[0];
+  }
+  EXPECT_GE(figures, 5) << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("errors 0"), std::string::npos) << "script errors on the page";
+  EXPECT_NE(dom.find("<table class=\"results\">"), std::string::npos);
+}
+
+}  // namespace
