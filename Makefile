@@ -20,7 +20,7 @@ test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 demo: build
-	@$(SOCNAV) demo --out runs/demo --force
+	@$(SOCNAV) pipeline --preset quick --out runs/quick
 
 bench: build
 	@$(BUILD)/bench/sim_bench
@@ -28,6 +28,7 @@ bench: build
 	@$(BUILD)/bench/collect_bench
 	@$(BUILD)/bench/learn_bench
 	@$(BUILD)/bench/rollout_bench
+	@$(BUILD)/bench/trpo_bench
 
 clean:
 	rm -rf $(BUILD)

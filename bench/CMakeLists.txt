@@ -16,3 +16,6 @@ target_link_libraries(learn_bench PRIVATE socnav::learn socnav::data benchmark::
 add_executable(rollout_bench rollout_bench.cpp)
 target_link_libraries(rollout_bench PRIVATE socnav::rollout benchmark::benchmark socnav_warnings)
 target_compile_definitions(rollout_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+add_executable(trpo_bench trpo_bench.cpp)
+target_link_libraries(trpo_bench PRIVATE socnav::learn benchmark::benchmark socnav_warnings)

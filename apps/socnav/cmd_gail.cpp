@@ -67,12 +67,7 @@ void report(const IterationMetrics& m, int iterations, double seconds_left) {
 
 void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
   gail::GailConfig config = gail::load_gail_config(r.config_path);
-  if (r.threads) {
-    if (*r.threads < 1 || *r.threads > 256) {
-      throw Error("--threads " + std::to_string(*r.threads) + " is outside the allowed range [1, 256]");
-    }
-    config.threads = *r.threads;
-  }
+  if (r.threads) config.threads = checked_threads(*r.threads);
   const sim::ConfigPaths paths{global.configs_dir};
   gail::GailInputs inputs;
   const std::vector<std::string> scenarios = config.scenarios.empty() ? paths.scenario_names() : config.scenarios;

@@ -3,6 +3,7 @@
 // `socnav report`, which rebuilds the run's page.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -32,6 +33,8 @@ struct PipelinePreset {
   std::string collect, bc, gail;
   int seeds = 10;  ///< randomized evaluation episodes per scenario besides the test seeds
   std::vector<std::string> scenarios;
+  /// Evaluated beside BC and GAIL.
+  std::vector<std::string> baselines{"expert", "straight"};
   int threads = 2;
   std::string source;
 };
@@ -47,6 +50,12 @@ PipelinePreset load_preset(const std::string& path) {
   const ConfigNode e = n.child("evaluate");
   p.seeds = int(e.integer("seeds", 0, 100000));
   p.scenarios = e.texts("scenarios");
+  if (e.has("baselines")) p.baselines = e.texts("baselines");
+  for (const std::string& b : p.baselines) {
+    if (b != "expert" && b != "straight" && b != "untrained") {
+      e.fail("baselines", "'" + b + "' is not one of expert, straight, untrained");
+    }
+  }
   p.threads = int(e.integer("threads", 1, 256, p.threads));
   e.reject_unknown_keys();
   n.reject_unknown_keys();
@@ -233,7 +242,8 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   });
 
   EvaluateRequest e;
-  e.policies = {out + "/bc/best.pt", out + "/gail/best.pt", "expert", "straight"};
+  e.policies = {out + "/bc/best.pt", out + "/gail/best.pt"};
+  e.policies.insert(e.policies.end(), p.baselines.begin(), p.baselines.end());
   e.scenarios = p.scenarios;
   e.out = out + "/eval";
   e.seeds = p.seeds;
@@ -241,8 +251,8 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   e.force = true;
   std::string scenarios_text;
   for (const std::string& s : p.scenarios) scenarios_text += s + " ";
-  const std::string eval_text = fmt::format("policies: bc, gail, expert, straight\nseeds: {}\nscenarios: [{}]\n",
-                                            p.seeds, scenarios_text);
+  const std::string eval_text = fmt::format("policies: bc, gail, {}\nseeds: {}\nscenarios: [{}]\n",
+                                            fmt::join(p.baselines, ", "), p.seeds, scenarios_text);
   const std::string fp_eval = fingerprint({"evaluate", eval_text, world, fp_bc, fp_gail});
   run_stage(log, "evaluate", fp_eval, e.out + "/summary.json", eval_text,
             [&](bool) { evaluate_policies(global, e); });

@@ -16,13 +16,6 @@
 namespace socnav::app {
 namespace {
 
-int checked_threads(int threads) {
-  if (threads < 1 || threads > 256) {
-    throw Error("--threads " + std::to_string(threads) + " is outside the allowed range [1, 256]");
-  }
-  return threads;
-}
-
 std::string loss_text(double v) { return std::isnan(v) ? "n/a" : fmt::format("{:.5f}", v); }
 
 eval::Series series(const std::string& name, double r, double g, double b, const std::vector<learn::EpochMetrics>& h,

@@ -28,6 +28,14 @@ inline std::uint64_t parse_seed(const std::string& text) {
   return v;
 }
 
+/// A --threads value, checked against [1, 256].
+inline int checked_threads(int threads) {
+  if (threads < 1 || threads > 256) {
+    throw Error("--threads " + std::to_string(threads) + " is outside the allowed range [1, 256]");
+  }
+  return threads;
+}
+
 struct GlobalOptions {
   std::string configs_dir;
 };

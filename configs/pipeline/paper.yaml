@@ -9,4 +9,5 @@ gail: gail_paper
 evaluate:
   seeds: 50
   scenarios: []
+  baselines: [expert, straight]
   threads: 2

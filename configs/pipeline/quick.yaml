@@ -7,4 +7,5 @@ gail: gail_quick     # configs/train/
 evaluate:
   seeds: 10          # randomized episodes per scenario, besides the 10 test seeds
   scenarios: []      # all six
+  baselines: [expert, straight, untrained]   # besides BC and GAIL
   threads: 2

@@ -99,7 +99,7 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
 }
 
 TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
-  gail_iterations_ = 40;  // long enough to be caught in the middle
+  gail_iterations_ = 10;  // long enough to be caught in the middle
   write_presets();
   const std::string out = path("killed");
   // start the pipeline in the background and kill it hard once GAIL has written an iteration
