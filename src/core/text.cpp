@@ -1,6 +1,7 @@
 #include "socnav/core/text.h"
 
 #include <algorithm>
+#include <charconv>
 #include <vector>
 
 namespace socnav {
@@ -19,6 +20,12 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
     }
   }
   return d[a.size()][b.size()];
+}
+
+std::string exact_number(double v) {
+  char text[32];
+  const std::to_chars_result r = std::to_chars(text, text + sizeof text, v);
+  return std::string(text, r.ptr);
 }
 
 }  // namespace socnav

@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "socnav/core/error.h"
+#include "socnav/core/text.h"
 #include "socnav/sim/config.h"
 
 namespace socnav::sim {
@@ -99,8 +100,9 @@ SimConfig parse_sim_config(const ConfigNode& root) {
 
 SimConfig load_sim_config(const std::string& path) { return parse_sim_config(ConfigNode::load_file(path)); }
 
-PlatformSpec load_platform(const std::string& path) {
-  const ConfigNode n = ConfigNode::load_file(path);
+PlatformSpec load_platform(const std::string& path) { return parse_platform(ConfigNode::load_file(path)); }
+
+PlatformSpec parse_platform(const ConfigNode& n) {
   PlatformSpec p;
   p.name = n.text("name");
   p.max_speed_mps = n.number("max_speed_mps", 0.01, 10.0);
@@ -113,6 +115,22 @@ PlatformSpec load_platform(const std::string& path) {
   p.camera = parse_camera_mount(n.child("camera"));
   n.reject_unknown_keys();
   return p;
+}
+
+std::string platform_yaml(const PlatformSpec& p) {
+  const auto n = exact_number;
+  return "name: \"" + p.name + "\"\n" +
+         "max_speed_mps: " + n(p.max_speed_mps) + "\n" +
+         "max_turn_rate_rps: " + n(p.max_turn_rate_rps) + "\n" +
+         "max_accel_mps2: " + n(p.max_accel_mps2) + "\n" +
+         "max_angular_accel_rps2: " + n(p.max_angular_accel_rps2) + "\n" +
+         "radius_m: " + n(p.radius_m) + "\n" +
+         "height_m: " + n(p.height_m) + "\n" +
+         "heading_gain_per_s: " + n(p.heading_gain_per_s) + "\n" +
+         "camera:\n" +
+         "  height_m: " + n(p.camera.height_m) + "\n" +
+         "  forward_offset_m: " + n(p.camera.forward_offset_m) + "\n" +
+         "  pitch_deg: " + n(p.camera.pitch_deg) + "\n";
 }
 
 CameraMount parse_camera_mount(const ConfigNode& n) {

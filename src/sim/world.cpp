@@ -278,21 +278,30 @@ const WorldState& World::reset(std::uint64_t seed) {
   return impl_->state;
 }
 
+DriveCommand platform_controller(const VelocityCommand& command, const PlatformSpec& platform) {
+  // point at the commanded direction, slow down while turning
+  const Vec2 u(command.forward_mps, command.left_mps);
+  const double u_norm = std::isfinite(u.norm()) ? u.norm() : 0.0;
+  const double heading_error = u_norm > 1e-9 ? std::atan2(u.y(), u.x()) : 0.0;
+  return {std::clamp(u_norm * std::max(0.0, std::cos(heading_error)), 0.0, platform.max_speed_mps),
+          std::clamp(platform.heading_gain_per_s * heading_error, -platform.max_turn_rate_rps,
+                     platform.max_turn_rate_rps)};
+}
+
 const WorldState& World::step(const VelocityCommand& command) {
+  return step_drive(platform_controller(command, impl_->spec.platform));
+}
+
+const WorldState& World::step_drive(const DriveCommand& drive) {
   Impl& w = *impl_;
   WorldState& s = w.state;
   if (s.done()) return s;
   const SimConfig& cfg = w.spec.sim;
-  const PlatformSpec& platform = w.spec.platform;
   const double dt = cfg.integration_dt_s();
-
-  // the platform controller: point at the commanded direction, slow down while turning
-  const Vec2 u(command.forward_mps, command.left_mps);
-  const double u_norm = std::isfinite(u.norm()) ? u.norm() : 0.0;
-  const double heading_error = u_norm > 1e-9 ? std::atan2(u.y(), u.x()) : 0.0;
-  const double v_des = std::clamp(u_norm * std::max(0.0, std::cos(heading_error)), 0.0, platform.max_speed_mps);
-  const double omega_des =
-      std::clamp(platform.heading_gain_per_s * heading_error, -platform.max_turn_rate_rps, platform.max_turn_rate_rps);
+  const PlatformSpec& p = w.spec.platform;
+  const auto limited = [](double v, double limit) { return std::isfinite(v) ? std::clamp(v, -limit, limit) : 0.0; };
+  const double speed_mps = limited(drive.speed_mps, p.max_speed_mps);
+  const double turn_rate_rps = limited(drive.turn_rate_rps, p.max_turn_rate_rps);
 
   for (int k = 0; k < cfg.substeps && !s.done(); ++k) {
     // forces from the state at the start of the substep (bodies), then move everyone
@@ -300,7 +309,7 @@ const WorldState& World::step(const VelocityCommand& command) {
     for (std::size_t i = 1; i < w.agent_count(); ++i) {
       w.move_pedestrian(s.agents[i], w.bodies[i].facing, w.accelerations[i], dt);
     }
-    w.move_robot(v_des, omega_des, dt);
+    w.move_robot(speed_mps, turn_rate_rps, dt);
     s.t_s += dt;
     w.check_episode();
     w.refresh_bodies(false);

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "socnav/core/error.h"
+#include "socnav/core/text.h"
 
 namespace socnav {
 namespace {
@@ -36,6 +37,14 @@ TEST(AtomicWrite, FailedWriteKeepsTheOldFile) {
   EXPECT_EQ(read_file(path), "precious");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
   fs::remove_all(dir);
+}
+
+TEST(ExactNumber, ShortestTextThatReadsBackExactly) {
+  EXPECT_EQ(exact_number(0.26), "0.26");
+  EXPECT_EQ(exact_number(0.104), "0.104");
+  EXPECT_EQ(exact_number(3.0), "3");
+  EXPECT_EQ(exact_number(-1.0), "-1");
+  for (const double v : {0.1 + 0.2, 1.0 / 3.0, 1e-300, 12345.678901234567}) EXPECT_EQ(std::stod(exact_number(v)), v);
 }
 
 }  // namespace

@@ -146,6 +146,9 @@ double episode_timeout_s(const WorldSpec& spec);
 SimConfig load_sim_config(const std::string& path);
 SimConfig parse_sim_config(const ConfigNode& root);
 PlatformSpec load_platform(const std::string& path);
+PlatformSpec parse_platform(const ConfigNode& node);
+/// The platform as YAML in the layout of configs/platforms/*.yaml (numbers round-trip).
+std::string platform_yaml(const PlatformSpec& platform);
 CameraMount parse_camera_mount(const ConfigNode& node);
 ScenarioSpec load_scenario(const std::string& path);
 ScenarioSpec parse_scenario(const ConfigNode& root);

@@ -38,6 +38,20 @@ struct WorldState {
   bool done() const { return outcome != EpisodeOutcome::Running; }
 };
 
+/// What the platform's controller asks of a differential drive: forward speed and turn
+/// rate, both within the platform's limits.
+struct DriveCommand {
+  double speed_mps = 0.0;
+  double turn_rate_rps = 0.0;
+};
+
+/// The platform controller that `World::step` runs (and a real robot runs in deployment):
+/// turn toward the commanded direction at `heading_gain_per_s` times the heading error,
+/// clamped to `max_turn_rate_rps`; drive at the command's length times the cosine of that
+/// error (nothing while it points backwards), clamped to [0, max_speed_mps]. A non-finite
+/// command gives zero.
+DriveCommand platform_controller(const VelocityCommand& command, const PlatformSpec& platform);
+
 class World {
  public:
   explicit World(WorldSpec spec);
@@ -51,6 +65,10 @@ class World {
   /// Advances one control period (`sim.control_dt_s`) with the robot commanded by
   /// `command`; a finished episode does not move.
   const WorldState& step(const VelocityCommand& command);
+  /// The same with the robot commanded in the platform controller's output instead (what
+  /// a real robot's /cmd_vel carries): clamped to +-max_speed_mps and +-max_turn_rate_rps,
+  /// zero where not finite; the acceleration limits apply as for `step`.
+  const WorldState& step_drive(const DriveCommand& drive);
 
   const WorldState& state() const;
   const WorldSpec& spec() const;
