@@ -52,6 +52,7 @@ add_subdirectory(src/expert)
 add_subdirectory(src/collect)
 add_subdirectory(src/learn)
 add_subdirectory(src/rollout)
+add_subdirectory(src/deploy)
 add_subdirectory(src/eval)
 add_subdirectory(apps/socnav)
 

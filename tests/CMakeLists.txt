@@ -38,3 +38,5 @@ socnav_test(rollout_test SOURCES rollout/rollout_test.cpp
             LIBS socnav::rollout socnav::collect socnav::data socnav::expert)
 socnav_test(eval_test SOURCES eval/metrics_test.cpp eval/statistics_test.cpp eval/report_test.cpp eval/figures_test.cpp
             LIBS socnav::eval nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+socnav_test(deploy_test SOURCES deploy/depth_preprocessor_test.cpp deploy/navigator_test.cpp deploy/policy_file_test.cpp
+            LIBS socnav::deploy socnav::learn socnav::sensors Threads::Threads)
