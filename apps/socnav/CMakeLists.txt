@@ -17,8 +17,8 @@ target_link_libraries(socnav PRIVATE socnav_front_end socnav::data socnav::eval 
 # carry their dependencies' whole link lines (Cairo for the figures, which no command here draws)
 target_link_options(socnav PRIVATE LINKER:--as-needed)
 
-add_executable(socnav-learn main_learn.cpp cmd_demo.cpp cmd_evaluate.cpp cmd_train.cpp)
-target_link_libraries(socnav-learn PRIVATE socnav_front_end socnav::learn socnav::rollout socnav::eval socnav::expert socnav::sim
+add_executable(socnav-learn main_learn.cpp cmd_demo.cpp cmd_evaluate.cpp cmd_export.cpp cmd_train.cpp)
+target_link_libraries(socnav-learn PRIVATE socnav_front_end socnav::deploy socnav::learn socnav::rollout socnav::eval socnav::expert socnav::sim
                                            socnav_warnings)
 # socnav runs socnav-learn from its own folder: building one builds both
 add_dependencies(socnav socnav-learn)

@@ -73,5 +73,6 @@ void add_demo_command(CLI::App& app, const GlobalOptions& global);
 void add_train_bc_command(CLI::App& app, const GlobalOptions& global);
 void add_model_command(CLI::App& app, const GlobalOptions& global);
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global);
+void add_export_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace socnav::app

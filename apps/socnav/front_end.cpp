@@ -91,6 +91,7 @@ const std::vector<CommandSummary>& learning_commands() {
       {"train-bc", "behavior cloning of the generator from the expert data set"},
       {"model", "the generator network"},
       {"evaluate", "drive the robot with policies on the test seeds and measure them"},
+      {"export", "write a policy file for a robot (policy.socnav) from a checkpoint"},
   };
   return commands;
 }
@@ -99,6 +100,8 @@ bool is_learning_command(const std::string& name) {
   const std::vector<CommandSummary>& commands = learning_commands();
   return std::any_of(commands.begin(), commands.end(), [&](const CommandSummary& c) { return c.name == name; });
 }
+
+std::string software_version() { return std::string("socnav ") + SOCNAV_VERSION + " (git " + SOCNAV_GIT_COMMIT + ")"; }
 
 void add_global_options(CLI::App& app, GlobalOptions& global) {
   app.description("socnav: socially compliant navigation from raw depth, by imitation of the social force model");
@@ -110,8 +113,7 @@ void add_global_options(CLI::App& app, GlobalOptions& global) {
   global.configs_dir = env_configs ? env_configs : SOCNAV_DEFAULT_CONFIGS;
   app.add_option("--configs", global.configs_dir, "folder with sim/, platforms/ and scenarios/ (env SOCNAV_CONFIGS)")
       ->capture_default_str();
-  app.set_version_flag("--version", std::string("socnav ") + SOCNAV_VERSION + " (git " + SOCNAV_GIT_COMMIT + ")",
-                       "print the version and exit");
+  app.set_version_flag("--version", software_version(), "print the version and exit");
 }
 
 std::string chosen_command(int argc, const char* const* argv) {

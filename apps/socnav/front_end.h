@@ -22,6 +22,9 @@ struct CommandSummary {
 const std::vector<CommandSummary>& learning_commands();
 bool is_learning_command(const std::string& name);
 
+/// "socnav 0.1.0 (git ...)", what `--version` prints and files record.
+std::string software_version();
+
 /// The root of either executable: its description, `--configs` (accepted before or after
 /// the command) and `--version`. Call before adding the commands, which inherit the
 /// acceptance of root options after them.

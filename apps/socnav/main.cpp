@@ -49,5 +49,7 @@ int main(int argc, char** argv) {
   add_dataset_command(app, global);
   add_learning_command_entry(app, "train-bc");
   add_learning_command_entry(app, "model");
+  add_learning_command_entry(app, "evaluate");
+  add_learning_command_entry(app, "export");
   return parse_and_run(app, argc, argv);
 }

@@ -19,5 +19,6 @@ int main(int argc, char** argv) {
   add_train_bc_command(app, global);
   add_model_command(app, global);
   add_evaluate_command(app, global);
+  add_export_command(app, global);
   return parse_and_run(app, argc, argv);
 }

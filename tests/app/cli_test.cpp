@@ -155,8 +155,8 @@ std::string listed_description(const std::string& help, const std::string& comma
   return "";
 }
 
-const char* const kAllCommands[] = {"scenarios", "simulate", "demo",     "render",
-                                    "collect",   "dataset",  "train-bc", "model"};
+const char* const kAllCommands[] = {"scenarios", "simulate", "demo",     "render", "collect",
+                                    "dataset",   "train-bc", "model",    "evaluate", "export"};
 
 TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
   const CommandRun r = socnav("--help");
@@ -165,7 +165,7 @@ TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
   // socnav lists the learning commands for socnav-learn, which defines them
   const CommandRun learn = socnav_learn("--help");
   ASSERT_EQ(learn.exit_code, 0) << learn.output;
-  for (const char* name : {"demo", "train-bc", "model"}) {
+  for (const char* name : {"demo", "train-bc", "model", "evaluate", "export"}) {
     EXPECT_EQ(listed_description(r.output, name), listed_description(learn.output, name)) << name;
   }
 }
