@@ -16,3 +16,7 @@ target_link_libraries(learn_bench PRIVATE socnav::learn socnav::data benchmark::
 add_executable(rollout_bench rollout_bench.cpp)
 target_link_libraries(rollout_bench PRIVATE socnav::rollout benchmark::benchmark socnav_warnings)
 target_compile_definitions(rollout_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+add_executable(deploy_bench deploy_bench.cpp)
+target_link_libraries(deploy_bench PRIVATE socnav::deploy socnav::learn benchmark::benchmark socnav_warnings)
+target_compile_definitions(deploy_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
