@@ -20,3 +20,10 @@ target_compile_definitions(rollout_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_S
 add_executable(deploy_bench deploy_bench.cpp)
 target_link_libraries(deploy_bench PRIVATE socnav::deploy socnav::learn benchmark::benchmark socnav_warnings)
 target_compile_definitions(deploy_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+
+# end-to-end over ROS 1 (bench/ros_latency.sh runs it)
+if(ROSCPP_FOUND)
+  add_executable(ros_latency ros_latency.cpp)
+  target_link_libraries(ros_latency PRIVATE socnav::deploy socnav::learn socnav::sensors PkgConfig::ROSCPP socnav_warnings)
+  target_compile_definitions(ros_latency PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+endif()

@@ -42,3 +42,17 @@ socnav_test(eval_test SOURCES eval/metrics_test.cpp eval/statistics_test.cpp eva
             LIBS socnav::eval nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 socnav_test(deploy_test SOURCES deploy/depth_preprocessor_test.cpp deploy/navigator_test.cpp deploy/policy_file_test.cpp
             LIBS socnav::deploy socnav::learn socnav::sensors Threads::Threads)
+# over real ROS 1: built when roscpp and rosmaster are installed, skipped (with the reason) otherwise
+find_program(SOCNAV_ROSMASTER rosmaster)
+if(ROSCPP_FOUND AND SOCNAV_ROSMASTER)
+  socnav_test(ros_test SOURCES ros/ros_integration_test.cpp LIBS socnav::deploy socnav::learn PkgConfig::ROSCPP)
+  # a test seed of passing that a robot driving straight at its goal gets through
+  target_compile_definitions(ros_test PRIVATE SOCNAV_ROS_SIM="$<TARGET_FILE:ros_sim>"
+                                              SOCNAV_ROS_NAVIGATOR="$<TARGET_FILE:ros_navigator>"
+                                              SOCNAV_ROS_TEST_SEED="1008")
+  add_dependencies(ros_test ros_sim ros_navigator)
+else()
+  add_test(NAME Ros.SkippedWithoutRos
+           COMMAND sh -c "echo 'skipped: ROS 1 is not installed (libroscpp-dev, python3-rosmaster: scripts/bootstrap installs them)'; exit 77")
+  set_tests_properties(Ros.SkippedWithoutRos PROPERTIES SKIP_RETURN_CODE 77)
+endif()

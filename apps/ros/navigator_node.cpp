@@ -1,0 +1,221 @@
+// socnav_navigator: the policy driving a robot over ROS 1. Depth frames, odometry and the
+// goal come in on the ROS spinner's thread (deploy::Navigator's producer); the main
+// thread decides and publishes /cmd_vel right after each new frame and at least at
+// ~rate_hz, zero when the frame or the pose is stale (by its stamp, or by the wall clock
+// when no message arrives at all: a frozen /clock must not keep the robot driving).
+// Parameters (private, ~): see README "Running on ROS 1".
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+
+#include "socnav/core/error.h"
+#include "socnav/deploy/navigator.h"
+
+namespace {
+
+using namespace socnav;
+using WallClock = std::chrono::steady_clock;
+
+double yaw_of(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+template <typename T>
+T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
+  T value;
+  return nh.getParam(name, value) ? value : fallback;
+}
+
+/// Latencies of the last decisions, seconds: median and 99th percentile.
+class LatencyWindow {
+ public:
+  void add(double s) {
+    window_.push_back(s);
+    if (window_.size() > 1000) window_.pop_front();
+  }
+  double quantile(double q) const {
+    if (window_.empty()) return std::nan("");
+    std::vector<double> sorted(window_.begin(), window_.end());
+    std::sort(sorted.begin(), sorted.end());
+    return sorted[std::min(sorted.size() - 1, std::size_t(q * double(sorted.size())))];
+  }
+
+ private:
+  std::deque<double> window_;
+};
+
+diagnostic_msgs::KeyValue key_value(const std::string& key, const std::string& value) {
+  diagnostic_msgs::KeyValue kv;
+  kv.key = key;
+  kv.value = value;
+  return kv;
+}
+
+int run() {
+  ros::NodeHandle nh, pnh("~");
+  std::string policy_path;
+  if (!pnh.getParam("policy", policy_path)) throw Error("~policy is not set (the policy.socnav file to run)");
+  double camera_height_m = 0.0;
+  if (!pnh.getParam("camera_height_m", camera_height_m)) {
+    throw Error("~camera_height_m is not set (this robot's camera height above the floor, metres; 0.104 on the Waffle)");
+  }
+  deploy::PolicyExpectations expect;
+  expect.camera_height_m = camera_height_m;
+  deploy::DeployedPolicy policy = deploy::DeployedPolicy::load(policy_path, expect);
+
+  deploy::NavigatorConfig config;
+  config.depth_timeout_s = param(pnh, "depth_timeout_s", config.depth_timeout_s);
+  config.pose_timeout_s = param(pnh, "pose_timeout_s", config.pose_timeout_s);
+  config.goal_radius_m = param(pnh, "goal_radius_m", config.goal_radius_m);
+  config.max_speed_mps = param(pnh, "max_speed_mps", config.max_speed_mps);
+  config.max_turn_rate_rps = param(pnh, "max_turn_rate_rps", config.max_turn_rate_rps);
+  deploy::DepthPreprocessorConfig pre = policy.info().preprocessing;
+  pre.crop.width_px = param(pnh, "crop_width_px", pre.crop.width_px);
+  pre.crop.height_px = param(pnh, "crop_height_px", pre.crop.height_px);
+  pre.crop.x_px = param(pnh, "crop_x_px", pre.crop.x_px);
+  pre.crop.y_px = param(pnh, "crop_y_px", pre.crop.y_px);
+  config.preprocessing = pre;
+  config.on_error = [](const std::string& e) { ROS_ERROR_THROTTLE(1.0, "socnav_navigator: %s", e.c_str()); };
+  const double rate_hz = param(pnh, "rate_hz", 15.0);
+  if (!(rate_hz > 0.0)) throw Error("~rate_hz must be above 0");
+  const deploy::PolicyInfo info = policy.info();
+  deploy::Navigator navigator(std::move(policy), config);
+  ROS_INFO("socnav_navigator: %s (%s, epoch %lld) for %s: %d x %d crop -> %d x %d, at most %.2f m/s, %.2f rad/s",
+           policy_path.c_str(), info.software.c_str(), static_cast<long long>(info.epoch), info.platform.name.c_str(),
+           pre.crop.width_px, pre.crop.height_px, info.model.width_px, info.model.height_px,
+           config.max_speed_mps > 0 ? std::min(config.max_speed_mps, info.platform.max_speed_mps)
+                                    : info.platform.max_speed_mps,
+           config.max_turn_rate_rps > 0 ? std::min(config.max_turn_rate_rps, info.platform.max_turn_rate_rps)
+                                        : info.platform.max_turn_rate_rps);
+
+  // the producer: ROS callbacks on one spinner thread
+  std::mutex wake_mutex;
+  std::condition_variable wake;
+  bool fresh_frame = false;
+  std::atomic<WallClock::rep> last_frame_wall{0};
+  std::atomic<std::uint64_t> unreadable{0};
+  const auto on_depth = [&](const sensor_msgs::ImageConstPtr& m) {
+    last_frame_wall = WallClock::now().time_since_epoch().count();
+    try {
+      const deploy::DepthEncoding encoding = deploy::parse_depth_encoding(m->encoding);
+      if (std::size_t(m->step) * m->height > m->data.size()) {
+        throw Error("depth image holds " + std::to_string(m->data.size()) + " bytes, less than step * height");
+      }
+      const deploy::DepthFrameView view{m->data.data(), int(m->width), int(m->height), m->step, encoding,
+                                        m->is_bigendian != 0};
+      navigator.submit_depth(view, m->header.stamp.toSec());
+    } catch (const Error& e) {
+      // not a frame at all: it is not handed over, so the last good one goes stale
+      ++unreadable;
+      ROS_ERROR_THROTTLE(1.0, "socnav_navigator: %s", e.what());
+    }
+    {
+      const std::lock_guard<std::mutex> lock(wake_mutex);
+      fresh_frame = true;
+    }
+    wake.notify_one();
+  };
+  const auto on_odom = [&](const nav_msgs::OdometryConstPtr& m) {
+    const auto& p = m->pose.pose;
+    navigator.set_pose({p.position.x, p.position.y}, yaw_of(p.orientation), m->header.stamp.toSec());
+  };
+  const auto on_goal = [&](const geometry_msgs::PoseStampedConstPtr& m) {
+    navigator.set_goal_in_world({m->pose.position.x, m->pose.position.y});
+    ROS_INFO("socnav_navigator: goal (%.2f, %.2f) in %s", m->pose.position.x, m->pose.position.y,
+             m->header.frame_id.c_str());
+  };
+  const ros::Subscriber depth_sub = nh.subscribe<sensor_msgs::Image>(
+      param<std::string>(pnh, "depth_topic", "/camera/depth/image_raw"), 1, on_depth, ros::VoidConstPtr(),
+      ros::TransportHints().tcpNoDelay());
+  const ros::Subscriber odom_sub =
+      nh.subscribe<nav_msgs::Odometry>(param<std::string>(pnh, "odom_topic", "/odom"), 10, on_odom);
+  const ros::Subscriber goal_sub = nh.subscribe<geometry_msgs::PoseStamped>(
+      param<std::string>(pnh, "goal_topic", "/move_base_simple/goal"), 1, on_goal);
+  const ros::Publisher cmd_pub = nh.advertise<geometry_msgs::Twist>(param<std::string>(pnh, "cmd_vel_topic", "/cmd_vel"), 1);
+  const ros::Publisher diag_pub = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+
+  // the consumer: this thread
+  const auto period = std::chrono::duration<double>(1.0 / rate_hz);
+  LatencyWindow latency;
+  deploy::StopReason last_stop = deploy::StopReason::NoDepth;
+  auto next_diagnostics = WallClock::now();
+  while (ros::ok()) {
+    {
+      std::unique_lock<std::mutex> lock(wake_mutex);
+      wake.wait_for(lock, period, [&] { return fresh_frame; });
+      fresh_frame = false;
+    }
+    deploy::NavigatorCommand c = navigator.decide(ros::Time::now().toSec());
+    const double since_frame_s =
+        std::chrono::duration<double>(WallClock::now().time_since_epoch() - WallClock::duration(last_frame_wall.load()))
+            .count();
+    if (c.stop == deploy::StopReason::None && since_frame_s > config.depth_timeout_s) {
+      c.drive = {};
+      c.stop = deploy::StopReason::StaleDepth;
+    }
+    geometry_msgs::Twist twist;
+    twist.linear.x = c.drive.speed_mps;
+    twist.angular.z = c.drive.turn_rate_rps;
+    cmd_pub.publish(twist);
+    if (c.stop == deploy::StopReason::None) latency.add(ros::Time::now().toSec() - c.depth_stamp_s);
+    if (c.stop != last_stop) {
+      ROS_INFO("socnav_navigator: %s", deploy::to_string(c.stop));
+      last_stop = c.stop;
+    }
+    if (WallClock::now() >= next_diagnostics) {
+      next_diagnostics += std::chrono::seconds(1);
+      const deploy::NavigatorStats s = navigator.stats();
+      diagnostic_msgs::DiagnosticArray array;
+      array.header.stamp = ros::Time::now();
+      diagnostic_msgs::DiagnosticStatus status;
+      status.name = "socnav_navigator";
+      status.hardware_id = info.platform.name;
+      const bool ok = c.stop == deploy::StopReason::None || c.stop == deploy::StopReason::GoalReached ||
+                      c.stop == deploy::StopReason::NoGoal;
+      status.level = ok ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
+      status.message = deploy::to_string(c.stop);
+      char number[32];
+      const auto ms = [&](double s) {
+        std::snprintf(number, sizeof number, "%.3f", s * 1e3);
+        return std::string(number);
+      };
+      status.values = {key_value("frames", std::to_string(s.frames)),
+                       key_value("dropped_frames", std::to_string(s.dropped)),
+                       key_value("refused_frames", std::to_string(s.refused + unreadable.load())),
+                       key_value("decisions", std::to_string(s.decisions)),
+                       key_value("latency_median_ms", ms(latency.quantile(0.5))),
+                       key_value("latency_p99_ms", ms(latency.quantile(0.99)))};
+      array.status.push_back(status);
+      diag_pub.publish(array);
+    }
+  }
+  // leave the robot standing
+  cmd_pub.publish(geometry_msgs::Twist());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "socnav_navigator");
+  try {
+    return run();
+  } catch (const std::exception& e) {
+    ROS_FATAL("socnav_navigator: %s", e.what());
+    return 2;
+  }
+}

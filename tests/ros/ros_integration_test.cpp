@@ -1,0 +1,241 @@
+// Integration over real ROS 1: a rosmaster from Debian's packages on a free port, socnav_sim
+// and socnav_navigator as their own processes, and this test watching the topics: the
+// policy drives the robot to the goal of the passing scenario, and /cmd_vel falls to zero
+// within 0.5 s after the depth topic stops.
+//
+// The policy is a generator whose weights are set by hand so that its action is the
+// desired force (it drives straight at the goal, like the `straight` policy): a real policy
+// file through the real preprocessing and inference, whose behaviour does not depend on a
+// training run. SOCNAV_ROS_TEST_POLICY=FILE.socnav runs a trained one instead.
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <netinet/in.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "socnav/deploy/policy_file.h"
+#include "socnav/learn/checkpoint.h"
+#include "socnav/sim/config.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace socnav;
+using WallClock = std::chrono::steady_clock;
+
+double seconds_since(WallClock::time_point t) { return std::chrono::duration<double>(WallClock::now() - t).count(); }
+
+int free_port() {
+  const int s = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  bind(s, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t n = sizeof a;
+  getsockname(s, reinterpret_cast<sockaddr*>(&a), &n);
+  close(s);
+  return ntohs(a.sin_port);
+}
+
+/// A child process with its output in `log`; stopped (SIGINT, then SIGKILL) on destruction.
+class Process {
+ public:
+  Process(const std::vector<std::string>& args, const std::string& log) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> argv;
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+  }
+  ~Process() { stop(); }
+  void stop() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGINT);
+    for (int i = 0; i < 50; ++i) {
+      if (waitpid(pid_, nullptr, WNOHANG) == pid_) return void(pid_ = -1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+/// action = desired force: relu(+-x) and relu(+-y) through the two hidden layers, recombined.
+std::string straight_policy_file(const std::string& dir) {
+  learn::Generator g(learn::GeneratorConfig{});
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : g->parameters()) p.zero_();
+    auto params = g->named_parameters();
+    const int image = g->config().hidden;  // the desired force's inputs follow the image features
+    torch::Tensor joint = params["joint_fc.weight"], hidden = params["action_hidden.weight"],
+                  out = params["action_out.weight"];
+    for (int i = 0; i < 4; ++i) {
+      joint[i][image + i / 2] = i % 2 == 0 ? 1.0f : -1.0f;
+      hidden[i][i] = 1.0f;
+      out[i / 2][i] = i % 2 == 0 ? 1.0f : -1.0f;
+    }
+  }
+  learn::CheckpointMeta meta;
+  meta.kind = "hand-built straight";
+  meta.config = "epochs: 0\n";
+  const std::string ckpt = dir + "/straight.pt";
+  learn::save_checkpoint(ckpt, g, nullptr, meta);
+  deploy::ExportRequest r;
+  r.checkpoint = ckpt;
+  r.out = dir + "/straight.socnav";
+  r.platform = sim::load_platform(sim::ConfigPaths{SOCNAV_CONFIGS_DIR}.platform("turtlebot3_waffle"));
+  r.software = "ros integration test";
+  deploy::export_policy(r);
+  return r.out;
+}
+
+struct Watch {
+  std::mutex mutex;
+  bool has_goal = false, has_pose = false;
+  double goal_x = 0, goal_y = 0, x = 0, y = 0;
+  WallClock::time_point last_depth{};
+  std::vector<std::pair<WallClock::time_point, geometry_msgs::Twist>> commands;
+  double max_speed = 0, max_turn = 0;
+  bool moved = false;
+};
+
+class Ros : public ::testing::Test {};
+
+TEST_F(Ros, PolicyDrivesToThePassingGoalAndCmdVelFallsToZeroWhenDepthStops) {
+  const std::string dir = (fs::temp_directory_path() / ("socnav_ros_" + std::to_string(getpid()))).string();
+  fs::create_directories(dir);
+  const char* given = std::getenv("SOCNAV_ROS_TEST_POLICY");
+  const std::string policy = given ? given : straight_policy_file(dir);
+  const std::string master_uri = "http://127.0.0.1:" + std::to_string(free_port());
+  setenv("ROS_MASTER_URI", master_uri.c_str(), 1);
+  setenv("ROS_HOSTNAME", "127.0.0.1", 1);
+  setenv("ROS_HOME", dir.c_str(), 1);
+  setenv("ROS_LOG_DIR", dir.c_str(), 1);
+  Process master({"/usr/bin/rosmaster", "--core", "-p", master_uri.substr(master_uri.rfind(':') + 1)},
+                 dir + "/rosmaster.log");
+  int argc = 1;
+  char name[] = "socnav_ros_test";
+  char* argv[] = {name, nullptr};
+  ros::init(argc, argv, "socnav_ros_test", ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
+  const auto start = WallClock::now();
+  while (!ros::master::check()) {
+    ASSERT_LT(seconds_since(start), 15.0) << "rosmaster did not come up; see " << dir << "/rosmaster.log";
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  // sim time, 4 times faster than real time: the Waffle's 40 s episode in about 10 s
+  ros::param::set("/use_sim_time", true);
+  Process sim({SOCNAV_ROS_SIM, "_scenario:=passing", "_seed:=" SOCNAV_ROS_TEST_SEED, "_speedup:=4.0"},
+              dir + "/socnav_sim.log");
+  Process navigator({SOCNAV_ROS_NAVIGATOR, "_policy:=" + policy, "_camera_height_m:=0.104"},
+                    dir + "/socnav_navigator.log");
+
+  ros::NodeHandle nh;
+  Watch w;
+  const auto goal_sub = nh.subscribe<geometry_msgs::PoseStamped>(
+      "/move_base_simple/goal", 1, [&](const geometry_msgs::PoseStampedConstPtr& m) {
+        const std::lock_guard<std::mutex> lock(w.mutex);
+        if (w.has_goal) return;  // the scenario's, not the one this test sends later
+        w.has_goal = true;
+        w.goal_x = m->pose.position.x, w.goal_y = m->pose.position.y;
+      });
+  const auto odom_sub = nh.subscribe<nav_msgs::Odometry>("/odom", 10, [&](const nav_msgs::OdometryConstPtr& m) {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    w.has_pose = true;
+    w.x = m->pose.pose.position.x, w.y = m->pose.pose.position.y;
+  });
+  const auto depth_sub = nh.subscribe<sensor_msgs::Image>("/camera/depth/image_raw", 1,
+                                                          [&](const sensor_msgs::ImageConstPtr&) {
+                                                            const std::lock_guard<std::mutex> lock(w.mutex);
+                                                            w.last_depth = WallClock::now();
+                                                          });
+  const auto cmd_sub = nh.subscribe<geometry_msgs::Twist>("/cmd_vel", 100, [&](const geometry_msgs::TwistConstPtr& m) {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    w.commands.emplace_back(WallClock::now(), *m);
+    w.max_speed = std::max(w.max_speed, std::abs(m->linear.x));
+    w.max_turn = std::max(w.max_turn, std::abs(m->angular.z));
+    w.moved = w.moved || m->linear.x > 0.0;
+  });
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+
+  // the robot reaches the scenario's goal (0.3 m) with the policy driving
+  const auto distance_to_goal = [&] {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    return w.has_goal && w.has_pose ? std::hypot(w.goal_x - w.x, w.goal_y - w.y) : INFINITY;
+  };
+  const auto driving = WallClock::now();
+  while (distance_to_goal() >= 0.3 && seconds_since(driving) < 120.0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_LT(distance_to_goal(), 0.3) << "logs in " << dir;
+  {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    EXPECT_TRUE(w.moved);
+    EXPECT_LE(w.max_speed, 0.26 + 1e-9);
+    EXPECT_LE(w.max_turn, 1.82 + 1e-9);
+  }
+
+  // a goal far away makes it drive again; then the simulator, and its depth topic, stop
+  const ros::Publisher goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
+  geometry_msgs::PoseStamped far;
+  far.header.frame_id = "odom";
+  far.pose.position.x = -20.0;
+  far.pose.orientation.w = 1.0;
+  goal_pub.publish(far);
+  const auto last_is_moving = [&] {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    return !w.commands.empty() && w.commands.back().second.angular.z != 0.0;
+  };
+  const auto asked = WallClock::now();
+  while (!last_is_moving() && seconds_since(asked) < 10.0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(last_is_moving()) << "the navigator did not take the new goal; logs in " << dir;
+  sim.stop();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const std::lock_guard<std::mutex> lock(w.mutex);
+  double zero_after_s = INFINITY;
+  bool stayed_zero = true;
+  for (const auto& [t, c] : w.commands) {
+    if (t <= w.last_depth) continue;
+    const bool zero = c.linear.x == 0.0 && c.angular.z == 0.0;
+    if (zero && std::isinf(zero_after_s)) zero_after_s = std::chrono::duration<double>(t - w.last_depth).count();
+    if (!std::isinf(zero_after_s) && !zero) stayed_zero = false;
+  }
+  EXPECT_LT(zero_after_s, 0.5) << "logs in " << dir;
+  EXPECT_TRUE(stayed_zero);
+  std::printf("cmd_vel zero %.3f s after the last depth message\n", zero_after_s);
+  navigator.stop();
+  master.stop();
+  if (!HasFailure()) fs::remove_all(dir);  // the logs stay when something failed
+}
+
+}  // namespace
