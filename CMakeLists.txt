@@ -61,7 +61,7 @@ if(SOCNAV_BUILD_ROS)
 endif()
 if(ROSCPP_FOUND)
   add_subdirectory(apps/ros)
-else()
+elseif(SOCNAV_BUILD_ROS)
   message(STATUS "roscpp not found: the ROS 1 nodes are not built (scripts/bootstrap installs it)")
 endif()
 

@@ -53,6 +53,6 @@ if(ROSCPP_FOUND AND SOCNAV_ROSMASTER)
   add_dependencies(ros_test ros_sim ros_navigator)
 else()
   add_test(NAME Ros.SkippedWithoutRos
-           COMMAND sh -c "echo 'skipped: ROS 1 is not installed (libroscpp-dev, python3-rosmaster: scripts/bootstrap installs them)'; exit 77")
+           COMMAND sh -c "echo 'skipped: ROS 1 is not installed (libroscpp-dev, python3-rosmaster: scripts/bootstrap installs them) or SOCNAV_BUILD_ROS is OFF'; exit 77")
   set_tests_properties(Ros.SkippedWithoutRos PROPERTIES SKIP_RETURN_CODE 77)
 endif()
