@@ -45,8 +45,8 @@ struct NavigatorConfig {
   /// Crop and valid range instead of the policy file's (a camera with another focal length
   /// needs another crop); the output size is always the policy's input size.
   std::optional<DepthPreprocessorConfig> preprocessing;
-  /// Receives one line per problem (a refused frame, an invalid output), on the thread
-  /// that found it.
+  /// Receives one line per problem (a refused frame, once however often it is looked at;
+  /// a policy output that is not finite), on the consumer's thread, from `decide`.
   std::function<void(const std::string&)> on_error;
 };
 
@@ -99,7 +99,8 @@ class Navigator {
   /// The robot's pose in the world (odometry), for a goal in the world frame.
   void set_pose(const Vec2& position_m, double heading_rad, double stamp_s);
   void set_goal_in_world(const Vec2& goal_m);
-  /// A goal relative to the robot now (x forward, y left); replaces a world goal.
+  /// A goal relative to the robot (x forward, y left), used as given by every decision
+  /// until replaced: the caller keeps it current as the robot moves. Replaces a world goal.
   void set_goal_in_robot_frame(const Vec2& goal_m);
   void clear_goal();
 
