@@ -28,7 +28,7 @@ bench: build
 	@$(BUILD)/bench/collect_bench
 	@$(BUILD)/bench/learn_bench
 	@$(BUILD)/bench/rollout_bench
-	@taskset -c 1 $(BUILD)/bench/deploy_bench
+	@taskset -c 0 $(BUILD)/bench/deploy_bench
 
 clean:
 	rm -rf $(BUILD)

@@ -2,7 +2,7 @@
 // scenario, in millimetres as a RealSense driver publishes it) preprocessed, then one
 // decision of the generator, as the navigator runs them. 1,000 frames each; the median
 // and 99th percentile per frame are the counters p50_ms and p99_ms (target p99 < 5 ms for
-// preprocessing + inference). Pin it to one core: `taskset -c 1 build/bench/deploy_bench`.
+// preprocessing + inference). Pin it to one core: `taskset -c 0 build/bench/deploy_bench`.
 
 #include <benchmark/benchmark.h>
 

@@ -1,6 +1,8 @@
 #pragma once
 // A policy file from a seeded, untrained generator, for the deploy tests.
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <string>
 
@@ -10,8 +12,17 @@
 
 namespace socnav::deploy::testing {
 
+/// A folder of this process's own (test programs running at once do not meet), removed
+/// when the process ends.
+struct TempFolder {
+  std::filesystem::path path = std::filesystem::temp_directory_path() / ("socnav_deploy_" + std::to_string(getpid()));
+  TempFolder() { std::filesystem::create_directories(path); }
+  ~TempFolder() { std::filesystem::remove_all(path); }
+};
+
 inline std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("socnav_deploy_" + name)).string();
+  static const TempFolder folder;
+  return (folder.path / name).string();
 }
 
 inline sim::PlatformSpec platform(const std::string& name) {
