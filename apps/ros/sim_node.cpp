@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "socnav/core/error.h"
+#include "socnav/core/rng.h"
 #include "socnav/deploy/depth_preprocessor.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sensors/scene.h"
@@ -150,6 +151,7 @@ int run() {
 
   sensors::Scene scene;
   std::vector<float> depth;
+  Rng noise_rng(Rng::derive(seed, 0xca3e7a));  // draws the sensor config's depth noise, when it is on
   sensor_msgs::Image image;
   image.header.frame_id = camera_frame;
   image.width = info.width;
@@ -182,7 +184,7 @@ int run() {
     }
     // the robot's camera
     sensors::build_scene(world.spec(), world.state(), sensor.style, scene);
-    camera.render(scene, sensors::mounted_pose(robot, platform.camera), depth);
+    camera.render(scene, sensors::mounted_pose(robot, platform.camera), depth, nullptr, &noise_rng);
     auto* mm = reinterpret_cast<std::uint16_t*>(image.data.data());
     for (std::size_t i = 0; i < depth.size(); ++i) mm[i] = std::uint16_t(std::lround(depth[i] * 1000.0f));
     image.header.stamp = info.header.stamp = now;

@@ -36,8 +36,9 @@ struct NavigatorConfig {
   /// The goal counts as reached within this distance, metres (the simulator's episode rule).
   double goal_radius_m = 0.3;
   /// A frame with less than this fraction of its crop valid carries no measurement (a
-  /// covered or failing camera; a NaN-filled frame): zero command. The floor alone fills
-  /// a fifth of the crop within 3.5 m, so a working camera never falls below it.
+  /// covered or failing camera; a NaN-filled frame): zero command. Within 3.5 m the floor
+  /// alone fills 47% of the crop of a level camera 0.104 m high (the Waffle's) and 17% at
+  /// 1 m, so a working camera does not fall below it.
   double min_valid_fraction = 0.01;
   /// Tighter limits than the platform's (0: the platform's own).
   double max_speed_mps = 0.0;
