@@ -1,8 +1,9 @@
 // socnav_navigator: the policy driving a robot over ROS 1. Depth frames, odometry and the
 // goal come in on the ROS spinner's thread (deploy::Navigator's producer); the main
-// thread decides and publishes /cmd_vel right after each new frame and at least at
-// ~rate_hz, zero when the frame or the pose is stale (by its stamp, or by the wall clock
-// when no message arrives at all: a frozen /clock must not keep the robot driving).
+// thread decides and publishes /cmd_vel right after each new frame (unless
+// ~publish_on_frame is false) and at least at ~rate_hz, zero when the frame or the pose
+// is stale (by its stamp, or by the wall clock when no message arrives at all: a frozen
+// /clock must not keep the robot driving).
 // Parameters (private, ~): see README "Running on ROS 1".
 
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -90,6 +91,8 @@ int run() {
   config.on_error = [](const std::string& e) { ROS_ERROR_THROTTLE(1.0, "socnav_navigator: %s", e.c_str()); };
   const double rate_hz = param(pnh, "rate_hz", 15.0);
   if (!(rate_hz > 0.0)) throw Error("~rate_hz must be above 0");
+  // false: publish at rate_hz only (a frame then waits up to one period for its decision)
+  const bool publish_on_frame = param(pnh, "publish_on_frame", true);
   const deploy::PolicyInfo info = policy.info();
   deploy::Navigator navigator(std::move(policy), config);
   ROS_INFO("socnav_navigator: %s (%s, epoch %lld) for %s: %d x %d crop -> %d x %d, at most %.2f m/s, %.2f rad/s",
@@ -156,7 +159,7 @@ int run() {
   while (ros::ok()) {
     {
       std::unique_lock<std::mutex> lock(wake_mutex);
-      wake.wait_for(lock, period, [&] { return fresh_frame; });
+      wake.wait_for(lock, period, [&] { return publish_on_frame && fresh_frame; });
       fresh_frame = false;
     }
     deploy::NavigatorCommand c = navigator.decide(ros::Time::now().toSec());
