@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <thread>
 
 #include "socnav/core/error.h"
@@ -51,6 +52,55 @@ TEST(Robot, TurtlebotPresetLimitsSpeed) {
   World world(spec);
   for (int k = 0; k < 20; ++k) world.step(VelocityCommand{5.0, 0.0});
   EXPECT_NEAR(world.state().robot_speed_mps, 0.26, 1e-12);
+}
+
+TEST(Robot, PlatformControllerTurnsTowardTheCommandAndSlowsWhileTurning) {
+  const PlatformSpec p;  // sim_agent: 1.2 m/s, 3 rad/s, gain 5/s
+  const DriveCommand ahead = platform_controller({0.6, 0.0}, p);
+  EXPECT_DOUBLE_EQ(ahead.speed_mps, 0.6);
+  EXPECT_DOUBLE_EQ(ahead.turn_rate_rps, 0.0);
+  // 0.2 rad to the left: speed |u| cos(0.2), turn 5 * 0.2
+  const DriveCommand left = platform_controller({std::cos(0.2), std::sin(0.2)}, p);
+  EXPECT_NEAR(left.speed_mps, std::cos(0.2), 1e-12);
+  EXPECT_NEAR(left.turn_rate_rps, 1.0, 1e-12);
+  // behind and to the right: no speed, the turn clamped
+  const DriveCommand behind = platform_controller({-1.0, -0.1}, p);
+  EXPECT_DOUBLE_EQ(behind.speed_mps, 0.0);
+  EXPECT_DOUBLE_EQ(behind.turn_rate_rps, -3.0);
+  EXPECT_DOUBLE_EQ(platform_controller({10.0, 0.0}, p).speed_mps, 1.2);
+  const DriveCommand nan = platform_controller({std::nan(""), 1.0}, p);
+  EXPECT_EQ(nan.speed_mps, 0.0);
+  EXPECT_EQ(nan.turn_rate_rps, 0.0);
+}
+
+TEST(Robot, DriveCommandsAreClampedToThePlatformAndNonFiniteOnesStop) {
+  WorldSpec spec = open_floor(Vec2(0, 0));
+  spec.platform = load_platform(std::string(SOCNAV_CONFIGS_DIR) + "/platforms/turtlebot3_waffle.yaml");
+  World world(spec);
+  for (int k = 0; k < 20; ++k) world.step_drive({5.0, -9.0});
+  EXPECT_NEAR(world.state().robot_speed_mps, 0.26, 1e-12);
+  EXPECT_NEAR(world.state().robot_turn_rate_rps, -1.82, 1e-12);
+  // backwards is allowed here (a real /cmd_vel may ask it); NaN means stop
+  for (int k = 0; k < 20; ++k) world.step_drive({-5.0, std::nan("")});
+  EXPECT_NEAR(world.state().robot_speed_mps, -0.26, 1e-12);
+  EXPECT_NEAR(world.state().robot_turn_rate_rps, 0.0, 1e-12);
+}
+
+TEST(Platform, WrittenAsYamlReadsBackExactly) {
+  const PlatformSpec waffle = load_platform(std::string(SOCNAV_CONFIGS_DIR) + "/platforms/turtlebot3_waffle.yaml");
+  const PlatformSpec back = parse_platform(ConfigNode::parse(platform_yaml(waffle), "test"));
+  EXPECT_EQ(back.name, "turtlebot3_waffle");
+  EXPECT_EQ(back.max_speed_mps, 0.26);
+  EXPECT_EQ(back.max_turn_rate_rps, 1.82);
+  EXPECT_EQ(back.max_accel_mps2, waffle.max_accel_mps2);
+  EXPECT_EQ(back.max_angular_accel_rps2, waffle.max_angular_accel_rps2);
+  EXPECT_EQ(back.radius_m, waffle.radius_m);
+  EXPECT_EQ(back.height_m, waffle.height_m);
+  EXPECT_EQ(back.heading_gain_per_s, waffle.heading_gain_per_s);
+  EXPECT_EQ(back.camera.height_m, 0.104);
+  EXPECT_EQ(back.camera.forward_offset_m, 0.064);
+  EXPECT_EQ(back.camera.pitch_deg, waffle.camera.pitch_deg);
+  EXPECT_NE(platform_yaml(waffle).find("max_speed_mps: 0.26\n"), std::string::npos);
 }
 
 TEST(Episode, ReachesGoalInTheTimeKinematicsGive) {
