@@ -29,6 +29,7 @@ bench: build
 	@$(BUILD)/bench/learn_bench
 	@$(BUILD)/bench/rollout_bench
 	@$(BUILD)/bench/trpo_bench
+	@taskset -c 0 $(BUILD)/bench/deploy_bench
 
 clean:
 	rm -rf $(BUILD)

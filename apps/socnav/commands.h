@@ -90,5 +90,6 @@ void add_model_command(CLI::App& app, const GlobalOptions& global);
 /// `pipeline` and `report`.
 void add_pipeline_command(CLI::App& app, const GlobalOptions& global);
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global);
+void add_export_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace socnav::app

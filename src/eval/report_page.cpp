@@ -129,7 +129,7 @@ std::string report_html(const RunReport& r) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escaped(r.title)
     << "</title>\n<style>" << kStyle << "</style>\n<script>" << kLayoutCheck << "</script></head><body>\n";
-  h << "<h1>" << escaped(r.title) << "</h1>\n<p class=\"note\">socnav " << escaped(r.software_version) << "</p>\n";
+  h << "<h1>" << escaped(r.title) << "</h1>\n<p class=\"note\">" << escaped(r.software_version) << "</p>\n";
   if (!r.facts.empty()) {
     h << "<table class=\"facts\">";
     for (const auto& [k, v] : r.facts) h << "<tr><td>" << escaped(k) << "</td><td>" << escaped(v) << "</td></tr>";
