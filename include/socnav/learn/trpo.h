@@ -10,10 +10,11 @@
 /// policy, F v = J^T diag(1 / sigma^2) J v / N for the mean's parameters plus 2 v for the
 /// log standard deviations (the two blocks do not couple there): J v comes from the
 /// backward pass of a backward pass with respect to its (linear) output weights, J^T u
-/// from an ordinary backward pass, both on graphs built once per update. Double
-/// backpropagation of the KL through the convolutions costs about ten plain passes on
-/// this CPU; this form needs none, and it is exact at the old parameters, which is where
-/// TRPO evaluates it. Products use every `fvp_every`-th sample of the batch.
+/// from an ordinary backward pass, both on graphs built once per update. It needs no
+/// double backpropagation of the KL through the convolutions (bench/trpo_bench.cpp: 1.7
+/// against 2.1 forward-backward passes per product), and it is exact at the old
+/// parameters, which is where TRPO evaluates it. Products use every `fvp_every`-th
+/// sample of the batch.
 ///
 /// Work is split into chunks of `chunk_size` samples shared by `threads` workers
 /// (chunked_gradient.h), summed in chunk order: the result does not depend on the thread count.
