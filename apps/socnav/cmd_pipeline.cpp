@@ -10,7 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <map>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
