@@ -58,3 +58,12 @@ else()
            COMMAND sh -c "echo 'skipped: ROS 1 is not installed (libroscpp-dev, python3-rosmaster: scripts/bootstrap installs them) or SOCNAV_BUILD_ROS is OFF'; exit 77")
   set_tests_properties(Ros.SkippedWithoutRos PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# the Python module's tests (python/tests, pytest), against the module just built
+if(SOCNAV_PYTHON_MODULE)
+  add_test(NAME Python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" TIMEOUT 300)
+else()
+  add_test(NAME Python.SkippedWithoutPybind11
+           COMMAND sh -c "echo 'skipped: pybind11 or numpy is not installed (pybind11-dev, python3-numpy: scripts/bootstrap installs them) or SOCNAV_BUILD_PYTHON is OFF'; exit 77")
+  set_tests_properties(Python.SkippedWithoutPybind11 PROPERTIES SKIP_RETURN_CODE 77)
+endif()
