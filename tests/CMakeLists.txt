@@ -61,7 +61,8 @@ endif()
 # the Python module's tests (python/tests, pytest), against the module just built
 if(SOCNAV_PYTHON_MODULE)
   add_test(NAME Python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(Python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python" TIMEOUT 300)
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SOCNAV_BINARY=$<TARGET_FILE:socnav>")
 else()
   add_test(NAME Python.SkippedWithoutPybind11
            COMMAND sh -c "echo 'skipped: pybind11 or numpy is not installed (pybind11-dev, python3-numpy: scripts/bootstrap installs them) or SOCNAV_BUILD_PYTHON is OFF'; exit 77")

@@ -1,9 +1,54 @@
 """socnav.load_policy on numpy observations: the batch equals row by row, inputs are checked,
 and what cannot be loaded is named."""
+import os
+import pathlib
+import subprocess
+
 import numpy as np
 import pytest
 
 import socnav
+
+# a data set and a generator as small as `socnav collect` and `socnav train-bc` accept
+TINY_COLLECT = """scenarios: [passing]
+sim_config: paper
+sensor_config: paper
+platform: ""
+seed: 7
+pairs: 128
+eval_pairs: 32
+eval_every_episodes: 5
+record_every_steps: 2
+pedestrian_perspectives: 1
+threads: 1
+"""
+TINY_BC = """model: {stem_channels: 4, stream_channels: 4, hidden: 16}
+optimizer: {learning_rate: 1.0e-3, rmsprop_alpha: 0.99, decay_every_epochs: 5, decay_factor: 0.7}
+loss: {action_weight: 1.0, social_force_weight: 1.0}
+epochs: 1
+batch_size: 32
+seed: 1
+threads: 1
+chunk_size: 32
+checkpoint_every_epochs: 1
+shuffle_buffer: 256
+"""
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory) -> pathlib.Path:
+    """best.pt from `socnav train-bc` and the policy.socnav `socnav export` makes of it."""
+    binary = os.environ.get("SOCNAV_BINARY")
+    if not binary:
+        pytest.skip("SOCNAV_BINARY (the socnav program) is not set; ctest sets it")
+    folder = tmp_path_factory.mktemp("trained")
+    (folder / "collect.yaml").write_text(TINY_COLLECT)
+    (folder / "bc.yaml").write_text(TINY_BC)
+    for args in (["collect", "--config", "collect.yaml", "--out", "data.h5"],
+                 ["train-bc", "--config", "bc.yaml", "--data", "data.h5", "--out", "bc"],
+                 ["export", "--policy", "bc/best.pt", "--out", "policy.socnav"]):
+        subprocess.run([binary, *args], cwd=folder, check=True, capture_output=True)
+    return folder
 
 
 def test_an_untrained_generator_acts_on_the_env_observations():
@@ -41,3 +86,18 @@ def test_what_cannot_be_loaded_is_named(tmp_path):
     corrupt.write_bytes(b"socnav-policy\nformat_version 1\nmeta_bytes 9999\n")
     with pytest.raises(socnav.Error, match="policy.socnav"):
         socnav.load_policy(str(corrupt))
+
+
+def test_a_checkpoint_and_its_exported_policy_file_act_alike(trained):
+    env = socnav.VectorEnv("passing", num_envs=3, seed=4)
+    obs, _ = env.reset(seed=4)
+    checkpoint = socnav.load_policy(str(trained / "bc" / "best.pt"))
+    exported = socnav.load_policy(str(trained / "policy.socnav"))
+    assert (checkpoint.kind, exported.kind) == ("checkpoint", "policy_file")
+    actions = checkpoint.act(obs["depth"], obs["desired_force"])
+    assert actions.shape == (3, 2) and np.isfinite(actions).all()
+    # the same weights: the batched forward pass and the robot's row-by-row one agree
+    np.testing.assert_allclose(exported.act(obs["depth"], obs["desired_force"]), actions, rtol=1e-5, atol=1e-6)
+    # another generator (untrained, the same size) acts otherwise
+    other = socnav.load_policy("untrained").act(obs["depth"], obs["desired_force"])
+    assert not np.allclose(other, actions)
