@@ -20,6 +20,7 @@ endif()
 option(SOCNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SOCNAV_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SOCNAV_BUILD_ROS "Build the ROS 1 nodes when roscpp is installed (scripts/bootstrap installs it)" ON)
+option(SOCNAV_BUILD_MPI "Run collect, evaluate and train-gail across MPI ranks when OpenMPI is installed (scripts/bootstrap installs it)" ON)
 option(SOCNAV_BUILD_PYTHON "Build the Python module when pybind11 and numpy are installed (scripts/bootstrap installs them)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -55,6 +56,16 @@ if(SOCNAV_BUILD_PYTHON)
   endif()
 endif()
 
+set(SOCNAV_MPI OFF)
+if(SOCNAV_BUILD_MPI)
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    set(SOCNAV_MPI ON)
+  else()
+    message(STATUS "MPI not found: socnav runs as a single process (scripts/bootstrap installs OpenMPI)")
+  endif()
+endif()
+
 include(cmake/socnav_module.cmake)
 
 # recorded in the data sets socnav writes, so that a file says what made it
@@ -65,6 +76,7 @@ if(NOT SOCNAV_GIT_COMMIT)
 endif()
 
 add_subdirectory(src/core)
+add_subdirectory(src/dist)
 add_subdirectory(src/sim)
 add_subdirectory(src/data)
 add_subdirectory(src/sensors)

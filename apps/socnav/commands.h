@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "socnav/core/error.h"
+#include "socnav/dist/communicator.h"
 
 namespace socnav::app {
 
@@ -38,6 +39,8 @@ inline int checked_threads(int threads) {
 
 struct GlobalOptions {
   std::string configs_dir;
+  /// The MPI ranks running this command (collect, evaluate, train-gail), or this process alone.
+  dist::Communicator ranks;
 };
 
 /// What `socnav collect` is asked to do (the demo asks it too).

@@ -5,6 +5,8 @@
 #include <exception>
 #include <iomanip>
 #include <iostream>
+#include <optional>
+#include <spdlog/spdlog.h>
 
 #include "socnav/core/error.h"
 #include "socnav/core/text.h"
@@ -147,6 +149,32 @@ int parse_and_run(CLI::App& app, int argc, char** argv) {
       return 2;
     }
   });
+}
+
+bool spans_ranks(const std::string& command) {
+  return command == "collect" || command == "evaluate" || command == "train-gail";
+}
+
+int run_on_ranks(int* argc, char*** argv, GlobalOptions& global, const std::function<int()>& run) {
+  std::optional<dist::Session> session;
+  if (const int code = exit_code_of([&] { return session.emplace(argc, argv), 0; }); code != 0) return code;
+  global.ranks = session->world();
+  const dist::Communicator& ranks = global.ranks;
+  if (ranks.size() > 1) {
+    const std::string command = chosen_command(*argc, *argv);
+    if (!command.empty() && !spans_ranks(command)) {
+      if (ranks.is_root()) {
+        std::cerr << "socnav: error: '" << command
+                  << "' runs on one process; of the commands only collect, evaluate and train-gail run across MPI "
+                     "ranks: start it without mpirun\n";
+      }
+      return 2;
+    }
+    if (!ranks.is_root()) spdlog::set_level(spdlog::level::warn);
+  }
+  const int code = run();
+  if (code != 0 && ranks.size() > 1) ranks.abort(code);
+  return code;
 }
 
 int exit_code_of(const std::function<int()>& work) {

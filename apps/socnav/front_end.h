@@ -39,6 +39,15 @@ std::string chosen_command(int argc, const char* const* argv);
 /// 2 for a bad command line (with the nearest command when a command name is mistyped).
 int parse_and_run(CLI::App& app, int argc, char** argv);
 
+/// The commands that run across MPI ranks (`mpirun -np N socnav COMMAND`).
+bool spans_ranks(const std::string& command);
+
+/// Runs `run` (which parses argv and runs the command) on every rank of an MPI launch,
+/// or alone without one: opens the MPI session into `global.ranks`, refuses a command
+/// that does not span ranks, keeps the progress log to rank 0, and ends every rank when
+/// one fails, so none waits forever for it.
+int run_on_ranks(int* argc, char*** argv, GlobalOptions& global, const std::function<int()>& run);
+
 /// Runs work and returns its exit code; an exception becomes one line on stderr and
 /// exit code 130 (socnav::Interrupted), 2 (socnav::Error) or 3 (anything else).
 int exit_code_of(const std::function<int()>& work);

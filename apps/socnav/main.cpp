@@ -51,5 +51,5 @@ int main(int argc, char** argv) {
   add_learning_command_entry(app, "model");
   add_learning_command_entry(app, "evaluate");
   add_learning_command_entry(app, "export");
-  return parse_and_run(app, argc, argv);
+  return run_on_ranks(&argc, &argv, global, [&] { return parse_and_run(app, argc, argv); });
 }

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "socnav/core/error.h"
+#include "ranks.h"
 
 namespace socnav::rollout {
 namespace {
@@ -78,16 +79,9 @@ void check_input_size(const Policy& policy, const sensors::SensorConfig& sensors
   }
 }
 
-}  // namespace
-
-std::vector<EpisodeResult> run_rollouts(const std::vector<sim::WorldSpec>& worlds, const sensors::SensorConfig& sensors,
-                                        const Policy& policy, const std::vector<EpisodeRequest>& requests,
-                                        const RolloutOptions& options) {
-  check_input_size(policy, sensors);
-  for (const EpisodeRequest& r : requests) {
-    if (r.world >= worlds.size())
-      throw Error("rollout request for world " + std::to_string(r.world) + " of " + std::to_string(worlds.size()));
-  }
+std::vector<EpisodeResult> run_here(const std::vector<sim::WorldSpec>& worlds, const sensors::SensorConfig& sensors,
+                                    const Policy& policy, const std::vector<EpisodeRequest>& requests,
+                                    const RolloutOptions& options) {
   std::vector<EpisodeResult> results(requests.size());
   std::vector<bool> finished(requests.size(), false);
   std::atomic<std::size_t> next{0};
@@ -124,6 +118,35 @@ std::vector<EpisodeResult> run_rollouts(const std::vector<sim::WorldSpec>& world
       if (finished[i]) kept.push_back(std::move(results[i]));
     }
     return kept;
+  }
+  return results;
+}
+
+}  // namespace
+
+std::vector<EpisodeResult> run_rollouts(const std::vector<sim::WorldSpec>& worlds, const sensors::SensorConfig& sensors,
+                                        const Policy& policy, const std::vector<EpisodeRequest>& requests,
+                                        const RolloutOptions& options) {
+  check_input_size(policy, sensors);
+  for (const EpisodeRequest& r : requests) {
+    if (r.world >= worlds.size())
+      throw Error("rollout request for world " + std::to_string(r.world) + " of " + std::to_string(worlds.size()));
+  }
+  const dist::Communicator* ranks = options.ranks;
+  if (ranks == nullptr || ranks->size() == 1) return run_here(worlds, sensors, policy, requests, options);
+  const std::size_t size = std::size_t(ranks->size()), rank = std::size_t(ranks->rank());
+  std::vector<EpisodeRequest> mine;
+  for (std::size_t i = rank; i < requests.size(); i += size) mine.push_back(requests[i]);
+  const std::vector<EpisodeResult> done = run_here(worlds, sensors, policy, mine, options);
+  if (ranks->any(done.size() < mine.size())) return {};
+  const dist::Bytes packed = pack_results(done);
+  const std::vector<dist::Bytes> blocks =
+      options.results_on_every_rank ? ranks->all_gather(packed) : ranks->gather(packed);
+  if (blocks.empty()) return {};
+  std::vector<EpisodeResult> results(requests.size());
+  for (std::size_t q = 0; q < size; ++q) {
+    std::vector<EpisodeResult> theirs = unpack_results(blocks[q]);
+    for (std::size_t k = 0; k < theirs.size(); ++k) results.at(q + k * size) = std::move(theirs[k]);
   }
   return results;
 }

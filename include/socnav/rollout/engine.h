@@ -4,13 +4,14 @@
 /// desired force into a command, the world steps. Episodes run on worker threads, each
 /// with its own worlds, observation builder and policy copy (learned policies infer on
 /// one LibTorch thread per worker); every episode's result depends only on its scenario
-/// and seed, never on the thread count. Each step keeps what GAIL needs, so sampling
-/// and evaluation share this one engine.
+/// and seed, never on the thread count or on the MPI ranks sharing the requests. Each
+/// step keeps what GAIL needs, so sampling and evaluation share this one engine.
 
 #include <cstdint>
 #include <functional>
 #include <vector>
 
+#include "socnav/dist/communicator.h"
 #include "socnav/rollout/policy.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sim/episode.h"
@@ -47,10 +48,16 @@ struct RolloutOptions {
   int threads = 1;
   /// Keep every step's observation and decision (GAIL; the evaluation needs only trajectories).
   bool keep_steps = false;
-  /// Called after every finished episode with (done, total), from the calling thread.
+  /// Called after every finished episode with (done, total) of this rank's share.
   std::function<void(std::size_t, std::size_t)> on_progress;
   /// Polled between episodes; true stops the run early (unstarted episodes are left out).
   std::function<bool()> should_stop;
+  /// MPI ranks sharing the requests (request i runs on rank i mod size); null: this
+  /// process alone. A stop on any rank stops all: every rank then gets no result.
+  const dist::Communicator* ranks = nullptr;
+  /// With ranks: every rank receives every result (GAIL's update needs them all), or
+  /// only rank 0 does (the evaluation, which rank 0 writes); the others get none.
+  bool results_on_every_rank = true;
 };
 
 /// Runs `requests` with `policy` (cloned per worker); results in request order.
