@@ -23,6 +23,7 @@ demo: build
 	@$(SOCNAV) pipeline --preset quick --out runs/quick
 
 bench: build
+	@cmake --build $(BUILD) -j $(JOBS) --target benchmarks
 	@$(BUILD)/bench/sim_bench
 	@$(BUILD)/bench/sensor_bench
 	@$(BUILD)/bench/collect_bench

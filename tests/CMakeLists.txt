@@ -68,3 +68,24 @@ else()
            COMMAND sh -c "echo 'skipped: pybind11 or numpy is not installed (pybind11-dev, python3-numpy: scripts/bootstrap installs them) or SOCNAV_BUILD_PYTHON is OFF'; exit 77")
   set_tests_properties(Python.SkippedWithoutPybind11 PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# across MPI ranks: 2 ranks on this machine (loopback), when CMake found OpenMPI and mpiexec
+if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE)
+  add_executable(ranks_test mpi/ranks_test.cpp)
+  target_link_libraries(ranks_test PRIVATE socnav::dist socnav::gail socnav::learn socnav::rollout socnav::collect
+                                           socnav::data GTest::gtest socnav_warnings)
+  target_compile_definitions(ranks_test PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+  # as root (containers, CI) OpenMPI wants both of these; 2 ranks may exceed the cores
+  set(SOCNAV_MPI_TEST_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  add_test(NAME Mpi.TwoRanksEqualOneProcess
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:ranks_test>)
+  add_test(NAME Mpi.EvaluateOnTwoRanksWritesTheSameFiles
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/evaluate_ranks_test.sh $<TARGET_FILE:socnav> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/evaluate_ranks)
+  set_tests_properties(Mpi.TwoRanksEqualOneProcess Mpi.EvaluateOnTwoRanksWritesTheSameFiles
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "${SOCNAV_MPI_TEST_ENV}")
+else()
+  add_test(NAME Mpi.SkippedWithoutMpi
+           COMMAND sh -c "echo 'skipped: OpenMPI is not installed (libopenmpi-dev, openmpi-bin: scripts/bootstrap installs them) or SOCNAV_BUILD_MPI is OFF'; exit 77")
+  set_tests_properties(Mpi.SkippedWithoutMpi PROPERTIES SKIP_RETURN_CODE 77)
+endif()

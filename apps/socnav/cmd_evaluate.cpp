@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include "commands.h"
 #include "interrupt.h"
@@ -70,13 +71,16 @@ std::vector<std::unique_ptr<rollout::Policy>> load_policies(const EvaluateReques
 void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>& worlds,
                    const sensors::SensorConfig& sensors, const std::vector<std::unique_ptr<rollout::Policy>>& policies,
                    const std::vector<std::string>& names, const std::vector<rollout::EpisodeRequest>& requests,
-                   const EvaluateRequest& o, const InterruptGuard& interrupt) {
+                   const EvaluateRequest& o, const InterruptGuard& interrupt, const dist::Communicator& ranks) {
   // grid[w][p]: policy p's episodes on world w
   std::vector<std::vector<eval::EpisodeSet>> grid(worlds.size(), std::vector<eval::EpisodeSet>(policies.size()));
   for (std::size_t p = 0; p < policies.size(); ++p) {
     rollout::RolloutOptions ro;
     ro.threads = o.threads;
     ro.should_stop = [&] { return interrupt.requested(); };
+    // the episodes are shared among the ranks; rank 0 receives them all and writes
+    ro.ranks = &ranks;
+    ro.results_on_every_rank = false;
     auto last = std::chrono::steady_clock::now();
     ro.on_progress = [&](std::size_t done, std::size_t total) {
       const auto now = std::chrono::steady_clock::now();
@@ -85,10 +89,12 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
       spdlog::info("evaluate: {:<12} {:>5}/{} episodes", names[p], done, total);
     };
     std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds, sensors, *policies[p], requests, ro);
-    if (interrupt.requested()) throw Interrupted("evaluate stopped; nothing was written to " + folder);
+    // agreed by every rank, whichever of them the signal reached
+    if (ranks.any(interrupt.requested())) throw Interrupted("evaluate stopped; nothing was written to " + folder);
     for (std::size_t w = 0; w < worlds.size(); ++w) grid[w][p] = {names[p], worlds[w].scenario.name, {}};
     for (rollout::EpisodeResult& r : results) grid[r.request.world][p].trajectories.push_back(std::move(r.trajectory));
   }
+  if (!ranks.is_root()) return;
   // scenario-major, as the figures read best: every policy of a scenario together
   std::vector<eval::EpisodeSet> sets;
   for (std::vector<eval::EpisodeSet>& row : grid) {
@@ -116,15 +122,20 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
 void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   const auto start = std::chrono::steady_clock::now();
   const sim::ConfigPaths paths{global.configs_dir};
-  check_output_folder(o.out);
-  const OutputLock lock(o.out, OutputLock::Target::Folder);
-  if (const std::string there = list_folder(o.out); !there.empty()) {
-    if (!o.force) {
-      throw Error(o.out + " already holds files (" + there +
-                  "): add --force to replace the evaluation there, or choose another --out");
+  const dist::Communicator& ranks = global.ranks;
+  // the output folder is rank 0's alone: the other ranks may run on hosts that do not see it
+  std::optional<OutputLock> lock;
+  if (ranks.is_root()) {
+    check_output_folder(o.out);
+    lock.emplace(o.out, OutputLock::Target::Folder);
+    if (const std::string there = list_folder(o.out); !there.empty()) {
+      if (!o.force) {
+        throw Error(o.out + " already holds files (" + there +
+                    "): add --force to replace the evaluation there, or choose another --out");
+      }
+      for (const char* item : {"episodes.csv", "summary.json", "trajectories", "random"})
+        fs::remove_all(fs::path(o.out) / item);
     }
-    for (const char* item : {"episodes.csv", "summary.json", "trajectories", "random"})
-      fs::remove_all(fs::path(o.out) / item);
   }
   std::vector<std::string> scenarios = o.scenarios.empty() ? paths.scenario_names() : o.scenarios;
   std::vector<sim::WorldSpec> worlds;
@@ -134,13 +145,15 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   const auto policies = load_policies(o, sensors, names);
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
   const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
-  spdlog::info("evaluate: {} policies on {} scenarios, {} test episodes per policy{}", policies.size(), worlds.size(),
-               tests.size(),
-               o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "");
-  evaluate_into(o.out, worlds, sensors, policies, names, tests, o, interrupt);
+  spdlog::info("evaluate: {} policies on {} scenarios, {} test episodes per policy{}{}", policies.size(),
+               worlds.size(), tests.size(),
+               o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "",
+               ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
+  evaluate_into(o.out, worlds, sensors, policies, names, tests, o, interrupt, ranks);
   if (o.seeds > 0) {
-    std::cout << "\nrandomized seeds:\n";
-    evaluate_into(o.out + "/random", worlds, sensors, policies, names, randomized(worlds, o.seeds), o, interrupt);
+    if (ranks.is_root()) std::cout << "\nrandomized seeds:\n";
+    evaluate_into(o.out + "/random", worlds, sensors, policies, names, randomized(worlds, o.seeds), o, interrupt,
+                  ranks);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("evaluate: done in {:.1f} s -> {}/summary.json, episodes.csv, fig7_*.png, fig8_trajectories.png",

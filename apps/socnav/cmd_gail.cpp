@@ -54,13 +54,15 @@ void report(const IterationMetrics& m, int iterations, double seconds_left) {
     eval = fmt::format("  held out: success {} collision {} min-dist {:.2f} m", rate(m.eval_success_rate),
                        rate(m.eval_collision_rate), m.eval_min_dist_m);
   }
+  const double mpi_s = m.sampling_communication_s + m.update_communication_s;
+  const std::string communication = mpi_s > 0 ? fmt::format("; of all, MPI {:.1f}", mpi_s) : "";
   spdlog::info(
       "train-gail: iter {:>3}/{}  W {:+.5f}  cost {:+.3f}  KL {:.4f}{}  entropy {:+.2f}  success {} collision {} "
-      "timeout {}  min-dist {:.2f} m  {:.1f} s (sampling {:.1f}, critic {:.1f}, TRPO {:.1f}, value {:.1f})  {:.0f} s "
-      "left{}",
+      "timeout {}  min-dist {:.2f} m  {:.1f} s (sampling {:.1f}, critic {:.1f}, TRPO {:.1f}, value {:.1f}{})  {:.0f} "
+      "s left{}",
       m.iteration, iterations, m.wasserstein, m.mean_cost, m.kl, m.accepted ? "" : " (rejected)", m.entropy,
       rate(m.success_rate), rate(m.collision_rate), rate(m.timeout_rate), m.mean_min_dist_m, m.total_s, m.sampling_s,
-      m.critic_s, m.trpo_s, m.value_s, seconds_left, eval);
+      m.critic_s, m.trpo_s, m.value_s, communication, seconds_left, eval);
 }
 
 }  // namespace
@@ -83,15 +85,17 @@ void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
   options.resume = r.resume;
   options.force = r.force;
   options.should_stop = [&] { return stop.requested(); };
+  options.ranks = &global.ranks;
+  const int ranks = global.ranks.size();
   options.on_start = [&](const gail::GailStart& s) {
     if (s.iterations_done > 0) spdlog::info("train-gail: resuming after iteration {}", s.iterations_done);
-    spdlog::info("train-gail: {} expert pairs, {} scenarios, {} iterations of {} x {} episodes, {} thread{}",
+    spdlog::info("train-gail: {} expert pairs, {} scenarios, {} iterations of {} x {} episodes, {}{} thread{}",
                  s.expert_pairs, inputs.worlds.size(), config.iterations, config.draws, config.episodes_per_draw,
-                 config.threads, config.threads == 1 ? "" : "s");
+                 ranks > 1 ? fmt::format("{} ranks x ", ranks) : "", config.threads, config.threads == 1 ? "" : "s");
   };
   options.on_iteration = [&](const std::vector<IterationMetrics>& h, double seconds_left) {
     report(h.back(), config.iterations, seconds_left);
-    write_curves(r.out + "/curves.png", h);
+    if (global.ranks.is_root()) write_curves(r.out + "/curves.png", h);
   };
   const gail::GailSummary s = gail::train_gail(config, inputs, r.out, options);
   if (!s.complete) {

@@ -173,7 +173,9 @@ int run_on_ranks(int* argc, char*** argv, GlobalOptions& global, const std::func
     if (!ranks.is_root()) spdlog::set_level(spdlog::level::warn);
   }
   const int code = run();
-  if (code != 0 && ranks.size() > 1) ranks.abort(code);
+  // an interruption stops every rank at the same point (the commands agree on it); any
+  // other failure may leave the other ranks waiting for this one
+  if (code != 0 && code != 130 && ranks.size() > 1) ranks.abort(code);
   return code;
 }
 

@@ -1,4 +1,5 @@
 #include <torch/torch.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -71,7 +72,9 @@ const std::vector<std::pair<const char*, double M::*>>& real_columns() {
       {"eval_success_rate", &M::eval_success_rate},
       {"eval_collision_rate", &M::eval_collision_rate},
       {"eval_min_dist_m", &M::eval_min_dist_m},
-      {"eval_score", &M::eval_score}};
+      {"eval_score", &M::eval_score},
+      {"sampling_communication_s", &M::sampling_communication_s},
+      {"update_communication_s", &M::update_communication_s}};
   return c;
 }
 
@@ -90,7 +93,8 @@ M from_row(const std::vector<double>& r) {
   m.episodes = int(r.at(3));
   m.samples = int(r.at(4));
   std::size_t k = 5;
-  for (const auto& [name, field] : real_columns()) m.*field = r.at(k++);
+  // a row of a run from before a column existed leaves it NaN
+  for (const auto& [name, field] : real_columns()) m.*field = k < r.size() ? r[k++] : kNaN;
   return m;
 }
 
@@ -223,16 +227,17 @@ std::vector<fs::path> run_files_in(const std::string& dir) {
 /// Everything a run holds, and one iteration of Algorithm 1.
 class Run {
  public:
-  Run(const GailConfig& c, const GailInputs& in, learn::ExpertPairs expert)
+  Run(const GailConfig& c, const GailInputs& in, learn::ExpertPairs expert, const dist::Communicator* ranks)
       : config_(c),
+        ranks_(ranks),
         inputs_(in),
         worlds_(in.worlds),
         expert_(std::move(expert)),
         policy_(learn::load_generator(in.bc_checkpoint)),
-        critic_(critic_config(c, in.sensors), c.threads, Rng::derive(c.seed, kCriticInitStream)),
+        critic_(critic_config(c, in.sensors), c.threads, Rng::derive(c.seed, kCriticInitStream), ranks),
         value_(learn::make_score_network(value_config(c, in.sensors), Rng::derive(c.seed, kValueInitStream))),
         value_optimizer_(value_->parameters(), torch::optim::AdamOptions(c.value.learning_rate)),
-        value_gradient_(value_.ptr(), c.threads, c.value.chunk_size),
+        value_gradient_(value_.ptr(), c.threads, c.value.chunk_size, ranks),
         trpo_(learn::GaussianPolicy{policy_.ptr(),
                                     [this](torch::nn::Module& m, const torch::Tensor& rows) {
                                       auto& g = dynamic_cast<learn::GeneratorImpl&>(m);
@@ -241,7 +246,7 @@ class Run {
                                           .action_mean;
                                     },
                                     "log_std", kFrozenHead},
-              c.trpo, c.threads) {
+              c.trpo, c.threads, ranks) {
     if (c.horizon_s > 0) {
       for (sim::WorldSpec& w : worlds_) w.scenario.timeout_s = c.horizon_s;
     }
@@ -264,6 +269,8 @@ class Run {
     ro.threads = config_.threads;
     ro.keep_steps = true;
     ro.should_stop = should_stop;
+    ro.ranks = ranks_;
+    const double communication_before = communication_s();
     const auto results = rollout::run_rollouts(worlds_, inputs_.sensors, *sampler, requests, ro);
     if (results.size() < requests.size()) return std::nullopt;
     EpisodeCounts counts;
@@ -271,6 +278,7 @@ class Run {
         gather(results, horizon_, inputs_.sensors.camera.height_px, inputs_.sensors.camera.width_px, counts);
     current_ = &samples;
     m.sampling_s = seconds_since(start);
+    m.sampling_communication_s = communication_s() - communication_before;
 
     auto t = Clock::now();
     m.wasserstein = train_critic(samples, iteration);
@@ -289,6 +297,7 @@ class Run {
     t = Clock::now();
     fit_value(samples, adv.returns, iteration);
     m.value_s = seconds_since(t);
+    m.update_communication_s = communication_s() - communication_before - m.sampling_communication_s;
     current_ = nullptr;
 
     double score_sum = 0, cost_sum = 0;
@@ -320,6 +329,7 @@ class Run {
     const auto driver = rollout::make_generator_policy(policy_, "gail", false);
     rollout::RolloutOptions ro;
     ro.threads = config_.threads;
+    ro.ranks = ranks_;
     EpisodeCounts counts;
     for (const auto& r : rollout::run_rollouts(worlds_, inputs_.sensors, *driver, held_out_, ro)) {
       counts.add(r.trajectory.summary);
@@ -434,7 +444,10 @@ class Run {
     }
   }
 
+  double communication_s() const { return ranks_ ? ranks_->seconds() : 0.0; }
+
   const GailConfig& config_;
+  const dist::Communicator* ranks_;
   const GailInputs& inputs_;
   std::vector<sim::WorldSpec> worlds_;
   learn::ExpertPairs expert_;
@@ -447,6 +460,38 @@ class Run {
   std::vector<int> horizon_;
   std::vector<rollout::EpisodeRequest> held_out_;
   const Samples* current_ = nullptr;
+};
+
+/// A file of rank 0 on every rank: the others receive its bytes into a temporary file
+/// (their hosts may not see rank 0's disk), removed again when this goes.
+class SharedFile {
+ public:
+  SharedFile(const dist::Communicator* ranks, const std::string& path) : path_(path) {
+    if (ranks == nullptr || ranks->size() == 1) return;
+    dist::Bytes bytes;
+    if (ranks->is_root()) {
+      const std::string text = read_file(path);
+      bytes.assign(text.begin(), text.end());
+    }
+    bytes = ranks->broadcast(bytes);
+    if (ranks->is_root()) return;
+    temporary_ = (fs::temp_directory_path() /
+                  ("socnav_rank" + std::to_string(ranks->rank()) + "_" + std::to_string(::getpid()) + ".pt"))
+                     .string();
+    write_file_atomically(temporary_, std::string(bytes.begin(), bytes.end()));
+    path_ = temporary_;
+  }
+  ~SharedFile() {
+    std::error_code ignored;
+    if (!temporary_.empty()) fs::remove(temporary_, ignored);
+  }
+  SharedFile(const SharedFile&) = delete;
+  SharedFile& operator=(const SharedFile&) = delete;
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, temporary_;
 };
 
 void check_inputs(const GailConfig& c, const GailInputs& in, const learn::ExpertPairs& expert) {
@@ -487,24 +532,30 @@ void write_gail_metrics_csv(const std::string& path, const std::vector<Iteration
 
 GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const std::string& out_dir,
                        const GailOptions& options) {
-  check_output_folder(out_dir);
-  const OutputLock lock(out_dir, OutputLock::Target::Folder);
+  const dist::Communicator* ranks = options.ranks;
+  const bool root = ranks == nullptr || ranks->is_root();
   const std::string last = out_dir + "/last.pt", best = out_dir + "/best.pt";
-  const std::vector<fs::path> existing = run_files_in(out_dir);
-  if (!existing.empty() && !options.resume) {
-    if (!options.force) {
-      throw Error(out_dir + " holds a GAIL run (" + list_folder(out_dir) +
-                  "): add --resume to continue it or --force to start over");
+  // the run folder is rank 0's: the other ranks may be on hosts that do not see it
+  std::optional<OutputLock> lock;
+  if (root) {
+    check_output_folder(out_dir);
+    lock.emplace(out_dir, OutputLock::Target::Folder);
+    const std::vector<fs::path> existing = run_files_in(out_dir);
+    if (!existing.empty() && !options.resume) {
+      if (!options.force) {
+        throw Error(out_dir + " holds a GAIL run (" + list_folder(out_dir) +
+                    "): add --resume to continue it or --force to start over");
+      }
+      for (const fs::path& p : existing) fs::remove(p);
     }
-    for (const fs::path& p : existing) fs::remove(p);
+    if (options.resume && !fs::exists(last)) throw Error(last + ": no run to resume (no last.pt)");
   }
-  if (options.resume && !fs::exists(last)) throw Error(last + ": no run to resume (no last.pt)");
 
   learn::use_single_threaded_kernels();
   check_input_file(inputs.bc_checkpoint, "the behavior-cloning checkpoint");
   learn::ExpertPairs expert = learn::load_expert_pairs(inputs.data);
   check_inputs(config, inputs, expert);
-  Run run(config, inputs, std::move(expert));
+  Run run(config, inputs, std::move(expert), ranks);
 
   GailSummary summary;
   learn::CheckpointMeta meta;
@@ -514,7 +565,8 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
   meta.model = run.policy()->config();
   int done = 0;
   if (options.resume) {
-    const learn::CheckpointMeta stored = run.load(last);
+    const SharedFile shared(ranks, last);
+    const learn::CheckpointMeta stored = run.load(shared.path());
     if (stored.data_fingerprint != meta.data_fingerprint) {
       throw Error(last + ": was trained on another data set (fingerprint " + stored.data_fingerprint + ", " +
                   inputs.data + " has " + meta.data_fingerprint + "); cannot resume");
@@ -530,7 +582,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
     summary.best_score = stored.best_eval;
   }
   if (options.on_start) options.on_start({run.expert_pairs(), done});
-  write_file_atomically(out_dir + "/config.yaml", config.source);
+  if (root) write_file_atomically(out_dir + "/config.yaml", config.source);
 
   auto save_last = [&](int iterations_done) {
     meta.epoch = iterations_done;
@@ -538,7 +590,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
     for (const IterationMetrics& m : summary.history) meta.history.push_back(to_row(m));
     meta.best_eval = summary.best_score;
     meta.best_epoch = summary.best_iteration;
-    run.save(last, meta, true);
+    if (root) run.save(last, meta, true);
   };
   if (done == 0) {
     // the BC start is the one to beat: iteration 0 of the held-out evaluation
@@ -549,7 +601,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
     summary.best_iteration = 0;
     summary.best_score = start.eval_score;
     meta.best_eval = start.eval_score;
-    run.save(best, meta, false);
+    if (root) run.save(best, meta, false);
   }
   const auto started = Clock::now();
   int ran = 0;
@@ -568,14 +620,15 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
         meta.best_eval = m->eval_score;
         meta.best_epoch = it;
         meta.epoch = it;
-        run.save(best, meta, false);
+        if (root) run.save(best, meta, false);
       }
     }
     summary.history.push_back(*m);
     done = it;
     ++ran;
-    write_gail_metrics_csv(out_dir + "/metrics.csv", summary.history);
-    const bool stop = options.should_stop && options.should_stop();
+    if (root) write_gail_metrics_csv(out_dir + "/metrics.csv", summary.history);
+    bool stop = options.should_stop && options.should_stop();
+    if (ranks != nullptr) stop = ranks->any(stop);
     if (it % config.checkpoint_every == 0 || it == config.iterations || stop) save_last(it);
     if (options.on_iteration) {
       options.on_iteration(summary.history, seconds_since(started) / ran * (config.iterations - it));

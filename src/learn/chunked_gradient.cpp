@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cassert>
 
+#include "chunk_ranks.h"
+
 namespace socnav::learn {
 
 void use_single_threaded_kernels() {
@@ -90,8 +92,9 @@ void WorkerPool::work(int worker) {
   }
 }
 
-ChunkedGradient::ChunkedGradient(std::shared_ptr<torch::nn::Module> model, int threads, int chunk_size)
-    : model_(std::move(model)), chunk_size_(chunk_size), pool_(threads) {
+ChunkedGradient::ChunkedGradient(std::shared_ptr<torch::nn::Module> model, int threads, int chunk_size,
+                                 const dist::Communicator* ranks)
+    : model_(std::move(model)), chunk_size_(chunk_size), ranks_(ranks), pool_(threads) {
   assert(chunk_size_ >= 1);
   for (int w = 0; w < threads; ++w) replicas_.push_back(model_->clone());
 }
@@ -124,27 +127,33 @@ std::vector<double> ChunkedGradient::run(std::int64_t batch_size, const ChunkLos
     return std::min<std::int64_t>(chunk_size_, batch_size - std::int64_t(c) * chunk_size_);
   };
   sync_replicas();
-  chunk_values_.assign(std::size_t(chunks), {});
-  chunk_grads_.assign(learn ? std::size_t(chunks) : 0, {});
-  pool_.run(chunks, [&](int worker, int c) {
+  chunk_results_.assign(std::size_t(chunks), {});
+  const std::vector<int> owned = owned_chunks(chunks, ranks_);
+  pool_.run(int(owned.size()), [&](int worker, int k) {
+    const int c = owned[std::size_t(k)];
     torch::nn::Module& replica = *replicas_[std::size_t(worker)];
     const torch::AutoGradMode grad_mode(learn);
     const std::vector<torch::Tensor> values = loss(replica, std::int64_t(c) * chunk_size_, count_of(c));
+    std::vector<torch::Tensor>& result = chunk_results_[std::size_t(c)];
+    std::vector<double> means;
+    for (const torch::Tensor& v : values) means.push_back(v.item<double>());
+    result.push_back(torch::tensor(means, torch::kDouble));
     if (learn) {
       values.at(0).backward();
       // take the gradients over, leaving the replica's empty for its next chunk
       for (auto& p : replica.parameters()) {
-        chunk_grads_[std::size_t(c)].push_back(p.grad());
+        result.push_back(p.grad());
         p.mutable_grad() = torch::Tensor();
       }
     }
-    for (const torch::Tensor& v : values) chunk_values_[std::size_t(c)].push_back(v.item<double>());
   });
-  // weighted by chunk size, in chunk order: the same sums whatever worker did what
-  std::vector<double> means(chunk_values_.at(0).size(), 0.0);
+  share_chunks(ranks_, chunk_results_);
+  // weighted by chunk size, in chunk order: the same sums whatever worker or rank did what
+  std::vector<double> means(std::size_t(chunk_results_.at(0).at(0).numel()), 0.0);
   for (int c = 0; c < chunks; ++c) {
     const double w = double(count_of(c)) / double(batch_size);
-    for (std::size_t k = 0; k < means.size(); ++k) means[k] += w * chunk_values_[std::size_t(c)][k];
+    const double* values = chunk_results_[std::size_t(c)][0].data_ptr<double>();
+    for (std::size_t k = 0; k < means.size(); ++k) means[k] += w * values[k];
   }
   if (learn) {
     torch::NoGradGuard no_grad;
@@ -152,7 +161,7 @@ std::vector<double> ChunkedGradient::run(std::int64_t batch_size, const ChunkLos
     for (std::size_t i = 0; i < params.size(); ++i) {
       torch::Tensor sum;
       for (int c = 0; c < chunks; ++c) {
-        const torch::Tensor& g = chunk_grads_[std::size_t(c)][i];
+        const torch::Tensor& g = chunk_results_[std::size_t(c)][i + 1];
         if (!g.defined()) continue;  // a parameter this loss does not use (log_std in BC)
         const double w = double(count_of(c)) / double(batch_size);
         if (sum.defined()) {

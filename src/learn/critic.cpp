@@ -43,12 +43,13 @@ ExpertPairs load_expert_pairs(const std::string& path) {
           reader.shape().width};
 }
 
-WassersteinCritic::WassersteinCritic(const CriticConfig& config, int threads, std::uint64_t seed)
+WassersteinCritic::WassersteinCritic(const CriticConfig& config, int threads, std::uint64_t seed,
+                                     const dist::Communicator* ranks)
     : config_(config),
       network_(make_score_network(config.network, seed)),
       optimizer_(network_->parameters(),
                  torch::optim::RMSpropOptions(config.learning_rate).alpha(config.rmsprop_alpha).eps(1e-8)),
-      gradient_(network_.ptr(), threads, config.chunk_size) {
+      gradient_(network_.ptr(), threads, config.chunk_size, ranks) {
   torch::NoGradGuard no_grad;
   for (auto& p : network_->parameters()) p.clamp_(-config_.clip, config_.clip);
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "socnav/core/error.h"
+#include "chunk_ranks.h"
 #include "socnav/learn/chunked_gradient.h"
 
 namespace socnav::learn {
@@ -76,6 +77,7 @@ struct FvpChunk {
 struct Trpo::Impl {
   GaussianPolicy policy;
   TrpoConfig config;
+  const dist::Communicator* ranks;
   WorkerPool pool;
   std::vector<std::string> names;
   std::vector<std::int64_t> offsets, sizes;
@@ -89,10 +91,12 @@ struct Trpo::Impl {
   double old_gain = 0.0;
   torch::Tensor old_mean, old_log_std, old_log_prob, old_flat;
   std::vector<FvpChunk> fvp_chunks;
+  std::vector<int> fvp_owned;  ///< the chunks whose graphs this rank holds
   std::int64_t fvp_n = 0;
   int fvp_products = 0;
 
-  Impl(GaussianPolicy p, TrpoConfig c, int threads) : policy(std::move(p)), config(c), pool(threads) {
+  Impl(GaussianPolicy p, TrpoConfig c, int threads, const dist::Communicator* r)
+      : policy(std::move(p)), config(c), ranks(r), pool(threads) {
     bool has_log_std = false;
     for (const auto& item : policy.module->named_parameters()) {
       bool frozen = false;
@@ -124,15 +128,23 @@ struct Trpo::Impl {
     }
   }
 
-  /// Runs `task(replica, rows, chunk)` over the chunks of [0, count) in parallel.
-  void for_chunks(std::int64_t count, const std::function<void(torch::nn::Module&, const torch::Tensor&, int)>& task) {
+  int chunks_of(std::int64_t count) const { return int((count + config.chunk_size - 1) / config.chunk_size); }
+
+  /// Runs `task(replica, rows)` in parallel over this rank's chunks of [0, count),
+  /// each filling its entry of the result, then gives every rank every chunk's entry.
+  using ChunkTask = std::function<std::vector<torch::Tensor>(torch::nn::Module&, const torch::Tensor&)>;
+  std::vector<std::vector<torch::Tensor>> for_chunks(std::int64_t count, const ChunkTask& task) {
     const std::int64_t size = config.chunk_size;
-    const int chunks = int((count + size - 1) / size);
-    pool.run(chunks, [&](int worker, int c) {
+    std::vector<std::vector<torch::Tensor>> results(static_cast<std::size_t>(chunks_of(count)));
+    const std::vector<int> owned = owned_chunks(int(results.size()), ranks);
+    pool.run(int(owned.size()), [&](int worker, int k) {
+      const int c = owned[std::size_t(k)];
       const std::int64_t first = std::int64_t(c) * size;
       const torch::Tensor rows = torch::arange(first, std::min(count, first + size), torch::kLong);
-      task(*replicas[std::size_t(worker)], rows, c);
+      results[std::size_t(c)] = task(*replicas[std::size_t(worker)], rows);
     });
+    share_chunks(ranks, results);
+    return results;
   }
 
   torch::Tensor flatten(const std::vector<torch::Tensor>& pieces, const std::vector<std::size_t>& index) const {
@@ -154,8 +166,11 @@ struct Trpo::Impl {
     const std::int64_t size = config.chunk_size;
     const int chunks = int((fvp_n + size - 1) / size);
     fvp_chunks.resize(static_cast<std::size_t>(chunks));
+    // a clone per chunk on every rank: cloning draws from LibTorch's generator
     for (FvpChunk& chunk : fvp_chunks) chunk.replica = policy.module->clone();
-    pool.run(chunks, [&](int, int c) {
+    fvp_owned = owned_chunks(chunks, ranks);
+    pool.run(int(fvp_owned.size()), [&](int, int k) {
+      const int c = fvp_owned[std::size_t(k)];
       const torch::AutoGradMode grad(true);
       FvpChunk& chunk = fvp_chunks[std::size_t(c)];
       const std::int64_t first = std::int64_t(c) * size;
@@ -174,8 +189,8 @@ struct Trpo::Impl {
   }
 };
 
-Trpo::Trpo(GaussianPolicy policy, TrpoConfig config, int threads)
-    : impl_(std::make_unique<Impl>(std::move(policy), config, threads)) {}
+Trpo::Trpo(GaussianPolicy policy, TrpoConfig config, int threads, const dist::Communicator* ranks)
+    : impl_(std::make_unique<Impl>(std::move(policy), config, threads, ranks)) {}
 Trpo::~Trpo() = default;
 
 int Trpo::fvp_samples() const { return int(impl_->fvp_n); }
@@ -199,12 +214,13 @@ void Trpo::prepare(const TrpoBatch& batch) {
   m.n = batch.actions.size(0);
   if (m.n < 1 || batch.advantages.size(0) != m.n) throw Error("TRPO: a batch needs as many advantages as actions");
   m.sync_replicas();
-  const int chunks = int((m.n + m.config.chunk_size - 1) / m.config.chunk_size);
-  std::vector<torch::Tensor> means(static_cast<std::size_t>(chunks));
-  m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows, int c) {
-    torch::NoGradGuard no_grad;
-    means[std::size_t(c)] = m.policy.mean(replica, rows);
-  });
+  std::vector<torch::Tensor> means;
+  for (auto& chunk : m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows) {
+         torch::NoGradGuard no_grad;
+         return std::vector<torch::Tensor>{m.policy.mean(replica, rows)};
+       })) {
+    means.push_back(chunk.at(0));
+  }
   torch::NoGradGuard no_grad;
   m.old_mean = torch::cat(means, 0);
   m.old_log_std = m.log_std_of(*m.policy.module).detach().clone();
@@ -218,18 +234,17 @@ void Trpo::prepare(const TrpoBatch& batch) {
 torch::Tensor Trpo::surrogate_gradient() {
   Impl& m = *impl_;
   m.sync_replicas();
-  const int chunks = int((m.n + m.config.chunk_size - 1) / m.config.chunk_size);
-  std::vector<torch::Tensor> flat(static_cast<std::size_t>(chunks));
-  m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows, int c) {
+  const auto flat = m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows) {
     const torch::AutoGradMode grad(true);
     const torch::Tensor mean = m.policy.mean(replica, rows);
     const torch::Tensor log_prob = gaussian_log_prob(m.batch.actions.index_select(0, rows), mean, m.log_std_of(replica));
     const torch::Tensor ratio = torch::exp(log_prob - m.old_log_prob.index_select(0, rows));
     const torch::Tensor gain = (ratio * m.batch.advantages.index_select(0, rows)).sum() / double(m.n);
-    flat[std::size_t(c)] = m.flatten(torch::autograd::grad({gain}, m.optimised(replica), {}, false, false, true), {});
+    return std::vector<torch::Tensor>{
+        m.flatten(torch::autograd::grad({gain}, m.optimised(replica), {}, false, false, true), {})};
   });
-  torch::Tensor g = flat[0];
-  for (std::size_t c = 1; c < flat.size(); ++c) g = g + flat[c];
+  torch::Tensor g = flat[0].at(0);
+  for (std::size_t c = 1; c < flat.size(); ++c) g = g + flat[c].at(0);
   return g;
 }
 
@@ -237,8 +252,9 @@ torch::Tensor Trpo::fisher_vector_product(const torch::Tensor& v) {
   Impl& m = *impl_;
   ++m.fvp_products;
   const torch::Tensor inv_var = torch::exp(-2 * m.old_log_std);
-  std::vector<torch::Tensor> flat(m.fvp_chunks.size());
-  m.pool.run(int(m.fvp_chunks.size()), [&](int, int c) {
+  std::vector<std::vector<torch::Tensor>> flat(m.fvp_chunks.size());
+  m.pool.run(int(m.fvp_owned.size()), [&](int, int k) {
+    const int c = m.fvp_owned[std::size_t(k)];
     const torch::AutoGradMode grad(true);
     FvpChunk& chunk = m.fvp_chunks[std::size_t(c)];
     std::vector<torch::Tensor> pieces;
@@ -249,11 +265,12 @@ torch::Tensor Trpo::fisher_vector_product(const torch::Tensor& v) {
     // J v: J^T u is linear in u, so its derivative along v is J v
     const torch::Tensor jv = torch::autograd::grad(chunk.jtu, {chunk.u}, pieces, true, false, true)[0];
     const torch::Tensor w = jv.defined() ? jv * inv_var / double(m.fvp_n) : torch::zeros_like(chunk.mean);
-    flat[std::size_t(c)] = m.flatten(torch::autograd::grad({chunk.mean}, chunk.used_params, {w}, true, false, true),
-                                     chunk.used);
+    flat[std::size_t(c)] = {
+        m.flatten(torch::autograd::grad({chunk.mean}, chunk.used_params, {w}, true, false, true), chunk.used)};
   });
+  share_chunks(m.ranks, flat);
   torch::Tensor fv = torch::zeros({m.total});
-  for (const torch::Tensor& f : flat) fv += f;
+  for (const auto& f : flat) fv += f.at(0);
   // the log standard deviations' block of the mean KL's Hessian: 2 per dimension
   const std::int64_t o = m.offsets[m.log_std_index], s = m.sizes[m.log_std_index];
   fv.narrow(0, o, s).add_(v.narrow(0, o, s), 2.0);
@@ -274,9 +291,7 @@ std::pair<torch::Tensor, double> Trpo::natural_step(const torch::Tensor& gradien
 std::pair<double, double> Trpo::kl_and_gain() {
   Impl& m = *impl_;
   m.sync_replicas();
-  const int chunks = int((m.n + m.config.chunk_size - 1) / m.config.chunk_size);
-  std::vector<std::pair<double, double>> parts(static_cast<std::size_t>(chunks));
-  m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows, int c) {
+  const auto parts = m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows) {
     torch::NoGradGuard no_grad;
     const torch::Tensor mean = m.policy.mean(replica, rows);
     const torch::Tensor log_std = m.log_std_of(replica);
@@ -284,10 +299,13 @@ std::pair<double, double> Trpo::kl_and_gain() {
     const torch::Tensor ratio = torch::exp(log_prob - m.old_log_prob.index_select(0, rows));
     const double gain = (ratio * m.batch.advantages.index_select(0, rows)).sum().item<double>() / double(m.n);
     const double kl = kl_sum(m.old_mean.index_select(0, rows), m.old_log_std, mean, log_std, double(m.n)).item<double>();
-    parts[std::size_t(c)] = {kl, gain};
+    return std::vector<torch::Tensor>{torch::tensor({kl, gain}, torch::kDouble)};
   });
   double kl = 0, gain = 0;
-  for (const auto& [k, g] : parts) kl += k, gain += g;
+  for (const auto& part : parts) {
+    const double* v = part.at(0).data_ptr<double>();
+    kl += v[0], gain += v[1];
+  }
   return {kl, gain - m.old_gain};
 }
 

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "socnav/dist/communicator.h"
 #include "socnav/learn/adversarial_config.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sim/config.h"
@@ -94,6 +95,9 @@ struct IterationMetrics {
   /// with conjugate gradient, line search), value fit, whole iteration.
   double sampling_s = 0.0, critic_s = 0.0, trpo_s = 0.0, gradient_s = 0.0, fvp_s = 0.0, line_search_s = 0.0,
          value_s = 0.0, total_s = 0.0;
+  /// Seconds in MPI calls, waiting for other ranks included, during the sampling and
+  /// during the updates (part of the times above; 0 on one process).
+  double sampling_communication_s = 0.0, update_communication_s = 0.0;
   /// The held-out evaluation of this iteration (NaN when none ran).
   double eval_success_rate = 0.0, eval_collision_rate = 0.0, eval_min_dist_m = 0.0, eval_score = 0.0;
 };
@@ -110,7 +114,13 @@ struct GailOptions {
   /// After every iteration, with the history and an estimate of the seconds left.
   std::function<void(const std::vector<IterationMetrics>&, double seconds_left)> on_iteration;
   /// Polled during sampling and after every iteration; true saves last.pt and stops.
+  /// Across ranks, a stop on any rank stops all.
   std::function<bool()> should_stop;
+  /// MPI ranks sharing the run (null: this process alone). Every rank samples its share
+  /// of the episodes and computes its share of every chunked sum; all keep the same
+  /// parameters, and the run equals that of one process. Only rank 0 writes files; the
+  /// others need the configs, the data set and the BC checkpoint at the same paths.
+  const dist::Communicator* ranks = nullptr;
 };
 
 struct GailSummary {

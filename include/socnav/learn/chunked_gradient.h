@@ -28,6 +28,10 @@
 #include <thread>
 #include <vector>
 
+namespace socnav::dist {
+class Communicator;
+}
+
 namespace socnav::learn {
 
 /// Sets LibTorch's intra-op threads and OpenBLAS's threads to 1 (process-wide); every
@@ -73,7 +77,11 @@ class ChunkedGradient {
       std::function<std::vector<torch::Tensor>(torch::nn::Module& replica, std::int64_t first, std::int64_t count)>;
 
   /// `model` must be Cloneable (replicas are clones); `chunk_size` samples per chunk.
-  ChunkedGradient(std::shared_ptr<torch::nn::Module> model, int threads, int chunk_size);
+  /// With `ranks`, every rank computes its share of the chunks and receives the others'
+  /// (chunk_ranks.h): each rank's model must then hold the same parameters and see the
+  /// same batch, and the result is the same as on one process.
+  ChunkedGradient(std::shared_ptr<torch::nn::Module> model, int threads, int chunk_size,
+                  const dist::Communicator* ranks = nullptr);
 
   /// Sets the gradients of `model`'s parameters to those of the mean loss over a batch of
   /// `batch_size` samples and returns the batch means of `loss`'s tensors.
@@ -90,11 +98,11 @@ class ChunkedGradient {
 
   std::shared_ptr<torch::nn::Module> model_;
   int chunk_size_;
+  const dist::Communicator* ranks_;
   WorkerPool pool_;
   std::vector<std::shared_ptr<torch::nn::Module>> replicas_;
-  /// Per chunk: its parameters' gradients and its loss values.
-  std::vector<std::vector<torch::Tensor>> chunk_grads_;
-  std::vector<std::vector<double>> chunk_values_;
+  /// Per chunk: its loss values (a double tensor) and then its parameters' gradients.
+  std::vector<std::vector<torch::Tensor>> chunk_results_;
 };
 
 }  // namespace socnav::learn

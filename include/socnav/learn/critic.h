@@ -15,6 +15,10 @@
 #include "socnav/learn/chunked_gradient.h"
 #include "socnav/learn/score_network.h"
 
+namespace socnav::dist {
+class Communicator;
+}
+
 namespace socnav::learn {
 
 
@@ -37,7 +41,10 @@ ExpertPairs load_expert_pairs(const std::string& path);
 class WassersteinCritic {
  public:
   /// Randomly initialised from `seed`, weights clipped.
-  WassersteinCritic(const CriticConfig& config, int threads, std::uint64_t seed);
+  /// With `ranks`, each step's chunks are shared among the ranks (every rank must take
+  /// the same steps on the same rows, and keeps the same weights).
+  WassersteinCritic(const CriticConfig& config, int threads, std::uint64_t seed,
+                    const dist::Communicator* ranks = nullptr);
 
   /// One step on the given rows of both sides; returns the Wasserstein estimate
   /// E_policy[D] - E_expert[D] on them before the step.

@@ -28,6 +28,10 @@
 
 #include "socnav/learn/adversarial_config.h"
 
+namespace socnav::dist {
+class Communicator;
+}
+
 namespace socnav::learn {
 
 
@@ -63,7 +67,10 @@ struct TrpoStats {
 
 class Trpo {
  public:
-  Trpo(GaussianPolicy policy, TrpoConfig config, int threads);
+  /// With `ranks`, every rank computes its share of each chunked sum (gradient,
+  /// Fisher-vector products, line-search losses) and receives the others' (chunk_ranks.h):
+  /// every rank must hold the same policy and batch, and keeps the same parameters.
+  Trpo(GaussianPolicy policy, TrpoConfig config, int threads, const dist::Communicator* ranks = nullptr);
   ~Trpo();
   Trpo(const Trpo&) = delete;
   Trpo& operator=(const Trpo&) = delete;
