@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "commands.h"
 #include "interrupt.h"
@@ -45,21 +46,38 @@ void prepare_output(const CollectRequest& r) {
   refuse_to_replace(r.out, describe_dataset(r.out), r.force);
 }
 
+/// "2 worker threads", or "2 ranks x 2 worker threads" under mpirun.
+std::string workers(int ranks, int threads) {
+  return fmt::format("{}{} worker thread{}", ranks == 1 ? "" : fmt::format("{} ranks x ", ranks), threads,
+                     threads == 1 ? "" : "s");
+}
+
 }  // namespace
 
 void collect_dataset(const GlobalOptions& global, const CollectRequest& r) {
   const std::string config_path = sim::ConfigPaths{global.configs_dir}.resolve("collect", r.config);
   collect::CollectConfig config = collect::load_collect_config(config_path);
   if (r.threads > 0) config.threads = r.threads;
-  check_output_file(r.out);
-  check_output_file(r.out + ".partial");
-  // held for the whole run: a second writer of the same file is told so at once
-  const OutputLock lock(r.out, OutputLock::Target::File);
-  prepare_output(r);
-  const InterruptGuard interrupt("collect: stopping after the episode being written (Ctrl-C again to quit at once)");
+  const dist::Communicator& ranks = global.ranks;
+  // only rank 0 touches the output
+  std::optional<OutputLock> lock;
+  if (ranks.is_root()) {
+    check_output_file(r.out);
+    check_output_file(r.out + ".partial");
+    // held for the whole run: a second writer of the same file is told so at once
+    lock.emplace(r.out, OutputLock::Target::File);
+    prepare_output(r);
+  }
+  const InterruptGuard interrupt(ranks.size() == 1
+                                     ? "collect: stopping after the episode being written (Ctrl-C again to quit at once)"
+                                     : "collect: stopping after the round of episodes being written (Ctrl-C again to "
+                                       "quit at once)");
+  spdlog::info("collect: {}, {} pairs -> {}", workers(ranks.size(), collect::worker_threads(config)), config.pairs,
+               r.out);
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   collect::CollectOptions options;
   options.resume = r.resume;
+  options.ranks = &ranks;
   options.should_stop = [&] { return interrupt.requested(); };
   options.on_progress = [&](const collect::Progress& p) {
     const auto now = std::chrono::steady_clock::now();
@@ -70,6 +88,8 @@ void collect_dataset(const GlobalOptions& global, const CollectRequest& r) {
                  rate, (p.target - p.pairs) / std::max(rate, 1e-9));
   };
   const collect::CollectSummary s = collect::collect(config, {global.configs_dir}, r.out, options);
+  // rank 0 reports the outcome, and its exit code ends every rank
+  if (!ranks.is_root()) return;
   if (!s.complete) {
     throw Interrupted(
         fmt::format("collect stopped after {} pairs; `socnav collect --config {} --out {} --resume` "
@@ -80,8 +100,8 @@ void collect_dataset(const GlobalOptions& global, const CollectRequest& r) {
   for (std::size_t i = 0; i < config.scenarios.size(); ++i) {
     split += fmt::format("\n  {:<24} train {:>5}  eval {:>5}", config.scenarios[i], s.train_pairs[i], s.eval_pairs[i]);
   }
-  spdlog::info("collect: {} pairs from {} episodes in {:.1f} s ({:.0f} pairs/s, {} worker thread{}) -> {}{}", s.pairs,
-               s.episodes, s.seconds, s.pairs / s.seconds, s.threads, s.threads == 1 ? "" : "s", r.out, split);
+  spdlog::info("collect: {} pairs from {} episodes in {:.1f} s ({:.0f} pairs/s, {}) -> {}{}", s.pairs, s.episodes,
+               s.seconds, s.pairs / s.seconds, workers(s.ranks, s.threads), r.out, split);
 }
 
 void add_collect_command(CLI::App& app, const GlobalOptions& global) {

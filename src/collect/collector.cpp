@@ -6,6 +6,7 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "socnav/core/config.h"
@@ -13,6 +14,7 @@
 #include "socnav/core/io.h"
 #include "socnav/core/rng.h"
 #include "socnav/data/dataset.h"
+#include "socnav/dist/bytes.h"
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sensors/observation.h"
@@ -210,16 +212,21 @@ Setup load_setup(const CollectConfig& c, const sim::ConfigPaths& paths) {
   return setup;
 }
 
-/// Episodes recorded by worker threads, handed to the writer in plan order.
+/// Episodes recorded by worker threads, handed on in plan order: this rank's share of the
+/// run, episodes first, first + stride, first + 2 stride, ...
 class EpisodeQueue {
  public:
-  EpisodeQueue(std::int64_t first, std::int64_t window) : next_(first), wanted_(first), window_(window) {}
+  EpisodeQueue(std::int64_t first, std::int64_t stride, std::int64_t window)
+      : next_(first), wanted_(first), stride_(stride), window_(window) {}
 
-  /// The next episode index to record, or -1 once stopped; waits while too far ahead.
+  /// The next episode index to record, or -1 once stopped; waits while `window` episodes ahead.
   std::int64_t claim() {
     std::unique_lock<std::mutex> lock(mutex_);
-    space_.wait(lock, [&] { return stopped_ || next_ < wanted_ + window_; });
-    return stopped_ ? -1 : next_++;
+    space_.wait(lock, [&] { return stopped_ || next_ < wanted_ + window_ * stride_; });
+    if (stopped_) return -1;
+    const std::int64_t k = next_;
+    next_ += stride_;
+    return k;
   }
 
   void put(std::int64_t k, std::vector<data::Sample> samples) {
@@ -242,7 +249,8 @@ class EpisodeQueue {
     ready_.wait(lock, [&] { return error_ || done_.count(wanted_); });
     if (error_) std::rethrow_exception(error_);
     std::vector<data::Sample> samples = std::move(done_[wanted_]);
-    done_.erase(wanted_++);
+    done_.erase(wanted_);
+    wanted_ += stride_;
     space_.notify_all();
     return samples;
   }
@@ -257,7 +265,7 @@ class EpisodeQueue {
   std::mutex mutex_;
   std::condition_variable ready_, space_;
   std::map<std::int64_t, std::vector<data::Sample>> done_;
-  std::int64_t next_, wanted_, window_;
+  std::int64_t next_, wanted_, stride_, window_;
   bool stopped_ = false;
   std::exception_ptr error_;
 };
@@ -324,7 +332,75 @@ std::vector<std::size_t> spread(std::int64_t count, std::int64_t take) {
   return picked;
 }
 
-/// The writing side of a collection run.
+/// An episode's recorded pairs on their way from a rank to rank 0 (the split is rank 0's choice).
+void put_episode(dist::ByteWriter& w, std::int64_t k, const std::vector<data::Sample>& samples) {
+  w.put(k);
+  w.put<std::uint64_t>(samples.size());
+  for (const data::Sample& s : samples) {
+    w.put_vector(s.depth);
+    w.put_vector(s.rgb);
+    w.put(s.desired_force);
+    w.put(s.social_force);
+    w.put(s.action);
+    w.put(s.velocity);
+    w.put(s.position);
+    w.put(s.heading);
+    w.put(s.scenario);
+    w.put(s.episode);
+    w.put(s.step);
+    w.put(s.perspective);
+  }
+}
+std::vector<data::Sample> get_episode(dist::ByteReader& r, std::int64_t k) {
+  if (r.get<std::int64_t>() != k) {
+    throw Error("internal error: rank 0 expected episode " + std::to_string(k) + " from another rank and got another");
+  }
+  std::vector<data::Sample> samples(r.get<std::uint64_t>());
+  for (data::Sample& s : samples) {
+    s.depth = r.get_vector<float>();
+    s.rgb = r.get_vector<std::uint8_t>();
+    s.desired_force = r.get<std::array<float, 2>>();
+    s.social_force = r.get<std::array<float, 2>>();
+    s.action = r.get<std::array<float, 2>>();
+    s.velocity = r.get<std::array<float, 2>>();
+    s.position = r.get<std::array<float, 2>>();
+    s.heading = r.get<float>();
+    s.scenario = r.get<std::int32_t>();
+    s.episode = r.get<std::int32_t>();
+    s.step = r.get<std::int32_t>();
+    s.perspective = r.get<data::Perspective>();
+  }
+  return samples;
+}
+
+/// Rank 0's account of the run, which every rank returns.
+dist::Bytes pack_summary(const CollectSummary& s) {
+  dist::ByteWriter w;
+  w.put(s.complete);
+  w.put(s.pairs);
+  w.put(s.episodes);
+  w.put_vector(s.train_pairs);
+  w.put_vector(s.eval_pairs);
+  return w.take();
+}
+void unpack_summary(const dist::Bytes& block, CollectSummary& s) {
+  dist::ByteReader r(block);
+  s.complete = r.get<bool>();
+  s.pairs = r.get<std::int64_t>();
+  s.episodes = r.get<std::int64_t>();
+  s.train_pairs = r.get_vector<std::int64_t>();
+  s.eval_pairs = r.get_vector<std::int64_t>();
+}
+
+template <class T>
+T broadcast_value(const dist::Communicator& ranks, T value) {
+  dist::ByteWriter w;
+  w.put(value);
+  const dist::Bytes block = ranks.broadcast(w.take());
+  return dist::ByteReader(block).get<T>();
+}
+
+/// The writing side of a collection run (rank 0).
 struct Writing {
   const CollectConfig& config;
   const Setup& setup;
@@ -334,14 +410,17 @@ struct Writing {
   Quotas& quotas;
   CollectSummary& summary;
 
-  /// Writes episodes in plan order from `first` until the quotas are full or `should_stop`.
-  void episodes_from(std::int64_t first, EpisodeQueue& queue) {
-    for (std::int64_t k = first; !quotas.full(); ++k) {
+  /// Writes episodes [first, first + count) in plan order, each taken from `next`, until
+  /// the quotas are full or `should_stop`; returns whether the run goes on after them.
+  bool episodes(std::int64_t first, std::int64_t count,
+                const std::function<std::vector<data::Sample>(std::int64_t)>& next) {
+    for (std::int64_t k = first; k < first + count; ++k) {
+      if (quotas.full()) return false;
       const Planned p = plan(config, setup, k);
-      std::vector<data::Sample> samples = queue.take();
+      std::vector<data::Sample> samples = next(k);
       const Quotas::Decision d = quotas.decide(p, std::int64_t(samples.size()));
       if (d.take == 0) {
-        if (options.should_stop && options.should_stop()) return;
+        if (options.should_stop && options.should_stop()) return false;
         continue;
       }
       for (const std::size_t i : spread(std::int64_t(samples.size()), d.take)) {
@@ -354,8 +433,9 @@ struct Writing {
       ++summary.episodes;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (options.on_progress) options.on_progress({summary.pairs, config.pairs, summary.episodes, elapsed});
-      if (options.should_stop && options.should_stop()) return;
+      if (options.should_stop && options.should_stop()) return false;
     }
+    return !quotas.full();
   }
 };
 
@@ -379,30 +459,69 @@ std::string same_provenance(const std::string& key, const std::string& stored, c
 
 }  // namespace
 
+int worker_threads(const CollectConfig& c) {
+  // more workers than cores only costs memory: the file is the same for any count
+  return std::clamp(int(std::thread::hardware_concurrency()), 1, c.threads);
+}
+
 CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, const std::string& out_path,
                        const CollectOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  const dist::Communicator alone;
+  const dist::Communicator& ranks = options.ranks != nullptr ? *options.ranks : alone;
   const Setup setup = load_setup(c, paths);
-  const data::DatasetShape shape{setup.sensor.camera.height_px, setup.sensor.camera.width_px};
-  data::DatasetWriter writer = options.resume
-                                   ? data::DatasetWriter::resume(out_path, shape, setup.attributes, same_provenance)
-                                   : data::DatasetWriter(out_path, shape, setup.attributes);
   Quotas quotas(c);
   CollectSummary summary;
-  const std::int64_t first = options.resume ? replay(c, setup, writer, quotas, summary) : 0;
+  // only rank 0 touches the file; the others learn from it where the run goes on
+  std::optional<data::DatasetWriter> writer;
+  std::int64_t first = 0;
+  if (ranks.is_root()) {
+    const data::DatasetShape shape{setup.sensor.camera.height_px, setup.sensor.camera.width_px};
+    writer = options.resume ? data::DatasetWriter::resume(out_path, shape, setup.attributes, same_provenance)
+                            : data::DatasetWriter(out_path, shape, setup.attributes);
+    if (options.resume) first = replay(c, setup, *writer, quotas, summary);
+  }
+  first = broadcast_value(ranks, first);
   {
-    // more workers than cores only costs memory (the file is the same for any count), and
-    // each episode waiting for the writer holds its images (a few MB): bound both
-    const int threads = std::clamp(int(std::thread::hardware_concurrency()), 1, c.threads);
-    EpisodeQueue queue(first, std::min(4 * std::int64_t(threads), std::int64_t(threads) + 8));
+    // each episode waiting for the writer holds its images (a few MB): bound how far ahead
+    const int threads = worker_threads(c);
+    const std::int64_t window = std::min(4 * std::int64_t(threads), std::int64_t(threads) + 8);
+    const std::int64_t size = ranks.size();
+    EpisodeQueue queue(first + ranks.rank(), size, window);
     const Workers workers(c, setup, queue, threads);
     summary.threads = threads;
-    Writing{c, setup, options, start, writer, quotas, summary}.episodes_from(first, queue);
+    // Rounds: episode k is rank (k - first) % size's; in a round every rank hands rank 0
+    // its next `window` episodes in one gather (its workers go on meanwhile), rank 0 writes
+    // the round in plan order and broadcasts whether to go on.
+    for (std::int64_t round = first;; round += window * size) {
+      dist::ByteWriter mine;
+      if (!ranks.is_root()) {
+        for (std::int64_t i = 0; i < window; ++i) put_episode(mine, round + ranks.rank() + i * size, queue.take());
+      }
+      const bool asked = ranks.any(!ranks.is_root() && options.should_stop && options.should_stop());
+      const std::vector<dist::Bytes> blocks = ranks.gather(mine.take());
+      bool go_on = false;
+      if (ranks.is_root()) {
+        std::vector<dist::ByteReader> theirs(blocks.begin(), blocks.end());
+        const auto next = [&](std::int64_t k) {
+          const std::int64_t from = (k - first) % size;
+          return from == 0 ? queue.take() : get_episode(theirs[std::size_t(from)], k);
+        };
+        go_on = Writing{c, setup, options, start, *writer, quotas, summary}.episodes(round, window * size, next) &&
+                !asked;
+      }
+      if (!broadcast_value(ranks, go_on)) break;
+    }
   }
-  summary.complete = quotas.full();
-  summary.train_pairs = quotas.train_done();
-  summary.eval_pairs = quotas.eval_done();
-  if (summary.complete) writer.finish();
+  if (ranks.is_root()) {
+    summary.complete = quotas.full();
+    summary.train_pairs = quotas.train_done();
+    summary.eval_pairs = quotas.eval_done();
+    if (summary.complete) writer->finish();
+  }
+  // sent once the file is finished, so no rank ends before it is
+  unpack_summary(ranks.broadcast(ranks.is_root() ? pack_summary(summary) : dist::Bytes{}), summary);
+  summary.ranks = ranks.size();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -3,14 +3,16 @@
 /// Collecting the expert data set: randomized episodes of every scenario, the
 /// social-force expert driving the robot, each recorded frame rendered from the robot's
 /// camera and from pedestrians' cameras and labelled by the expert, written to one HDF5
-/// file. Episodes run in parallel; the file's content depends only on the configuration,
-/// never on the thread count or on interruptions (a resumed run equals an uninterrupted one).
+/// file. Episodes run in parallel, on worker threads and across MPI ranks; the file's
+/// content depends only on the configuration, never on the thread or rank count or on
+/// interruptions (a resumed run equals an uninterrupted one).
 
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "socnav/dist/communicator.h"
 #include "socnav/sim/config.h"
 
 namespace socnav::collect {
@@ -49,6 +51,9 @@ struct CollectConfig {
 /// Reads configs/collect/*.yaml; errors name the file and key.
 CollectConfig load_collect_config(const std::string& path);
 
+/// The worker threads each process of a run starts: the config's count, at most one per core.
+int worker_threads(const CollectConfig& config);
+
 struct Progress {
   std::int64_t pairs = 0;
   std::int64_t target = 0;
@@ -59,11 +64,16 @@ struct Progress {
 struct CollectOptions {
   /// Continue the `.partial` file an interrupted run left.
   bool resume = false;
-  /// Called after every written episode.
+  /// Called after every written episode (on rank 0).
   std::function<void(const Progress&)> on_progress;
-  /// Polled after every episode; returning true stops the run, leaving a `.partial` file
-  /// that a run with `resume` continues.
+  /// Polled after every episode on rank 0 and once a round on the other ranks; true on any
+  /// rank stops every rank (at the latest after the round), leaving a `.partial` file that
+  /// a run with `resume` continues.
   std::function<bool()> should_stop;
+  /// MPI ranks sharing the episodes (rounds of a few episodes per rank; rank 0 records its
+  /// share too and alone writes the file, in plan order); null: this process alone. Every
+  /// rank calls `collect` with the same arguments.
+  const dist::Communicator* ranks = nullptr;
 };
 
 struct CollectSummary {
@@ -71,14 +81,16 @@ struct CollectSummary {
   std::int64_t pairs = 0;
   std::int64_t episodes = 0;
   double seconds = 0.0;
-  /// Worker threads used.
+  /// Worker threads used (in this process), and the ranks sharing the episodes.
   int threads = 0;
+  int ranks = 1;
   /// Pairs per scenario (in `CollectConfig::scenarios` order) and split.
   std::vector<std::int64_t> train_pairs, eval_pairs;
 };
 
 /// Collects the data set into `out_path` (written as `out_path.partial`, renamed when
-/// complete). Throws socnav::Error on bad configuration or I/O failure.
+/// complete; by rank 0 only). Every rank returns rank 0's account of the run. Throws
+/// socnav::Error on bad configuration or I/O failure.
 CollectSummary collect(const CollectConfig& config, const sim::ConfigPaths& paths, const std::string& out_path,
                        const CollectOptions& options = {});
 
