@@ -68,3 +68,25 @@ else()
            COMMAND sh -c "echo 'skipped: pybind11 or numpy is not installed (pybind11-dev, python3-numpy: scripts/bootstrap installs them) or SOCNAV_BUILD_PYTHON is OFF'; exit 77")
   set_tests_properties(Python.SkippedWithoutPybind11 PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+# `socnav collect` across MPI ranks writes what one process writes (tests/collect/mpi_collect_test.py);
+# h5py compares the files: Debian's python3-h5py is /usr/bin/python3's, which need not be the python3 first on PATH
+set(SOCNAV_H5PY_PYTHON "")
+foreach(python ${Python3_EXECUTABLE} /usr/bin/python3)
+  if(NOT SOCNAV_H5PY_PYTHON AND EXISTS ${python})
+    execute_process(COMMAND ${python} -c "import h5py" RESULT_VARIABLE no_h5py OUTPUT_QUIET ERROR_QUIET)
+    if(no_h5py EQUAL 0)
+      set(SOCNAV_H5PY_PYTHON ${python})
+    endif()
+  endif()
+endforeach()
+if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE AND SOCNAV_H5PY_PYTHON)
+  add_test(NAME Collect.MpiRanksWriteWhatOneProcessWrites
+           COMMAND ${SOCNAV_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/collect/mpi_collect_test.py $<TARGET_FILE:socnav>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/collect/mpi_collect.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_collect_test)
+  set_tests_properties(Collect.MpiRanksWriteWhatOneProcessWrites PROPERTIES TIMEOUT 300)
+else()
+  add_test(NAME Collect.MpiSkippedWithoutMpiOrH5py
+           COMMAND sh -c "echo 'skipped: OpenMPI (libopenmpi-dev, openmpi-bin) or python3-h5py is not installed, or SOCNAV_BUILD_MPI is OFF'; exit 77")
+  set_tests_properties(Collect.MpiSkippedWithoutMpiOrH5py PROPERTIES SKIP_RETURN_CODE 77)
+endif()

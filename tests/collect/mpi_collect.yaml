@@ -1,0 +1,13 @@
+# A tiny data set for mpi_collect_test.py: several rounds of episodes on 2 ranks (4
+# episodes per rank and round with 1 thread), a few seconds on one core.
+scenarios: [passing, group_passing_out, group_crossing]
+sim_config: paper
+sensor_config: paper
+platform: ""
+seed: 2018
+pairs: 1200
+eval_pairs: 240
+eval_every_episodes: 2
+record_every_steps: 6
+pedestrian_perspectives: 1
+threads: 2
