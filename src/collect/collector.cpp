@@ -491,13 +491,12 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
     const Workers workers(c, setup, queue, threads);
     summary.threads = threads;
     // Rounds: episode k is rank (k - first) % size's; in a round every rank hands rank 0
-    // its next `window` episodes in one gather (its workers go on meanwhile), rank 0 writes
-    // the round in plan order and broadcasts whether to go on.
-    for (std::int64_t round = first;; round += window * size) {
+    // its next episode in one gather, rank 0 writes them in plan order and broadcasts
+    // whether to go on. The workers keep `window` episodes ahead meanwhile, and rank 0
+    // holds one episode per rank (a few MB each) at a time, far below MPI's 2 GiB a call.
+    for (std::int64_t round = first;; round += size) {
       dist::ByteWriter mine;
-      if (!ranks.is_root()) {
-        for (std::int64_t i = 0; i < window; ++i) put_episode(mine, round + ranks.rank() + i * size, queue.take());
-      }
+      if (!ranks.is_root()) put_episode(mine, round + ranks.rank(), queue.take());
       const bool asked = ranks.any(!ranks.is_root() && options.should_stop && options.should_stop());
       const std::vector<dist::Bytes> blocks = ranks.gather(mine.take());
       bool go_on = false;
@@ -507,7 +506,7 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
           const std::int64_t from = (k - first) % size;
           return from == 0 ? queue.take() : get_episode(theirs[std::size_t(from)], k);
         };
-        go_on = Writing{c, setup, options, start, *writer, quotas, summary}.episodes(round, window * size, next) &&
+        go_on = Writing{c, setup, options, start, *writer, quotas, summary}.episodes(round, size, next) &&
                 !asked;
       }
       if (!broadcast_value(ranks, go_on)) break;

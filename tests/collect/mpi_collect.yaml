@@ -1,5 +1,5 @@
-# A tiny data set for mpi_collect_test.py: several rounds of episodes on 2 ranks (4
-# episodes per rank and round with 1 thread), a few seconds on one core.
+# A tiny data set for mpi_collect_test.py: about 40 episodes (a stop asked on a rank lands
+# well before the end), a second or two.
 scenarios: [passing, group_passing_out, group_crossing]
 sim_config: paper
 sensor_config: paper

@@ -70,7 +70,7 @@ struct CollectOptions {
   /// rank stops every rank (at the latest after the round), leaving a `.partial` file that
   /// a run with `resume` continues.
   std::function<bool()> should_stop;
-  /// MPI ranks sharing the episodes (rounds of a few episodes per rank; rank 0 records its
+  /// MPI ranks sharing the episodes (rounds of one episode per rank; rank 0 records its
   /// share too and alone writes the file, in plan order); null: this process alone. Every
   /// rank calls `collect` with the same arguments.
   const dist::Communicator* ranks = nullptr;
