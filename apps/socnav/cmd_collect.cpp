@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "front_end.h"
 #include "interrupt.h"
 #include "socnav/collect/collector.h"
 #include "socnav/core/error.h"
@@ -72,6 +73,7 @@ void collect_dataset(const GlobalOptions& global, const CollectRequest& r) {
                                      ? "collect: stopping after the episode being written (Ctrl-C again to quit at once)"
                                      : "collect: stopping after the round of episodes being written (Ctrl-C again to "
                                        "quit at once)");
+  warn_if_bound(ranks, collect::worker_threads(config), "collect");
   spdlog::info("collect: {}, {} pairs -> {}", workers(ranks.size(), collect::worker_threads(config)), config.pairs,
                r.out);
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);

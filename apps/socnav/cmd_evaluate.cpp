@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "front_end.h"
 #include "interrupt.h"
 #include "socnav/core/error.h"
 #include "socnav/core/output.h"
@@ -143,6 +144,7 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", o.sensor_config));
   std::vector<std::string> names;
   const auto policies = load_policies(o, sensors, names);
+  warn_if_bound(ranks, o.threads, "evaluate");
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
   const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
   spdlog::info("evaluate: {} policies on {} scenarios, {} test episodes per policy{}{}", policies.size(),

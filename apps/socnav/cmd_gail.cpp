@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "commands.h"
+#include "front_end.h"
 #include "interrupt.h"
 #include "socnav/core/error.h"
 #include "socnav/eval/line_plot.h"
@@ -87,6 +88,7 @@ void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
   options.should_stop = [&] { return stop.requested(); };
   options.ranks = &global.ranks;
   const int ranks = global.ranks.size();
+  warn_if_bound(global.ranks, config.threads, "train-gail");
   options.on_start = [&](const gail::GailStart& s) {
     if (s.iterations_done > 0) spdlog::info("train-gail: resuming after iteration {}", s.iterations_done);
     spdlog::info("train-gail: {} expert pairs, {} scenarios, {} iterations of {} x {} episodes, {}{} thread{}",

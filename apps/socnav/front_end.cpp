@@ -1,5 +1,7 @@
 #include "front_end.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
@@ -177,6 +179,17 @@ int run_on_ranks(int* argc, char*** argv, GlobalOptions& global, const std::func
   // other failure may leave the other ranks waiting for this one
   if (code != 0 && code != 130 && ranks.size() > 1) ranks.abort(code);
   return code;
+}
+
+void warn_if_bound(const dist::Communicator& ranks, int threads, const std::string& command) {
+  if (ranks.size() == 1) return;
+  cpu_set_t cores;
+  if (sched_getaffinity(0, sizeof cores, &cores) != 0) return;
+  const int usable = CPU_COUNT(&cores);
+  if (usable >= threads) return;
+  spdlog::warn("{}: rank {} may use {} core{} for its {} threads (mpirun binds ranks to cores): start mpirun with "
+               "--bind-to none, or --map-by slot:PE={} to give each rank {} cores",
+               command, ranks.rank(), usable, usable == 1 ? "" : "s", threads, threads, threads);
 }
 
 int exit_code_of(const std::function<int()>& work) {

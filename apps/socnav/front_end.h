@@ -48,6 +48,11 @@ bool spans_ranks(const std::string& command);
 /// one fails, so none waits forever for it.
 int run_on_ranks(int* argc, char*** argv, GlobalOptions& global, const std::function<int()>& run);
 
+/// Under mpirun, warns (on every rank) when this rank may run on fewer cores than its
+/// `threads`: mpirun binds each rank to one core by default for 2 ranks (a socket for
+/// more), and a rank's threads then share that core.
+void warn_if_bound(const dist::Communicator& ranks, int threads, const std::string& command);
+
 /// Runs work and returns its exit code; an exception becomes one line on stderr and
 /// exit code 130 (socnav::Interrupted), 2 (socnav::Error) or 3 (anything else).
 int exit_code_of(const std::function<int()>& work);

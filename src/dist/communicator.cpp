@@ -4,6 +4,7 @@
 #include <climits>
 #include <cstdlib>
 #include <string>
+#include <thread>
 
 #include "socnav/core/error.h"
 
@@ -38,6 +39,20 @@ int env_int(const char* name) {
 #ifdef SOCNAV_WITH_MPI
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw Error(std::string("MPI: ") + what + " failed (code " + std::to_string(code) + ")");
+}
+
+/// Waits for a nonblocking collective without holding a core: MPI's blocking calls poll
+/// at full speed, which on a machine with no core to spare (ranks beside their worker
+/// threads) takes the CPU from the workers that the waiting rank waits for. A short spin
+/// keeps the latency of quick exchanges; then the thread sleeps between tests.
+void wait_for(MPI_Request& request, const char* what) {
+  int done = 0;
+  const auto start = Clock::now();
+  for (;;) {
+    check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), what);
+    if (done) return;
+    if (Clock::now() - start > std::chrono::microseconds(200)) std::this_thread::sleep_for(std::chrono::microseconds(100));
+  }
 }
 
 /// MPI counts are ints: blocks over 2 GiB in all would need splitting, which nothing here sends.
@@ -79,14 +94,17 @@ std::vector<Bytes> Communicator::all_gather(const Bytes& mine) const {
   const Timed timed(seconds_);
   std::uint64_t n = mine.size();
   std::vector<std::uint64_t> sizes(static_cast<std::size_t>(size_));
-  check(MPI_Allgather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD), "MPI_Allgather");
+  MPI_Request request;
+  check(MPI_Iallgather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD, &request), "MPI_Iallgather");
+  wait_for(request, "MPI_Iallgather");
   std::vector<int> counts;
   for (const std::uint64_t s : sizes) counts.push_back(as_count(s));
   const std::vector<int> displs = displacements(counts);
   Bytes all(std::size_t(displs.back()) + std::size_t(counts.back()));
-  check(MPI_Allgatherv(mine.data(), as_count(n), MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE,
-                       MPI_COMM_WORLD),
-        "MPI_Allgatherv");
+  check(MPI_Iallgatherv(mine.data(), as_count(n), MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE,
+                        MPI_COMM_WORLD, &request),
+        "MPI_Iallgatherv");
+  wait_for(request, "MPI_Iallgatherv");
   bytes_received_ += all.size() - mine.size();
   return split(all, sizes);
 #else
@@ -100,7 +118,9 @@ std::vector<Bytes> Communicator::gather(const Bytes& mine) const {
   const Timed timed(seconds_);
   std::uint64_t n = mine.size();
   std::vector<std::uint64_t> sizes(is_root() ? std::size_t(size_) : 0);
-  check(MPI_Gather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Gather");
+  MPI_Request request;
+  check(MPI_Igather(&n, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD, &request), "MPI_Igather");
+  wait_for(request, "MPI_Igather");
   std::vector<int> counts, displs;
   Bytes all;
   if (is_root()) {
@@ -108,9 +128,10 @@ std::vector<Bytes> Communicator::gather(const Bytes& mine) const {
     displs = displacements(counts);
     all.resize(std::size_t(displs.back()) + std::size_t(counts.back()));
   }
-  check(MPI_Gatherv(mine.data(), as_count(n), MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0,
-                    MPI_COMM_WORLD),
-        "MPI_Gatherv");
+  check(MPI_Igatherv(mine.data(), as_count(n), MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0,
+                     MPI_COMM_WORLD, &request),
+        "MPI_Igatherv");
+  wait_for(request, "MPI_Igatherv");
   if (!is_root()) return {};
   bytes_received_ += all.size() - mine.size();
   return split(all, sizes);
@@ -124,9 +145,12 @@ Bytes Communicator::broadcast(const Bytes& from_root) const {
 #ifdef SOCNAV_WITH_MPI
   const Timed timed(seconds_);
   std::uint64_t n = from_root.size();
-  check(MPI_Bcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  MPI_Request request;
+  check(MPI_Ibcast(&n, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD, &request), "MPI_Ibcast");
+  wait_for(request, "MPI_Ibcast");
   Bytes out = is_root() ? from_root : Bytes(n);
-  check(MPI_Bcast(out.data(), as_count(n), MPI_BYTE, 0, MPI_COMM_WORLD), "MPI_Bcast");
+  check(MPI_Ibcast(out.data(), as_count(n), MPI_BYTE, 0, MPI_COMM_WORLD, &request), "MPI_Ibcast");
+  wait_for(request, "MPI_Ibcast");
   if (!is_root()) bytes_received_ += n;
   return out;
 #else
@@ -139,7 +163,9 @@ bool Communicator::any(bool mine) const {
 #ifdef SOCNAV_WITH_MPI
   const Timed timed(seconds_);
   int in = mine ? 1 : 0, out = 0;
-  check(MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD), "MPI_Allreduce");
+  MPI_Request request;
+  check(MPI_Iallreduce(&in, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD, &request), "MPI_Iallreduce");
+  wait_for(request, "MPI_Iallreduce");
   return out != 0;
 #else
   throw Error("internal error: a communicator of several ranks without MPI");
