@@ -75,6 +75,7 @@ if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE)
   target_link_libraries(ranks_test PRIVATE socnav::dist socnav::gail socnav::learn socnav::rollout socnav::collect
                                            socnav::data GTest::gtest socnav_warnings)
   target_compile_definitions(ranks_test PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
+  target_include_directories(ranks_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # as root (containers, CI) OpenMPI wants both of these; 2 ranks may exceed the cores
   set(SOCNAV_MPI_TEST_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
   add_test(NAME Mpi.TwoRanksEqualOneProcess

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "error_of.h"
+#include "small_walk.h"
 #include "socnav/collect/collector.h"
 #include "socnav/core/io.h"
 #include "socnav/gail/gail.h"
@@ -79,33 +80,7 @@ struct SmallWorld {
   fs::path root = fs::temp_directory_path() / ("socnav_gail_test_" + std::to_string(::getpid()));
   sim::ConfigPaths paths{root.string()};
 
-  SmallWorld() {
-    fs::remove_all(root);
-    fs::create_directories(root);
-    for (const char* folder : {"sim", "platforms"}) {
-      fs::copy(fs::path(SOCNAV_CONFIGS_DIR) / folder, root / folder, fs::copy_options::recursive);
-    }
-    fs::create_directories(root / "sensors");
-    fs::create_directories(root / "scenarios");
-    std::string sensors = read_file(std::string(SOCNAV_CONFIGS_DIR) + "/sensors/paper.yaml");
-    sensors.replace(sensors.find("width_px: 80"), 12, "width_px: 16");
-    sensors.replace(sensors.find("height_px: 50"), 13, "height_px: 10");
-    std::ofstream(root / "sensors" / "small.yaml") << sensors;
-    std::ofstream(root / "scenarios" / "walk.yaml") << R"yaml(name: walk
-label: "(w)"
-description: "walk to a goal 4 m ahead on an open floor"
-timeout_s: 7
-layout:
-  walls:
-    - [-9, -4, 9, -4]
-    - [-9, 4, 9, 4]
-robot:
-  platform: sim_agent
-  start: {x: [-2.2, -1.8], y: [-0.3, 0.3], heading_deg: [-30, 30]}
-  goal: {x: 2.0, y: 0.0}
-test_seeds: [11, 12, 13]
-)yaml";
-  }
+  SmallWorld() { socnav::testing::write_small_walk(root); }
   sim::WorldSpec world() const { return sim::load_world_spec(paths, "walk"); }
   sensors::SensorConfig sensors() const { return sensors::load_sensor_config(paths.resolve("sensors", "small")); }
 };
@@ -120,22 +95,8 @@ struct Fixture {
   std::string data, bc;
   Fixture() {
     const SmallWorld& w = small_world();
-    collect::CollectConfig c;
-    c.scenarios = {"walk"};
-    c.sensor_config = "small";
-    c.pairs = 600;
-    c.eval_pairs = 0;
-    c.pedestrian_perspectives = 0;
-    c.source = "gail test";
     data = (w.root / "expert.h5").string();
-    collect::collect(c, w.paths, data);
-    learn::BcConfig b = learn::parse_bc_config(read_file(std::string(SOCNAV_CONFIGS_DIR) + "/train/bc_quick.yaml"),
-                                               "bc_quick.yaml");
-    b.epochs = 1;
-    b.learning_rate = 1e-6;
-    b.model.width_px = 16;
-    b.model.height_px = 10;
-    learn::train_bc(b, data, (w.root / "bc").string());
+    socnav::testing::make_small_walk_start(w.root, data, (w.root / "bc").string());
     bc = (w.root / "bc" / "best.pt").string();
   }
 };

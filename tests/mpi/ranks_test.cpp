@@ -12,13 +12,13 @@
 
 #include <unistd.h>
 
-#include "socnav/collect/collector.h"
+#include "small_walk.h"
+
 #include "socnav/core/io.h"
 #include "socnav/core/rng.h"
 #include "socnav/dist/bytes.h"
 #include "socnav/dist/communicator.h"
 #include "socnav/gail/gail.h"
-#include "socnav/learn/behavior_cloning.h"
 #include "socnav/learn/checkpoint.h"
 #include "socnav/learn/trpo.h"
 #include "socnav/rollout/engine.h"
@@ -104,49 +104,11 @@ struct SmallTask {
   explicit SmallTask(const fs::path& folder) : root(folder), paths{folder.string()} {
     data = (root / "expert.h5").string();
     bc = (root / "bc" / "best.pt").string();
-    if (ranks().is_root()) make();
-    ranks().any(false);  // the others wait for it
-  }
-  void make() const {
-    fs::remove_all(root);
-    fs::create_directories(root / "sensors");
-    fs::create_directories(root / "scenarios");
-    for (const char* folder : {"sim", "platforms"}) {
-      fs::copy(fs::path(SOCNAV_CONFIGS_DIR) / folder, root / folder, fs::copy_options::recursive);
+    if (ranks().is_root()) {
+      testing::write_small_walk(root);
+      testing::make_small_walk_start(root, data, (root / "bc").string());
     }
-    std::string sensors = read_file(std::string(SOCNAV_CONFIGS_DIR) + "/sensors/paper.yaml");
-    sensors.replace(sensors.find("width_px: 80"), 12, "width_px: 16");
-    sensors.replace(sensors.find("height_px: 50"), 13, "height_px: 10");
-    std::ofstream(root / "sensors" / "small.yaml") << sensors;
-    std::ofstream(root / "scenarios" / "walk.yaml") << R"yaml(name: walk
-label: "(w)"
-description: "walk to a goal 4 m ahead on an open floor"
-timeout_s: 7
-layout:
-  walls:
-    - [-9, -4, 9, -4]
-    - [-9, 4, 9, 4]
-robot:
-  platform: sim_agent
-  start: {x: [-2.2, -1.8], y: [-0.3, 0.3], heading_deg: [-30, 30]}
-  goal: {x: 2.0, y: 0.0}
-test_seeds: [11, 12, 13]
-)yaml";
-    collect::CollectConfig c;
-    c.scenarios = {"walk"};
-    c.sensor_config = "small";
-    c.pairs = 600;
-    c.eval_pairs = 0;
-    c.pedestrian_perspectives = 0;
-    c.source = "ranks test";
-    collect::collect(c, paths, data);
-    learn::BcConfig b = learn::parse_bc_config(read_file(std::string(SOCNAV_CONFIGS_DIR) + "/train/bc_quick.yaml"),
-                                               "bc_quick.yaml");
-    b.epochs = 1;
-    b.learning_rate = 1e-6;
-    b.model.width_px = 16;
-    b.model.height_px = 10;
-    learn::train_bc(b, data, (root / "bc").string());
+    ranks().any(false);  // the others wait for it
   }
   gail::GailInputs inputs() const {
     return {{sim::load_world_spec(paths, "walk")}, sensors::load_sensor_config(paths.resolve("sensors", "small")), bc,

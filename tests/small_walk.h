@@ -1,0 +1,67 @@
+#pragma once
+// A small imitation task that the GAIL tests share: walk to a goal 4 m ahead on an open
+// floor, seen in 16 x 10 depth frames; the expert's data set and a behavior-cloning start
+// trained so briefly that it barely moves.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "socnav/collect/collector.h"
+#include "socnav/core/io.h"
+#include "socnav/learn/behavior_cloning.h"
+
+namespace socnav::testing {
+
+/// Writes the task's configs into `root` (emptied first): sim/ and platforms/ as shipped,
+/// sensors/small.yaml (16 x 10) and scenarios/walk.yaml.
+inline void write_small_walk(const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  fs::remove_all(root);
+  fs::create_directories(root / "sensors");
+  fs::create_directories(root / "scenarios");
+  for (const char* folder : {"sim", "platforms"}) {
+    fs::copy(fs::path(SOCNAV_CONFIGS_DIR) / folder, root / folder, fs::copy_options::recursive);
+  }
+  std::string sensors = read_file(std::string(SOCNAV_CONFIGS_DIR) + "/sensors/paper.yaml");
+  sensors.replace(sensors.find("width_px: 80"), 12, "width_px: 16");
+  sensors.replace(sensors.find("height_px: 50"), 13, "height_px: 10");
+  std::ofstream(root / "sensors" / "small.yaml") << sensors;
+  std::ofstream(root / "scenarios" / "walk.yaml") << R"yaml(name: walk
+label: "(w)"
+description: "walk to a goal 4 m ahead on an open floor"
+timeout_s: 7
+layout:
+  walls:
+    - [-9, -4, 9, -4]
+    - [-9, 4, 9, 4]
+robot:
+  platform: sim_agent
+  start: {x: [-2.2, -1.8], y: [-0.3, 0.3], heading_deg: [-30, 30]}
+  goal: {x: 2.0, y: 0.0}
+test_seeds: [11, 12, 13]
+)yaml";
+}
+
+/// Collects the expert's 600 pairs into `data` and trains the weak BC start into `bc_dir`
+/// (1 epoch at learning rate 1e-6), with the configs of `root`.
+inline void make_small_walk_start(const std::filesystem::path& root, const std::string& data,
+                                  const std::string& bc_dir) {
+  collect::CollectConfig c;
+  c.scenarios = {"walk"};
+  c.sensor_config = "small";
+  c.pairs = 600;
+  c.eval_pairs = 0;
+  c.pedestrian_perspectives = 0;
+  c.source = "small walk test task";
+  collect::collect(c, sim::ConfigPaths{root.string()}, data);
+  learn::BcConfig b = learn::parse_bc_config(read_file(std::string(SOCNAV_CONFIGS_DIR) + "/train/bc_quick.yaml"),
+                                             "bc_quick.yaml");
+  b.epochs = 1;
+  b.learning_rate = 1e-6;
+  b.model.width_px = 16;
+  b.model.height_px = 10;
+  learn::train_bc(b, data, bc_dir);
+}
+
+}  // namespace socnav::testing
