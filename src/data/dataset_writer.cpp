@@ -41,8 +41,8 @@
 // `committed` (a crash inside `end_episode`) are dropped by `resume`.
 // `completed_episodes()` lists the `episode` column's runs of equal ids, so `resume` can
 // rebuild it. `finish` commits pairs appended since the last `end_episode` as a last
-// episode and renames the partial file to `path`. No timestamps are stored, so the same
-// appends give the same file, byte for byte.
+// episode and renames the partial file to `path`. No object header keeps a timestamp, so the
+// same appends give the same file, byte for byte (a resumed file, the same content).
 
 #include <cassert>
 #include <cstring>
@@ -92,6 +92,18 @@ H5::DataSet create_column(const H5::H5File& file, Column column, DatasetShape sh
   H5Pset_obj_track_times(dcpl.getId(), false);
   return file.createDataSet(spec.name, file_type(spec.dtype), H5::DataSpace(rank, dims.data(), max_dims.data()), dcpl,
                             dataset_access());
+}
+
+/// A group without timestamps in its header (the C++ API of HDF5 1.10 takes no group
+/// creation properties): made with the C API, then opened as usual.
+H5::Group create_untimed_group(const H5::H5File& file, const char* name) {
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, false);
+  const hid_t id = H5Gcreate2(file.getId(), name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  if (id < 0) throw H5::GroupIException("create_untimed_group", std::string("cannot create ") + name);
+  H5Gclose(id);
+  return file.openGroup(name);
 }
 
 /// 'value', shortened and on one line, for error messages.
@@ -213,7 +225,10 @@ DatasetWriter::DatasetWriter(const std::string& path, DatasetShape shape, const 
   H5::Exception::dontPrint();
   const H5::FileAccPropList fapl = file_access();  // outside the try: see open_failure
   try {
-    impl->file = H5::H5File(impl->partial, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
+    // no timestamps in the root group's header either (see create_column)
+    H5::FileCreatPropList fcpl;
+    H5Pset_obj_track_times(fcpl.getId(), false);
+    impl->file = H5::H5File(impl->partial, H5F_ACC_TRUNC, fcpl, fapl);
   } catch (const H5::Exception&) {
     // not ours to remove: it may be another writer's live partial file
     fail(impl->partial, "cannot create: " + open_failure(""));
@@ -225,7 +240,7 @@ DatasetWriter::DatasetWriter(const std::string& path, DatasetShape shape, const 
     write_int_attribute(impl->file, "height", shape.height, H5::PredType::STD_I32LE);
     write_int_attribute(impl->file, "width", shape.width, H5::PredType::STD_I32LE);
     write_int_attribute(impl->file, kCommittedAttribute, 0, H5::PredType::STD_I64LE);
-    const H5::Group provenance = impl->file.createGroup(kProvenanceGroup);
+    const H5::Group provenance = create_untimed_group(impl->file, kProvenanceGroup);
     for (const auto& [key, value] : attributes) write_string_attribute(provenance, key, value);
     for (int c = 0; c < kColumnCount; ++c) impl->datasets[c] = create_column(impl->file, Column(c), shape);
     impl->file.flush(H5F_SCOPE_GLOBAL);

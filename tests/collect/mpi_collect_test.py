@@ -3,12 +3,11 @@
   - `mpiexec -np 2` x 1 worker thread writes the data set that 1 process x 2 threads
     writes: every group, dataset (dtype, shape, bytes) and attribute equal. Nothing is
     excluded: the writer stores no durations or thread and rank counts, and both runs
-    read the same config file (`--threads` does not enter the file). The files' bytes
-    differ only in the groups' object-header times, HDF5 metadata that is neither a
-    dataset nor an attribute (two runs of one process differ there too).
+    read the same config file (`--threads` does not enter the file). The files are then
+    compared byte for byte too (the writer keeps no timestamps in object headers).
   - A stop asked on rank 1 alone (SIGINT, as mpirun's signals reach every rank) stops
     every rank with a valid `.partial`, which `--resume` under mpiexec completes into
-    the same data set.
+    the same content.
   - A rank that fails ends the job at once: a bad config (every rank fails) and an
     output that exists (rank 0 alone fails while rank 1 waits for it).
 
@@ -70,7 +69,7 @@ def contents(path):
     return items
 
 
-def expect_same(a_path, b_path):
+def expect_same(a_path, b_path, same_bytes=True):
     a, b = contents(a_path), contents(b_path)
     if a.keys() != b.keys():
         sys.exit(f"FAIL: {a_path} and {b_path} hold different objects: {sorted(a.keys() ^ b.keys())}")
@@ -81,7 +80,12 @@ def expect_same(a_path, b_path):
             sys.exit(f"FAIL: {a_path} and {b_path} differ in the attributes {differ} of {name}")
         if a[name] != b[name]:
             sys.exit(f"FAIL: {a_path} and {b_path} differ in dataset {name}")
-    print(f"same content ({len(a)} objects): {a_path} {b_path}")
+    # content first, for a message that names what differs; then the whole file
+    if same_bytes:
+        with open(a_path, "rb") as fa, open(b_path, "rb") as fb:
+            if fa.read() != fb.read():
+                sys.exit(f"FAIL: {a_path} and {b_path} hold the same content in different bytes")
+    print(f"same content ({len(a)} objects){' and bytes' if same_bytes else ''}: {a_path} {b_path}")
 
 
 def rank_pid(mpirun, rank):
@@ -139,7 +143,8 @@ def main():
     expect_same(one, two)
     stop_on_rank_1(resumed)
     collect(resumed, 2, 1, "--resume")
-    expect_same(one, resumed)
+    # a file reopened to append lays its HDF5 metadata out otherwise: the same content only
+    expect_same(one, resumed, same_bytes=False)
     expect_fails_fast(mpi(2, "collect", "--config", os.path.join(WORKDIR, "nonexistent.yaml"), "--out",
                           os.path.join(WORKDIR, "never.h5")), "a missing config on every rank")
     expect_fails_fast(mpi(2, "collect", "--config", CONFIG, "--out", one), "an existing output (rank 0 fails alone)")
