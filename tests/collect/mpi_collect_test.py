@@ -112,14 +112,21 @@ def stop_on_rank_1(out):
     mpirun = subprocess.Popen(command, env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + TIMEOUT_S
     while not os.path.exists(out + ".partial") and mpirun.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
-    # rank 1 has long handled signals by then: it sets up before rank 0 opens the file
-    time.sleep(0.5)
+        time.sleep(0.005)
+    # Rank 0 is held (SIGSTOP) as soon as it has opened the file, so the run cannot end
+    # before the stop lands however fast this machine is; meanwhile rank 1 finishes its
+    # set-up (signal handling included) and waits for rank 0 in the first exchange.
+    pid0 = rank_pid(mpirun, 0)
+    if pid0 is not None:
+        os.kill(pid0, signal.SIGSTOP)
+    time.sleep(0.3)
     pid = rank_pid(mpirun, 1)
-    if pid is None:
+    if pid is None or pid0 is None:
         mpirun.kill()
-        sys.exit(f"FAIL: found no rank 1 of {' '.join(command)} (exit {mpirun.poll()})")
+        sys.exit(f"FAIL: found no rank 0 or 1 of {' '.join(command)} (exit {mpirun.poll()})")
     os.kill(pid, signal.SIGINT)
+    time.sleep(0.1)
+    os.kill(pid0, signal.SIGCONT)
     stdout, stderr = mpirun.communicate(timeout=TIMEOUT_S)
     print(f"stopped on rank 1: exit {mpirun.returncode}")
     if mpirun.returncode == 0 or "socnav: interrupted: collect stopped after" not in stderr:
