@@ -10,6 +10,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
+# line tables only (-g1): backtraces keep their files and lines, while full debug information
+# nearly doubled the compile time of a source that includes LibTorch (gail/trainer.cpp: 38 s
+# against 22 s); configure with CMAKE_BUILD_TYPE=Debug for a debugger's view of variables
+string(REPLACE "-g" "-g1" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO}")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_RELWITHDEBINFO} -O2")
 
 find_program(CCACHE_PROGRAM ccache)
