@@ -51,13 +51,15 @@ void wait_for(MPI_Request& request, const char* what) {
   for (;;) {
     check(MPI_Test(&request, &done, MPI_STATUS_IGNORE), what);
     if (done) return;
-    if (Clock::now() - start > std::chrono::microseconds(200)) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (Clock::now() - start > std::chrono::microseconds(200))
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
 }
 
 /// MPI counts are ints: blocks over 2 GiB in all would need splitting, which nothing here sends.
 int as_count(std::uint64_t n) {
-  if (n > std::uint64_t(INT_MAX)) throw Error("MPI: a block of " + std::to_string(n) + " bytes is over MPI's 2 GiB limit");
+  if (n > std::uint64_t(INT_MAX))
+    throw Error("MPI: a block of " + std::to_string(n) + " bytes is over MPI's 2 GiB limit");
   return int(n);
 }
 

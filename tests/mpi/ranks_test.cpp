@@ -4,18 +4,13 @@
 // ranks come back on rank 0 as one process runs them.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <optional>
-
-#include <unistd.h>
+#include <tuple>
 
 #include "small_walk.h"
-
-#include "socnav/core/io.h"
-#include "socnav/core/rng.h"
 #include "socnav/dist/bytes.h"
 #include "socnav/dist/communicator.h"
 #include "socnav/gail/gail.h"
@@ -40,7 +35,8 @@ TEST(Ranks, BlocksArriveWholeAndInRankOrder) {
   const dist::Bytes mine(std::size_t(ranks().rank() + 1), std::uint8_t(10 * ranks().rank()));
   const std::vector<dist::Bytes> all = ranks().all_gather(mine);
   ASSERT_EQ(all.size(), std::size_t(ranks().size()));
-  for (int q = 0; q < ranks().size(); ++q) EXPECT_EQ(all[std::size_t(q)], dist::Bytes(std::size_t(q + 1), std::uint8_t(10 * q)));
+  for (int q = 0; q < ranks().size(); ++q)
+    EXPECT_EQ(all[std::size_t(q)], dist::Bytes(std::size_t(q + 1), std::uint8_t(10 * q)));
   const std::vector<dist::Bytes> at_root = ranks().gather(mine);
   EXPECT_EQ(at_root.size(), ranks().is_root() ? std::size_t(ranks().size()) : 0u);
   if (ranks().is_root()) {
@@ -111,7 +107,9 @@ struct SmallTask {
     ranks().any(false);  // the others wait for it
   }
   gail::GailInputs inputs() const {
-    return {{sim::load_world_spec(paths, "walk")}, sensors::load_sensor_config(paths.resolve("sensors", "small")), bc,
+    return {{sim::load_world_spec(paths, "walk")},
+            sensors::load_sensor_config(paths.resolve("sensors", "small")),
+            bc,
             data};
   }
 };
@@ -172,8 +170,8 @@ checkpoint_every: 3
                                      {"success_rate", x.success_rate, y.success_rate},
                                      {"mean_min_dist_m", x.mean_min_dist_m, y.mean_min_dist_m},
                                      {"eval_score", x.eval_score, y.eval_score}}) {
-      EXPECT_TRUE(u == v || (std::isnan(u) && std::isnan(v))) << name << " of iteration " << i + 1 << ": " << u
-                                                               << " alone, " << v << " on two ranks";
+      EXPECT_TRUE(u == v || (std::isnan(u) && std::isnan(v)))
+          << name << " of iteration " << i + 1 << ": " << u << " alone, " << v << " on two ranks";
     }
     EXPECT_EQ(y.sampling_communication_s > 0, ranks().size() > 1);
   }
@@ -191,7 +189,8 @@ checkpoint_every: 3
 TEST(Ranks, SharedRolloutsComeBackOnRankZeroInRequestOrder) {
   const fs::path scenarios = fs::path(SOCNAV_CONFIGS_DIR);
   const sim::ConfigPaths paths{scenarios.string()};
-  const std::vector<sim::WorldSpec> worlds{sim::load_world_spec(paths, "passing"), sim::load_world_spec(paths, "crossing")};
+  const std::vector<sim::WorldSpec> worlds{sim::load_world_spec(paths, "passing"),
+                                           sim::load_world_spec(paths, "crossing")};
   const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", "paper"));
   std::vector<rollout::EpisodeRequest> requests;
   for (std::uint64_t s = 0; s < 5; ++s) requests.push_back({std::size_t(s % 2), 40 + s});
