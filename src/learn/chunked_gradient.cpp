@@ -135,9 +135,9 @@ std::vector<double> ChunkedGradient::run(std::int64_t batch_size, const ChunkLos
     const torch::AutoGradMode grad_mode(learn);
     const std::vector<torch::Tensor> values = loss(replica, std::int64_t(c) * chunk_size_, count_of(c));
     std::vector<torch::Tensor>& result = chunk_results_[std::size_t(c)];
-    std::vector<double> means;
-    for (const torch::Tensor& v : values) means.push_back(v.item<double>());
-    result.push_back(torch::tensor(means, torch::kDouble));
+    std::vector<double> chunk_means;
+    for (const torch::Tensor& v : values) chunk_means.push_back(v.item<double>());
+    result.push_back(torch::tensor(chunk_means, torch::kDouble));
     if (learn) {
       values.at(0).backward();
       // take the gradients over, leaving the replica's empty for its next chunk
