@@ -51,7 +51,7 @@ inline void make_small_walk_start(const std::filesystem::path& root, const std::
   c.scenarios = {"walk"};
   c.sensor_config = "small";
   c.pairs = 600;
-  c.eval_pairs = 0;
+  c.eval_pairs = 100;
   c.pedestrian_perspectives = 0;
   c.source = "small walk test task";
   collect::collect(c, sim::ConfigPaths{root.string()}, data);
@@ -62,6 +62,26 @@ inline void make_small_walk_start(const std::filesystem::path& root, const std::
   b.model.width_px = 16;
   b.model.height_px = 10;
   learn::train_bc(b, data, bc_dir);
+}
+
+/// The two GAIL recipes at the small task's scale, the YAML of their policy, critic,
+/// value, anchor and TRPO maps (`trpo` holds the TRPO keys both share): "paper" (a
+/// weight-clipped critic on the depth image, every layer trained by TRPO) and "socnav" (a
+/// gradient-penalty critic and a value network on the BC trunk's features, only the
+/// fully connected layers trained, an anchor to the expert and an entropy term).
+inline std::string small_gail_recipe(const std::string& recipe, const std::string& trpo) {
+  if (recipe == "paper") {
+    return "critic: {channels: 8, hidden: 32, learning_rate: 1.0e-3, batch_size: 64, steps: 4, warmup_iterations: 1, "
+           "warmup_steps: 12, chunk_size: 16}\n"
+           "value: {channels: 8, hidden: 32, epochs: 3, batch_size: 64, chunk_size: 16}\n"
+           "trpo: {" + trpo + "}\n";
+  }
+  return "policy: {train: head, initial_std: 0.3}\n"
+         "critic: {input: bc_features, lipschitz: gradient_penalty, optimizer: adam, hidden: 32, learning_rate: 1.0e-3, "
+         "batch_size: 64, steps: 4, warmup_iterations: 1, warmup_steps: 12, chunk_size: 16}\n"
+         "value: {input: bc_features, hidden: 32, epochs: 3, batch_size: 64, chunk_size: 16}\n"
+         "anchor: {weight: 0.5, decay: 0.9, batch_size: 128}\n"
+         "trpo: {" + trpo + ", entropy_coefficient: 0.01}\n";
 }
 
 }  // namespace socnav::testing

@@ -1,5 +1,9 @@
-# GAIL at the paper's scale (Sec. III-B, Algorithm 1): 300 iterations, each sampling
-# 3 episodes from each of 6 randomly drawn scenario simulations (about 1,000 pairs).
+# GAIL as the paper states it (Sec. III-B, Algorithm 1): a weight-clipped WGAN critic on
+# the depth image (Fig. 5b, RMSprop 5e-5), TRPO, 300 iterations of 3 episodes from each of
+# 6 randomly drawn scenario simulations, a collision cost. What the paper leaves open is
+# chosen here and explained in docs/gail.md: the cost's reference and the collision
+# cost's size (so that neither lingering nor crashing pays), the executed action for the
+# critic, the starting standard deviation and an entropy term, and how best.pt is picked.
 # Start it from a behavior-cloning checkpoint (--bc) trained on the same data set (--data).
 iterations: 300
 seed: 1
@@ -13,19 +17,29 @@ sampling:
   draws: 6
   episodes_per_draw: 3
   horizon_s: 0         # 0: each scenario's time limit, the fixed horizon of every episode
+policy:
+  # TRPO moves the fully connected layers; the convolutional trunk stays BC's. One trunk
+  # pass per iteration then serves TRPO and the value network: 300 iterations in a
+  # fraction of the time (docs/gail.md: speed, and the held-out score of both).
+  train: head
+  # BC's e^-1 (37% of top speed) made 10-40% of the sampled episodes collide
+  initial_std: 0.15
 cost:
-  # added to the normalised critic cost (mean 0, std 1 per step) on contact; the paper's
-  # collision penalty, on the scale of about ten typical steps
-  collision: 10.0
+  # a collision ends the episode and so saves the rest of the horizon's cost (about log 2
+  # per step at the expert's level, 107 over 300 steps discounted): it must cost more
+  collision: 200.0
   gamma: 0.995
   lambda: 0.97
 critic:
   # the paper's Fig. 5b: one feature stream, the desired force, the action, a scalar
+  input: depth
+  lipschitz: clip
+  clip: 0.01
   channels: 16
   hidden: 64
+  optimizer: rmsprop
   learning_rate: 5.0e-5
   rmsprop_alpha: 0.9   # Keras's rho, as InfoGAIL
-  clip: 0.01
   batch_size: 128      # pairs of each side per step
   steps: 5
   warmup_iterations: 10
@@ -40,8 +54,10 @@ trpo:
   backtrack_factor: 0.5
   fvp_every: 5         # Fisher-vector products on every 5th pair, as OpenAI baselines
   chunk_size: 100
+  # without it the standard deviation collapsed (entropy 0.84 -> -1.68 nats in 300 iterations)
+  entropy_coefficient: 0.01
 value:
-  channels: 16
+  input: bc_features   # fully connected layers on BC's trunk features (the paper names no value network)
   hidden: 64
   learning_rate: 1.0e-3
   epochs: 5
@@ -49,5 +65,7 @@ value:
   chunk_size: 32
 evaluation:
   every: 10
-  episodes_per_scenario: 5   # held-out seeds, deterministic: picks best.pt
+  episodes_per_scenario: 10  # held-out seeds, deterministic: picks best.pt
+  min_dist_weight: 0.2       # evaluation_score: a tenth more distance is worth 0.02 ...
+  travel_time_weight: 0.2    # ... and so is a tenth less time
 checkpoint_every: 10

@@ -1,7 +1,6 @@
-# A short GAIL run for the main job: the paper preset with 30 iterations of 4 draws x 2
-# episodes, so that it runs in a few minutes; it shows the machinery, not the paper's result.
+# The main job's GAIL: gail_socnav (socnav's recipe) at a scale that runs in a few minutes.
 # Start it from a behavior-cloning checkpoint (--bc) trained on the same data set (--data).
-iterations: 30
+iterations: 40
 seed: 1
 threads: 2
 world:
@@ -13,24 +12,35 @@ sampling:
   draws: 4
   episodes_per_draw: 2
   horizon_s: 0         # 0: each scenario's time limit, the fixed horizon of every episode
+policy:
+  train: head          # the fully connected layers; the trunk stays BC's (gail_paper says why)
+  initial_std: 0.15    # BC's e^-1 made 10-40% of the sampled episodes collide
 cost:
-  # added to the normalised critic cost (mean 0, std 1 per step) on contact; the paper's
-  # collision penalty, on the scale of about ten typical steps
-  collision: 10.0
+  # a collision ends the episode and so saves the rest of the horizon's cost (about log 2
+  # per step at the expert's level, 107 over 300 steps discounted): it must cost more
+  collision: 200.0
+  # a dense cost for every metre the robot's centre comes closer than 1.2 m to a person's
+  proximity_weight: 1.0
+  proximity_range_m: 1.2
   gamma: 0.995
   lambda: 0.97
 critic:
-  # the paper's Fig. 5b: one feature stream, the desired force, the action, a scalar
-  channels: 16
-  hidden: 64
-  learning_rate: 5.0e-5
-  rmsprop_alpha: 0.9   # Keras's rho, as InfoGAIL
-  clip: 0.01
-  batch_size: 128      # pairs of each side per step
-  steps: 5
+  # fully connected layers on BC's trunk features (which were trained to see people: the
+  # social-force head reads them), the desired force and the executed action, kept
+  # Lipschitz by a gradient penalty (WGAN-GP) instead of clipping
+  input: bc_features
+  lipschitz: gradient_penalty
+  gradient_penalty: 10.0
+  hidden: 128
+  optimizer: adam
+  learning_rate: 1.0e-4
+  adam_beta1: 0.5
+  adam_beta2: 0.9
+  batch_size: 128
+  steps: 10
   warmup_iterations: 3
-  warmup_steps: 50
-  chunk_size: 32
+  warmup_steps: 100
+  chunk_size: 64
 trpo:
   max_kl: 0.01
   damping: 0.1
@@ -38,10 +48,16 @@ trpo:
   cg_tolerance: 1.0e-10
   line_search_steps: 10
   backtrack_factor: 0.5
-  fvp_every: 5         # Fisher-vector products on every 5th pair, as OpenAI baselines
+  fvp_every: 5
   chunk_size: 100
+  entropy_coefficient: 0.01
+anchor:
+  # DAPG: minus BC's loss on expert pairs in TRPO's objective, fading (half-life ~35 iterations)
+  weight: 1.0
+  decay: 0.98
+  batch_size: 512
 value:
-  channels: 16
+  input: bc_features
   hidden: 64
   learning_rate: 1.0e-3
   epochs: 5
@@ -49,5 +65,7 @@ value:
   chunk_size: 32
 evaluation:
   every: 5
-  episodes_per_scenario: 5   # held-out seeds, deterministic: picks best.pt
+  episodes_per_scenario: 5
+  min_dist_weight: 0.2
+  travel_time_weight: 0.2
 checkpoint_every: 5

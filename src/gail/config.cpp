@@ -26,11 +26,26 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
   c.episodes_per_draw = int(s.integer("episodes_per_draw", 1, 100000));
   c.horizon_s = s.number("horizon_s", 0.0, 1e6, c.horizon_s);
   s.reject_unknown_keys();
+  if (n.has("policy")) {
+    const ConfigNode p = n.child("policy");
+    c.train_trunk = p.choice("train", {"all", "head"}, "all") == "all";
+    c.initial_std = p.number("initial_std", 0.0, 10.0, c.initial_std);
+    p.reject_unknown_keys();
+  }
   const ConfigNode cost = n.child("cost");
-  c.collision_cost = cost.number("collision", 0.0, 1e6);
-  c.gamma = cost.number("gamma", 0.0, 1.0);
-  c.lambda = cost.number("lambda", 0.0, 1.0);
+  c.cost.collision = cost.number("collision", 0.0, 1e6);
+  c.cost.proximity_weight = cost.number("proximity_weight", 0.0, 1e6, c.cost.proximity_weight);
+  c.cost.proximity_range_m = cost.number("proximity_range_m", 0.0, 100.0, c.cost.proximity_range_m);
+  c.cost.gamma = cost.number("gamma", 0.0, 1.0);
+  c.cost.lambda = cost.number("lambda", 0.0, 1.0);
   cost.reject_unknown_keys();
+  if (n.has("anchor")) {
+    const ConfigNode a = n.child("anchor");
+    c.anchor_weight = a.number("weight", 0.0, 1e6, c.anchor_weight);
+    c.anchor_decay = a.number("decay", 0.0, 1.0, c.anchor_decay);
+    c.anchor_batch_size = int(a.integer("batch_size", 1, 1000000, c.anchor_batch_size));
+    a.reject_unknown_keys();
+  }
   if (n.has("critic")) {
     const ConfigNode k = n.child("critic");
     c.critic = learn::parse_critic_config(k, c.critic);
@@ -51,6 +66,8 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
     const ConfigNode e = n.child("evaluation");
     c.evaluate_every = int(e.integer("every", 1, 1000000, c.evaluate_every));
     c.evaluation_episodes = int(e.integer("episodes_per_scenario", 1, 10000, c.evaluation_episodes));
+    c.score_min_dist_weight = e.number("min_dist_weight", 0.0, 1e3, c.score_min_dist_weight);
+    c.score_travel_time_weight = e.number("travel_time_weight", 0.0, 1e3, c.score_travel_time_weight);
     e.reject_unknown_keys();
   }
   c.checkpoint_every = int(n.integer("checkpoint_every", 1, 1000000, c.checkpoint_every));
@@ -63,8 +80,11 @@ GailConfig load_gail_config(const std::string& path) {
   return parse_gail_config(read_file(path), path);
 }
 
-double evaluation_score(double success_rate, double collision_rate, double mean_min_dist_m) {
-  return success_rate - collision_rate + 0.01 * (std::isfinite(mean_min_dist_m) ? mean_min_dist_m : 0.0);
+double evaluation_score(double success_rate, double collision_rate, double min_dist_ratio, double travel_time_ratio,
+                        double min_dist_weight, double travel_time_weight) {
+  const auto excess = [](double ratio) { return std::isfinite(ratio) ? ratio - 1.0 : 0.0; };
+  return success_rate - collision_rate + min_dist_weight * excess(min_dist_ratio) -
+         travel_time_weight * excess(travel_time_ratio);
 }
 
 }  // namespace socnav::gail

@@ -1,5 +1,6 @@
 #include "socnav/gail/returns.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "socnav/core/error.h"
@@ -17,23 +18,42 @@ std::pair<double, double> mean_and_std(const std::vector<double>& v) {
   return {mean, std::sqrt(sq / double(v.size()))};
 }
 
+/// A spread at rounding level is no spread: dividing by it would blow rounding up to units.
+bool varies(double mean, double sd) { return sd > 1e-12 * std::max(1.0, std::abs(mean)); }
+
 }  // namespace
 
 std::vector<double> standardized(const std::vector<double>& v) {
   const auto [mean, sd] = mean_and_std(v);
   std::vector<double> out(v.size(), 0.0);
-  // a spread at rounding level is no spread: dividing by it would blow rounding up to units
-  if (!(sd > 1e-12 * std::max(1.0, std::abs(mean)))) return out;
+  if (!varies(mean, sd)) return out;
   for (std::size_t i = 0; i < v.size(); ++i) out[i] = (v[i] - mean) / sd;
   return out;
 }
 
-std::vector<double> step_costs(const std::vector<double>& critic_scores, const std::vector<bool>& collision,
-                               double collision_cost) {
-  if (collision.size() != critic_scores.size()) throw Error("step_costs: one collision flag per score is needed");
-  std::vector<double> cost = standardized(critic_scores);
+ScoreReference score_reference(const std::vector<double>& policy_scores, const std::vector<double>& expert_scores) {
+  std::vector<double> all = policy_scores;
+  all.insert(all.end(), expert_scores.begin(), expert_scores.end());
+  const double expert_mean = mean_and_std(expert_scores).first;
+  const auto [mean, sd] = mean_and_std(all);
+  return {expert_mean, varies(mean, sd) ? sd : 1.0};
+}
+
+std::vector<double> step_costs(const std::vector<double>& critic_scores, const ScoreReference& reference,
+                               const std::vector<bool>& collision, const std::vector<double>& min_dist_m,
+                               const CostConfig& config) {
+  if (collision.size() != critic_scores.size() || min_dist_m.size() != critic_scores.size()) {
+    throw Error("step_costs: one collision flag and one distance per score are needed");
+  }
+  std::vector<double> cost(critic_scores.size());
   for (std::size_t i = 0; i < cost.size(); ++i) {
-    if (collision[i]) cost[i] += collision_cost;
+    const double z = (critic_scores[i] - reference.expert_mean) / reference.scale;
+    // softplus, without overflow for large z
+    cost[i] = z > 30 ? z : std::log1p(std::exp(z));
+    if (collision[i]) cost[i] += config.collision;
+    if (std::isfinite(min_dist_m[i])) {
+      cost[i] += config.proximity_weight * std::max(0.0, config.proximity_range_m - min_dist_m[i]);
+    }
   }
   return cost;
 }

@@ -17,12 +17,14 @@
 #include "socnav/core/rng.h"
 #include "socnav/gail/gail.h"
 #include "socnav/gail/returns.h"
+#include "socnav/gail/samples.h"
 #include "socnav/learn/checkpoint.h"
 #include "socnav/learn/chunked_gradient.h"
 #include "socnav/learn/critic.h"
 #include "socnav/learn/trpo.h"
 #include "socnav/rollout/engine.h"
 #include "socnav/rollout/generator_policy.h"
+#include "socnav/sensors/observation.h"
 
 namespace socnav::gail {
 namespace {
@@ -42,6 +44,7 @@ constexpr std::uint64_t kValueStream = 0x6a110004;
 // (so the number of worker replicas would otherwise shift every later draw)
 constexpr std::uint64_t kCriticInitStream = 0x6a110005;
 constexpr std::uint64_t kValueInitStream = 0x6a110006;
+constexpr std::uint64_t kAnchorStream = 0x6a110007;
 
 /// The policy's social-force head: frozen (gail.h says why).
 const std::vector<std::string> kFrozenHead{"force_hidden.", "force_out."};
@@ -74,7 +77,14 @@ const std::vector<std::pair<const char*, double M::*>>& real_columns() {
       {"eval_min_dist_m", &M::eval_min_dist_m},
       {"eval_score", &M::eval_score},
       {"sampling_communication_s", &M::sampling_communication_s},
-      {"update_communication_s", &M::update_communication_s}};
+      {"update_communication_s", &M::update_communication_s},
+      {"eval_min_dist_ratio", &M::eval_min_dist_ratio},
+      {"eval_travel_time_ratio", &M::eval_travel_time_ratio},
+      {"critic_auc", &M::critic_auc},
+      {"depth_sensitivity", &M::depth_sensitivity},
+      {"action_sensitivity", &M::action_sensitivity},
+      {"anchor_weight", &M::anchor_weight},
+      {"features_s", &M::features_s}};
   return c;
 }
 
@@ -144,19 +154,11 @@ std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::Wo
   return r;
 }
 
-/// The iteration's samples as tensors, and what its episodes did.
-struct Samples {
-  learn::PairTensors pairs;
-  torch::Tensor time_fraction;  // N x 1
-  std::vector<bool> collision, episode_end;
-  int episodes = 0, successes = 0, collisions = 0, timeouts = 0;
-  double min_dist_sum = 0.0;
-  int min_dist_count = 0;
-};
-
+/// What episodes did: outcome counts, closest approaches, travel times of those that
+/// reached the goal.
 struct EpisodeCounts {
-  int episodes = 0, successes = 0, collisions = 0, timeouts = 0, min_dist_count = 0;
-  double min_dist_sum = 0.0;
+  int episodes = 0, successes = 0, collisions = 0, timeouts = 0, min_dist_count = 0, travel_count = 0;
+  double min_dist_sum = 0.0, travel_sum_s = 0.0;
 
   void add(const sim::EpisodeSummary& s) {
     ++episodes;
@@ -164,47 +166,29 @@ struct EpisodeCounts {
     collisions += s.outcome == sim::EpisodeOutcome::Collision;
     timeouts += s.outcome == sim::EpisodeOutcome::Timeout;
     if (std::isfinite(s.min_dist_m)) min_dist_sum += s.min_dist_m, ++min_dist_count;
+    if (s.outcome == sim::EpisodeOutcome::ReachedGoal) travel_sum_s += s.travel_time_s, ++travel_count;
   }
   double rate(int n) const { return episodes > 0 ? double(n) / episodes : kNaN; }
   double mean_min_dist() const { return min_dist_count > 0 ? min_dist_sum / min_dist_count : kNaN; }
+  double mean_travel_time() const { return travel_count > 0 ? travel_sum_s / travel_count : kNaN; }
 };
+
+/// The mean over worlds of value / reference, over the worlds where both are finite.
+double mean_ratio(const std::vector<double>& value, const std::vector<double>& reference) {
+  double sum = 0;
+  int n = 0;
+  for (std::size_t w = 0; w < value.size(); ++w) {
+    const double r = value[w] / reference[w];
+    if (std::isfinite(r)) sum += r, ++n;
+  }
+  return n > 0 ? sum / n : kNaN;
+}
 
 /// Control steps of the fixed horizon of each world.
 std::vector<int> horizon_steps(const std::vector<sim::WorldSpec>& worlds) {
   std::vector<int> h;
   for (const sim::WorldSpec& w : worlds) h.push_back(std::max(1, int(std::lround(sim::episode_timeout_s(w) / w.sim.control_dt_s))));
   return h;
-}
-
-Samples gather(const std::vector<rollout::EpisodeResult>& results, const std::vector<int>& horizon, int height,
-               int width, EpisodeCounts& counts) {
-  std::int64_t n = 0;
-  for (const auto& r : results) n += std::int64_t(r.steps.size());
-  Samples s;
-  const std::int64_t pixels = std::int64_t(height) * width;
-  s.pairs.depth = torch::empty({n, 1, height, width});
-  s.pairs.desired_force = torch::empty({n, 2});
-  s.pairs.action = torch::empty({n, 2});
-  s.time_fraction = torch::empty({n, 1});
-  float* depth = s.pairs.depth.data_ptr<float>();
-  float* desired = s.pairs.desired_force.data_ptr<float>();
-  float* action = s.pairs.action.data_ptr<float>();
-  float* time = s.time_fraction.data_ptr<float>();
-  std::int64_t i = 0;
-  for (const auto& r : results) {
-    counts.add(r.trajectory.summary);
-    const double h = horizon.at(r.request.world);
-    for (std::size_t t = 0; t < r.steps.size(); ++t, ++i) {
-      const rollout::StepRecord& step = r.steps[t];
-      std::memcpy(depth + i * pixels, step.observation.depth.data(), std::size_t(pixels) * sizeof(float));
-      std::memcpy(desired + 2 * i, step.observation.desired_force.data(), 2 * sizeof(float));
-      std::memcpy(action + 2 * i, step.decision.action.data(), 2 * sizeof(float));
-      time[i] = float(double(t) / h);
-      s.collision.push_back(step.collision);
-      s.episode_end.push_back(t + 1 == r.steps.size());
-    }
-  }
-  return s;
 }
 
 std::vector<double> to_vector(const torch::Tensor& t) {
@@ -224,75 +208,226 @@ std::vector<fs::path> run_files_in(const std::string& dir) {
   return found;
 }
 
+/// The generator's trunk features of `depth` (N x 1 x H x W), in chunks on the pool's
+/// workers, without gradients; bit for bit the same for any worker count.
+torch::Tensor trunk_features(learn::Generator& generator, const torch::Tensor& depth, learn::WorkerPool& pool) {
+  constexpr std::int64_t kChunk = 100;
+  const std::int64_t n = depth.size(0);
+  std::vector<torch::Tensor> parts(std::size_t((n + kChunk - 1) / kChunk));
+  pool.run(int(parts.size()), [&](int, int c) {
+    torch::NoGradGuard no_grad;
+    const std::int64_t first = std::int64_t(c) * kChunk;
+    parts[std::size_t(c)] = generator->trunk(depth.narrow(0, first, std::min(kChunk, n - first)));
+  });
+  return parts.empty() ? torch::zeros({0, generator->trunk_size()}) : torch::cat(parts, 0);
+}
+
+/// The probe of what the critic sees (docs/gail.md): per world, the robot at its start's
+/// centre in a frame without people and in frames with one pedestrian facing it 1.2 to
+/// 2.4 m ahead; the action full speed along the desired force, and half of it.
+struct Probe {
+  learn::PairTensors with_person, without_person, half_speed;
+};
+
+Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::SensorConfig& sensors) {
+  sensors::ObservationBuilder observer(sensors);
+  std::vector<float> with_depth, without_depth, desired;
+  auto observe = [&](const sim::WorldSpec& spec, std::vector<float>& out) {
+    sim::World world(spec);
+    world.reset(0);
+    observer.update(world);
+    sensors::Observation o;
+    observer.observe(world, 0, o);
+    out.insert(out.end(), o.depth.begin(), o.depth.end());
+    return o.desired_force;
+  };
+  for (const sim::WorldSpec& w : worlds) {
+    sim::WorldSpec empty = w;
+    sim::PoseSampler& start = empty.scenario.robot.start;
+    for (Interval* i : {&start.x, &start.y, &start.heading_deg}) i->lo = i->hi = 0.5 * (i->lo + i->hi);
+    empty.scenario.pedestrians.clear();
+    empty.scenario.groups.clear();
+    const double heading = start.heading_deg.lo * M_PI / 180.0;
+    const Vec2 at(start.x.lo, start.y.lo), ahead(std::cos(heading), std::sin(heading)), left(-ahead.y(), ahead.x());
+    std::vector<float> frame;
+    const std::array<float, 2> d = observe(empty, frame);
+    for (const double distance_m : {1.2, 1.8, 2.4}) {
+      for (const double lateral_m : {-0.4, 0.0, 0.4}) {
+        sim::WorldSpec one = empty;
+        sim::PedestrianSpawn p;
+        const Vec2 position = at + distance_m * ahead + lateral_m * left;
+        p.start.x = {position.x(), position.x()};
+        p.start.y = {position.y(), position.y()};
+        p.start.heading_deg = {start.heading_deg.lo + 180.0, start.heading_deg.lo + 180.0};
+        p.goal.x = {at.x(), at.x()};
+        p.goal.y = {at.y(), at.y()};
+        p.speed_mps = {1.0, 1.0};
+        one.scenario.pedestrians = {p};
+        observe(one, with_depth);
+        without_depth.insert(without_depth.end(), frame.begin(), frame.end());
+        desired.insert(desired.end(), d.begin(), d.end());
+      }
+    }
+  }
+  const std::int64_t n = std::int64_t(desired.size() / 2);
+  const auto image = [&](std::vector<float>& v) {
+    return torch::from_blob(v.data(), {n, 1, sensors.camera.height_px, sensors.camera.width_px}, torch::kFloat32).clone();
+  };
+  const torch::Tensor force = torch::from_blob(desired.data(), {n, 2}, torch::kFloat32).clone();
+  const torch::Tensor full = force / force.norm(2, 1, true).clamp_min(1e-6);
+  return {{image(with_depth), force, full}, {image(without_depth), force, full}, {image(without_depth), force, 0.5 * full}};
+}
+
+}  // namespace
+
+Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const std::vector<int>& horizon_steps,
+                       int height, int width) {
+  std::int64_t n = 0;
+  for (const auto& r : results) n += std::int64_t(r.steps.size());
+  Samples s;
+  const std::int64_t pixels = std::int64_t(height) * width;
+  s.pairs.image = torch::empty({n, 1, height, width});
+  s.pairs.desired_force = torch::empty({n, 2});
+  s.pairs.action = torch::empty({n, 2});
+  s.drawn_action = torch::empty({n, 2});
+  s.time_fraction = torch::empty({n, 1});
+  float* depth = s.pairs.image.data_ptr<float>();
+  float* desired = s.pairs.desired_force.data_ptr<float>();
+  float* executed = s.pairs.action.data_ptr<float>();
+  float* drawn = s.drawn_action.data_ptr<float>();
+  float* time = s.time_fraction.data_ptr<float>();
+  std::int64_t i = 0;
+  for (const auto& r : results) {
+    const double h = horizon_steps.at(r.request.world);
+    for (std::size_t t = 0; t < r.steps.size(); ++t, ++i) {
+      const rollout::StepRecord& step = r.steps[t];
+      std::memcpy(depth + i * pixels, step.observation.depth.data(), std::size_t(pixels) * sizeof(float));
+      std::memcpy(desired + 2 * i, step.observation.desired_force.data(), 2 * sizeof(float));
+      const rollout::Action a = rollout::executed_action(step.decision.action);
+      std::memcpy(executed + 2 * i, a.data(), 2 * sizeof(float));
+      std::memcpy(drawn + 2 * i, step.decision.action.data(), 2 * sizeof(float));
+      time[i] = float(double(t) / h);
+      s.collision.push_back(step.collision);
+      s.min_dist_m.push_back(step.min_dist_m);
+      s.episode_end.push_back(t + 1 == r.steps.size());
+    }
+  }
+  return s;
+}
+
+namespace {
+
+/// An iteration's samples with what the updates read beside them.
+struct IterationSamples {
+  Samples steps;
+  /// The critic's view (depth or trunk features as its config says) and the value
+  /// network's and TRPO's image input.
+  learn::PairTensors critic_pairs;
+  torch::Tensor value_image, policy_image;
+};
+
 /// Everything a run holds, and one iteration of Algorithm 1.
 class Run {
  public:
-  Run(const GailConfig& c, const GailInputs& in, learn::ExpertPairs expert, const dist::Communicator* ranks)
+  Run(const GailConfig& c, const GailInputs& in, learn::ExpertPairs expert, learn::ExpertPairs held_out,
+      const dist::Communicator* ranks)
       : config_(c),
         ranks_(ranks),
         inputs_(in),
         worlds_(in.worlds),
+        pool_(c.threads),
         expert_(std::move(expert)),
+        held_out_expert_(std::move(held_out)),
         policy_(learn::load_generator(in.bc_checkpoint)),
-        critic_(critic_config(c, in.sensors), c.threads, Rng::derive(c.seed, kCriticInitStream), ranks),
-        value_(learn::make_score_network(value_config(c, in.sensors), Rng::derive(c.seed, kValueInitStream))),
+        bc_(learn::load_generator(in.bc_checkpoint)),
+        critic_(critic_config(c, in.sensors, bc_->trunk_size()), c.threads, Rng::derive(c.seed, kCriticInitStream),
+                ranks),
+        value_(learn::make_score_network(value_config(c, in.sensors, bc_->trunk_size()),
+                                         Rng::derive(c.seed, kValueInitStream))),
         value_optimizer_(value_->parameters(), torch::optim::AdamOptions(c.value.learning_rate)),
         value_gradient_(value_.ptr(), c.threads, c.value.chunk_size, ranks),
         trpo_(learn::GaussianPolicy{policy_.ptr(),
                                     [this](torch::nn::Module& m, const torch::Tensor& rows) {
                                       auto& g = dynamic_cast<learn::GeneratorImpl&>(m);
-                                      return g.forward(current_->pairs.depth.index_select(0, rows),
-                                                       current_->pairs.desired_force.index_select(0, rows))
-                                          .action_mean;
+                                      const torch::Tensor image = current_->policy_image.index_select(0, rows);
+                                      const torch::Tensor desired =
+                                          current_->steps.pairs.desired_force.index_select(0, rows);
+                                      return config_.train_trunk ? g.forward(image, desired).action_mean
+                                                                 : g.action_mean_of_trunk(image, desired);
                                     },
-                                    "log_std", kFrozenHead},
+                                    "log_std", frozen_prefixes(c)},
               c.trpo, c.threads, ranks) {
     if (c.horizon_s > 0) {
       for (sim::WorldSpec& w : worlds_) w.scenario.timeout_s = c.horizon_s;
     }
     horizon_ = horizon_steps(worlds_);
     held_out_ = held_out_requests(worlds_, c.evaluation_episodes, c.seed);
+    bc_->eval();
+    if (uses_features()) {
+      expert_features_ = trunk_features(bc_, expert_.pairs.image, pool_);
+      held_out_features_ = trunk_features(bc_, held_out_expert_.pairs.image, pool_);
+    }
+    probe_ = make_probe(worlds_, in.sensors);
+    if (critic_reads_features()) {
+      for (learn::PairTensors* p : {&probe_.with_person, &probe_.without_person, &probe_.half_speed}) {
+        p->image = trunk_features(bc_, p->image, pool_);
+      }
+    }
   }
 
   learn::Generator& policy() { return policy_; }
   const std::string& fingerprint() const { return expert_.fingerprint; }
   std::int64_t expert_pairs() const { return expert_.pairs.size(); }
 
+  /// The GAIL start's standard deviation (a fresh run only: a resumed one loads its own).
+  void set_initial_std() {
+    if (config_.initial_std <= 0) return;
+    torch::NoGradGuard no_grad;
+    policy_->named_parameters()["log_std"].fill_(std::log(config_.initial_std));
+  }
+
   /// One iteration; nullopt when a stop request cut the sampling short (nothing changed then).
   std::optional<IterationMetrics> iterate(int iteration, const std::function<bool()>& should_stop) {
     const auto start = Clock::now();
     IterationMetrics m;
     m.iteration = iteration;
-    const std::vector<rollout::EpisodeRequest> requests = sampling_requests(worlds_, config_, iteration, held_out_);
-    const auto sampler = rollout::make_generator_policy(policy_, "gail", true);
-    rollout::RolloutOptions ro;
-    ro.threads = config_.threads;
-    ro.keep_steps = true;
-    ro.should_stop = should_stop;
-    ro.ranks = ranks_;
     const double communication_before = communication_s();
-    const auto results = rollout::run_rollouts(worlds_, inputs_.sensors, *sampler, requests, ro);
-    if (results.size() < requests.size()) return std::nullopt;
+    const std::optional<std::vector<rollout::EpisodeResult>> results = sample(iteration, should_stop);
+    if (!results) return std::nullopt;
     EpisodeCounts counts;
-    Samples samples =
-        gather(results, horizon_, inputs_.sensors.camera.height_px, inputs_.sensors.camera.width_px, counts);
-    current_ = &samples;
+    for (const auto& r : *results) counts.add(r.trajectory.summary);
+    IterationSamples samples;
+    samples.steps = gather_samples(*results, horizon_, inputs_.sensors.camera.height_px,
+                                   inputs_.sensors.camera.width_px);
     m.sampling_s = seconds_since(start);
     m.sampling_communication_s = communication_s() - communication_before;
 
     auto t = Clock::now();
-    m.wasserstein = train_critic(samples, iteration);
-    const std::vector<double> scores = to_vector(critic_.score(samples.pairs));
-    m.critic_s = seconds_since(t);
-
-    const std::vector<double> costs = step_costs(scores, samples.collision, config_.collision_cost);
-    std::vector<double> rewards(costs.size());
-    for (std::size_t i = 0; i < costs.size(); ++i) rewards[i] = -costs[i];
-    const Advantages adv = generalized_advantages(rewards, predict_values(samples), samples.episode_end,
-                                                  config_.gamma, config_.lambda);
+    prepare_inputs(samples);
+    m.features_s = seconds_since(t);
+    current_ = &samples;
 
     t = Clock::now();
-    const learn::TrpoStats ts = trpo_.step({samples.pairs.action, to_tensor(standardized(adv.advantages))});
+    m.wasserstein = train_critic(samples.critic_pairs, iteration);
+    const std::vector<double> scores = to_vector(critic_.score(samples.critic_pairs));
+    const torch::Tensor expert_scores = critic_.score(held_out_critic_pairs());
+    const ScoreReference reference = score_reference(scores, to_vector(expert_scores));
+    m.critic_auc = learn::roc_auc(to_tensor(scores), expert_scores);
+    measure_sensitivity(m);
+    m.critic_s = seconds_since(t);
+
+    const Samples& steps = samples.steps;
+    const std::vector<double> costs = step_costs(scores, reference, steps.collision, steps.min_dist_m, config_.cost);
+    std::vector<double> rewards(costs.size());
+    for (std::size_t i = 0; i < costs.size(); ++i) rewards[i] = -costs[i];
+    const Advantages adv = generalized_advantages(rewards, predict_values(samples), steps.episode_end,
+                                                  config_.cost.gamma, config_.cost.lambda);
+
+    t = Clock::now();
+    m.anchor_weight = config_.anchor_weight * std::pow(config_.anchor_decay, double(iteration - 1));
+    learn::TrpoBatch batch{steps.drawn_action, to_tensor(standardized(adv.advantages)), {}};
+    if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(iteration, m.anchor_weight);
+    const learn::TrpoStats ts = trpo_.step(batch);
     m.trpo_s = seconds_since(t);
     t = Clock::now();
     fit_value(samples, adv.returns, iteration);
@@ -319,25 +454,36 @@ class Run {
     m.timeout_rate = counts.rate(counts.timeouts);
     m.mean_min_dist_m = counts.mean_min_dist();
     m.eval_success_rate = m.eval_collision_rate = m.eval_min_dist_m = m.eval_score = kNaN;
+    m.eval_min_dist_ratio = m.eval_travel_time_ratio = kNaN;
     m.total_s = seconds_since(start);
     return m;
   }
 
-  /// The deterministic policy on the held-out seeds: fills the eval_* fields of `m`.
+  /// The deterministic policy on the held-out seeds: fills the eval_* fields of `m`. The
+  /// first call (the BC start) sets the reference of the ratios.
   void evaluate(IterationMetrics& m) {
     const auto start = Clock::now();
     const auto driver = rollout::make_generator_policy(policy_, "gail", false);
     rollout::RolloutOptions ro;
     ro.threads = config_.threads;
     ro.ranks = ranks_;
-    EpisodeCounts counts;
+    EpisodeCounts all;
+    std::vector<EpisodeCounts> per_world(worlds_.size());
     for (const auto& r : rollout::run_rollouts(worlds_, inputs_.sensors, *driver, held_out_, ro)) {
-      counts.add(r.trajectory.summary);
+      all.add(r.trajectory.summary);
+      per_world[r.request.world].add(r.trajectory.summary);
     }
-    m.eval_success_rate = counts.rate(counts.successes);
-    m.eval_collision_rate = counts.rate(counts.collisions);
-    m.eval_min_dist_m = counts.mean_min_dist();
-    m.eval_score = evaluation_score(m.eval_success_rate, m.eval_collision_rate, m.eval_min_dist_m);
+    std::vector<double> min_dist, travel;
+    for (const EpisodeCounts& w : per_world) min_dist.push_back(w.mean_min_dist()), travel.push_back(w.mean_travel_time());
+    if (reference_min_dist_.empty()) reference_min_dist_ = min_dist, reference_travel_ = travel;
+    m.eval_success_rate = all.rate(all.successes);
+    m.eval_collision_rate = all.rate(all.collisions);
+    m.eval_min_dist_m = all.mean_min_dist();
+    m.eval_min_dist_ratio = mean_ratio(min_dist, reference_min_dist_);
+    m.eval_travel_time_ratio = mean_ratio(travel, reference_travel_);
+    m.eval_score = evaluation_score(m.eval_success_rate, m.eval_collision_rate, m.eval_min_dist_ratio,
+                                    m.eval_travel_time_ratio, config_.score_min_dist_weight,
+                                    config_.score_travel_time_weight);
     m.total_s += seconds_since(start);
   }
 
@@ -374,52 +520,127 @@ class Run {
   }
 
  private:
-  static learn::CriticConfig critic_config(const GailConfig& c, const sensors::SensorConfig& s) {
+  static std::vector<std::string> frozen_prefixes(const GailConfig& c) {
+    std::vector<std::string> frozen = kFrozenHead;
+    if (!c.train_trunk) {
+      for (const std::string& p : learn::GeneratorImpl::trunk_prefixes()) frozen.push_back(p);
+    }
+    return frozen;
+  }
+  static learn::CriticConfig critic_config(const GailConfig& c, const sensors::SensorConfig& s, int features) {
     learn::CriticConfig k = c.critic;
     k.network.height_px = s.camera.height_px;
     k.network.width_px = s.camera.width_px;
     k.network.merged_inputs = 2;
+    k.network.feature_size = k.input == learn::ImageInput::BcFeatures ? features : 0;
     return k;
   }
-  static learn::ScoreNetworkConfig value_config(const GailConfig& c, const sensors::SensorConfig& s) {
+  static learn::ScoreNetworkConfig value_config(const GailConfig& c, const sensors::SensorConfig& s, int features) {
     learn::ScoreNetworkConfig v = c.value.network;
     v.height_px = s.camera.height_px;
     v.width_px = s.camera.width_px;
     v.merged_inputs = 1;
+    v.feature_size = c.value.input == learn::ImageInput::BcFeatures ? features : 0;
     return v;
   }
 
-  double train_critic(const Samples& s, int iteration) {
+  bool critic_reads_features() const { return config_.critic.input == learn::ImageInput::BcFeatures; }
+  bool value_reads_features() const { return config_.value.input == learn::ImageInput::BcFeatures; }
+  bool uses_features() const { return critic_reads_features() || value_reads_features() || !config_.train_trunk; }
+
+  std::optional<std::vector<rollout::EpisodeResult>> sample(int iteration, const std::function<bool()>& should_stop) {
+    const std::vector<rollout::EpisodeRequest> requests = sampling_requests(worlds_, config_, iteration, held_out_);
+    const auto sampler = rollout::make_generator_policy(policy_, "gail", true);
+    rollout::RolloutOptions ro;
+    ro.threads = config_.threads;
+    ro.keep_steps = true;
+    ro.should_stop = should_stop;
+    ro.ranks = ranks_;
+    std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds_, inputs_.sensors, *sampler, requests, ro);
+    if (results.size() < requests.size()) return std::nullopt;
+    return results;
+  }
+
+  /// One pass of the BC trunk over the samples when a part reads its features.
+  void prepare_inputs(IterationSamples& s) const {
+    torch::Tensor features;
+    if (uses_features()) features = trunk_features(bc_, s.steps.pairs.image, pool_);
+    s.critic_pairs = s.steps.pairs;
+    if (critic_reads_features()) s.critic_pairs.image = features;
+    s.value_image = value_reads_features() ? features : s.steps.pairs.image;
+    s.policy_image = config_.train_trunk ? s.steps.pairs.image : features;
+  }
+
+  learn::PairTensors expert_critic_pairs() const {
+    learn::PairTensors p = expert_.pairs;
+    if (critic_reads_features()) p.image = expert_features_;
+    return p;
+  }
+  learn::PairTensors held_out_critic_pairs() const {
+    learn::PairTensors p = held_out_expert_.pairs;
+    if (critic_reads_features()) p.image = held_out_features_;
+    return p;
+  }
+
+  double train_critic(const learn::PairTensors& policy_pairs, int iteration) {
     const learn::CriticConfig& k = config_.critic;
     const int steps = iteration <= k.warmup_iterations ? k.warmup_steps : k.steps;
     Rng rng(Rng::derive(Rng::derive(config_.seed, kCriticStream), std::uint64_t(iteration)));
-    const std::int64_t np = s.pairs.size(), ne = expert_.pairs.size();
+    const learn::PairTensors expert = expert_critic_pairs();
+    const std::int64_t np = policy_pairs.size(), ne = expert.size();
     double w = kNaN;
     for (int step = 0; step < steps; ++step) {
       std::vector<std::int64_t> p(static_cast<std::size_t>(k.batch_size)), e(static_cast<std::size_t>(k.batch_size));
+      std::vector<float> mix(static_cast<std::size_t>(k.batch_size));
       for (auto& i : p) i = std::int64_t(rng.below(std::uint64_t(np)));
       for (auto& i : e) i = std::int64_t(rng.below(std::uint64_t(ne)));
-      w = critic_.step(s.pairs.rows(torch::tensor(p)), expert_.pairs.rows(torch::tensor(e)));
+      for (auto& x : mix) x = float(rng.uniform());
+      w = critic_.step(policy_pairs.rows(torch::tensor(p)), expert.rows(torch::tensor(e)), torch::tensor(mix));
     }
     return w;
   }
 
-  std::vector<double> predict_values(const Samples& s) {
+  /// The probe's mean score changes: a pedestrian added, the action halved.
+  void measure_sensitivity(IterationMetrics& m) {
+    const torch::Tensor base = critic_.score(probe_.without_person);
+    m.depth_sensitivity = (critic_.score(probe_.with_person) - base).abs().mean().item<double>();
+    m.action_sensitivity = (critic_.score(probe_.half_speed) - base).abs().mean().item<double>();
+  }
+
+  /// DAPG's term: minus the mean squared error of the policy's mean action on expert
+  /// training pairs drawn for this iteration, times `weight`.
+  std::function<torch::Tensor(torch::nn::Module&)> anchor_objective(int iteration, double weight) {
+    Rng rng(Rng::derive(Rng::derive(config_.seed, kAnchorStream), std::uint64_t(iteration)));
+    std::vector<std::int64_t> rows(static_cast<std::size_t>(config_.anchor_batch_size));
+    for (auto& i : rows) i = std::int64_t(rng.below(std::uint64_t(expert_.pairs.size())));
+    const torch::Tensor index = torch::tensor(rows);
+    const torch::Tensor image = (config_.train_trunk ? expert_.pairs.image : expert_features_).index_select(0, index);
+    const torch::Tensor desired = expert_.pairs.desired_force.index_select(0, index);
+    const torch::Tensor action = expert_.pairs.action.index_select(0, index);
+    const bool whole = config_.train_trunk;
+    return [=](torch::nn::Module& m) {
+      auto& g = dynamic_cast<learn::GeneratorImpl&>(m);
+      const torch::Tensor mean = whole ? g.forward(image, desired).action_mean : g.action_mean_of_trunk(image, desired);
+      return -weight * (mean - action).pow(2).sum(1).mean();
+    };
+  }
+
+  std::vector<double> predict_values(const IterationSamples& s) {
     torch::NoGradGuard no_grad;
     std::vector<torch::Tensor> parts;
-    const std::int64_t n = s.pairs.size(), chunk = 200;
+    const std::int64_t n = s.steps.pairs.size(), chunk = 200;
     for (std::int64_t first = 0; first < n; first += chunk) {
       const std::int64_t count = std::min(chunk, n - first);
-      parts.push_back(value_->forward(s.pairs.depth.narrow(0, first, count),
-                                      s.pairs.desired_force.narrow(0, first, count),
-                                      s.time_fraction.narrow(0, first, count)));
+      parts.push_back(value_->forward(s.value_image.narrow(0, first, count),
+                                      s.steps.pairs.desired_force.narrow(0, first, count),
+                                      s.steps.time_fraction.narrow(0, first, count)));
     }
     return to_vector(torch::cat(parts, 0));
   }
 
-  void fit_value(const Samples& s, const std::vector<double>& returns, int iteration) {
+  void fit_value(const IterationSamples& s, const std::vector<double>& returns, int iteration) {
     const torch::Tensor target = to_tensor(returns);
-    const std::int64_t n = s.pairs.size();
+    const std::int64_t n = s.steps.pairs.size();
     const learn::ValueConfig& v = config_.value;
     for (int epoch = 0; epoch < v.epochs; ++epoch) {
       Rng rng(Rng::derive(Rng::derive(Rng::derive(config_.seed, kValueStream), std::uint64_t(iteration)),
@@ -430,13 +651,13 @@ class Run {
       for (std::int64_t first = 0; first < n; first += v.batch_size) {
         const std::int64_t count = std::min<std::int64_t>(v.batch_size, n - first);
         const torch::Tensor rows = torch::tensor(std::vector<std::int64_t>(order.begin() + first, order.begin() + first + count));
-        const torch::Tensor depth = s.pairs.depth.index_select(0, rows);
-        const torch::Tensor desired = s.pairs.desired_force.index_select(0, rows);
-        const torch::Tensor time = s.time_fraction.index_select(0, rows);
+        const torch::Tensor image = s.value_image.index_select(0, rows);
+        const torch::Tensor desired = s.steps.pairs.desired_force.index_select(0, rows);
+        const torch::Tensor time = s.steps.time_fraction.index_select(0, rows);
         const torch::Tensor y = target.index_select(0, rows);
         value_gradient_.backward(count, [&](torch::nn::Module& replica, std::int64_t f, std::int64_t c) {
           auto& net = dynamic_cast<learn::ScoreNetworkImpl&>(replica);
-          const torch::Tensor pred = net.forward(depth.narrow(0, f, c), desired.narrow(0, f, c), time.narrow(0, f, c));
+          const torch::Tensor pred = net.forward(image.narrow(0, f, c), desired.narrow(0, f, c), time.narrow(0, f, c));
           return std::vector<torch::Tensor>{torch::mse_loss(pred, y.narrow(0, f, c))};
         });
         value_optimizer_.step();
@@ -450,8 +671,12 @@ class Run {
   const dist::Communicator* ranks_;
   const GailInputs& inputs_;
   std::vector<sim::WorldSpec> worlds_;
-  learn::ExpertPairs expert_;
+  mutable learn::WorkerPool pool_;
+  learn::ExpertPairs expert_, held_out_expert_;
   learn::Generator policy_;
+  /// The BC start, never trained: its trunk gives the features the config asks for.
+  mutable learn::Generator bc_;
+  torch::Tensor expert_features_, held_out_features_;
   learn::WassersteinCritic critic_;
   learn::ScoreNetwork value_;
   torch::optim::Adam value_optimizer_;
@@ -459,7 +684,10 @@ class Run {
   learn::Trpo trpo_;
   std::vector<int> horizon_;
   std::vector<rollout::EpisodeRequest> held_out_;
-  const Samples* current_ = nullptr;
+  Probe probe_;
+  /// The BC start's held-out means per world: the ratios' reference.
+  std::vector<double> reference_min_dist_, reference_travel_;
+  const IterationSamples* current_ = nullptr;
 };
 
 /// A file of rank 0 on every rank: the others receive its bytes into a temporary file
@@ -495,6 +723,7 @@ class SharedFile {
 };
 
 void check_inputs(const GailConfig& c, const GailInputs& in, const learn::ExpertPairs& expert) {
+  // (the held-out split has the training split's frame size: one data set)
   if (in.worlds.empty()) throw Error("train-gail: no scenarios to sample from");
   const auto& cam = in.sensors.camera;
   const learn::GeneratorConfig g = learn::read_checkpoint_meta(in.bc_checkpoint).model;
@@ -509,6 +738,16 @@ void check_inputs(const GailConfig& c, const GailInputs& in, const learn::Expert
                 std::to_string(cam.width_px) + " x " + std::to_string(cam.height_px));
   }
   if (c.evaluate_every < 1 || c.checkpoint_every < 1) throw Error("train-gail: evaluate_every and checkpoint_every must be positive");
+}
+
+/// The held-out split: the critic's scores of it place the expert's level and its AUC.
+learn::ExpertPairs load_held_out_pairs(const std::string& data) {
+  try {
+    return learn::load_expert_pairs(data, true);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) +
+                ": GAIL measures its critic against the expert's held-out pairs (collect with eval_pairs > 0)");
+  }
 }
 
 }  // namespace
@@ -555,7 +794,8 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
   check_input_file(inputs.bc_checkpoint, "the behavior-cloning checkpoint");
   learn::ExpertPairs expert = learn::load_expert_pairs(inputs.data);
   check_inputs(config, inputs, expert);
-  Run run(config, inputs, std::move(expert), ranks);
+  learn::ExpertPairs held_out = load_held_out_pairs(inputs.data);
+  Run run(config, inputs, std::move(expert), std::move(held_out), ranks);
 
   GailSummary summary;
   learn::CheckpointMeta meta;
@@ -563,6 +803,13 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
   meta.config = config.source;
   meta.data_fingerprint = run.fingerprint();
   meta.model = run.policy()->config();
+  // the BC start is the one to beat and the reference of the ratios: iteration 0 of the
+  // held-out evaluation (deterministic, so a resumed run measures it again alike)
+  IterationMetrics start;
+  start.wasserstein = start.critic_score = start.mean_cost = start.kl = start.entropy = start.surrogate_gain = kNaN;
+  start.success_rate = start.collision_rate = start.timeout_rate = start.mean_min_dist_m = kNaN;
+  start.critic_auc = start.depth_sensitivity = start.action_sensitivity = start.anchor_weight = kNaN;
+  run.evaluate(start);
   int done = 0;
   if (options.resume) {
     const SharedFile shared(ranks, last);
@@ -593,15 +840,15 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
     if (root) run.save(last, meta, true);
   };
   if (done == 0) {
-    // the BC start is the one to beat: iteration 0 of the held-out evaluation
-    IterationMetrics start;
-    start.wasserstein = start.critic_score = start.mean_cost = start.kl = start.entropy = start.surrogate_gain = kNaN;
-    start.success_rate = start.collision_rate = start.timeout_rate = start.mean_min_dist_m = kNaN;
-    run.evaluate(start);
+    run.set_initial_std();
+    summary.history.push_back(start);
     summary.best_iteration = 0;
     summary.best_score = start.eval_score;
     meta.best_eval = start.eval_score;
-    if (root) run.save(best, meta, false);
+    if (root) {
+      run.save(best, meta, false);
+      write_gail_metrics_csv(out_dir + "/metrics.csv", summary.history);
+    }
   }
   const auto started = Clock::now();
   int ran = 0;

@@ -73,13 +73,35 @@ void GeneratorImpl::reset() {
   log_std_ = register_parameter("log_std", torch::full({2}, c.initial_log_std));
 }
 
-GeneratorOutput GeneratorImpl::forward(const torch::Tensor& depth, const torch::Tensor& desired_force) {
+torch::Tensor GeneratorImpl::trunk(const torch::Tensor& depth) {
   const torch::Tensor x = torch::relu(convolve(stem_, depth / config_.max_depth_m));
   const torch::Tensor deep = convolve(deep3_, torch::relu(convolve(deep2_, torch::relu(convolve(deep1_, x)))));
   const torch::Tensor shallow = convolve(shallow2_, torch::relu(convolve(shallow1_, x)));
-  const torch::Tensor merged = torch::relu(convolve(merge_, torch::relu(deep + shallow + convolve(skip_, x))));
-  const torch::Tensor image = torch::relu(image_fc_(merged.flatten(1)));
-  const torch::Tensor joint = torch::relu(joint_fc_(torch::cat({image, desired_force}, 1)));
+  return torch::relu(convolve(merge_, torch::relu(deep + shallow + convolve(skip_, x)))).flatten(1);
+}
+
+int GeneratorImpl::trunk_size() const {
+  const Sizes s = sizes_of(config_);
+  return config_.stream_channels * s.merge_h * s.merge_w;
+}
+
+std::vector<std::string> GeneratorImpl::trunk_prefixes() {
+  return {"stem.", "deep1.", "deep2.", "deep3.", "shallow1.", "shallow2.", "skip.", "merge."};
+}
+
+namespace {
+torch::Tensor joint_features(torch::nn::Linear& image_fc, torch::nn::Linear& joint_fc, const torch::Tensor& trunk,
+                             const torch::Tensor& desired_force) {
+  return torch::relu(joint_fc(torch::cat({torch::relu(image_fc(trunk)), desired_force}, 1)));
+}
+}  // namespace
+
+torch::Tensor GeneratorImpl::action_mean_of_trunk(const torch::Tensor& trunk_features, const torch::Tensor& desired_force) {
+  return action_out_(torch::relu(action_hidden_(joint_features(image_fc_, joint_fc_, trunk_features, desired_force))));
+}
+
+GeneratorOutput GeneratorImpl::forward(const torch::Tensor& depth, const torch::Tensor& desired_force) {
+  const torch::Tensor joint = joint_features(image_fc_, joint_fc_, trunk(depth), desired_force);
   return {action_out_(torch::relu(action_hidden_(joint))), force_out_(torch::relu(force_hidden_(joint)))};
 }
 

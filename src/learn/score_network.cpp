@@ -11,6 +11,7 @@ void ScoreNetworkConfig::validate(const std::string& prefix) const {
   if (channels < 1 || channels > 512) bad("channels", "must be in [1, 512]");
   if (hidden < 2 || hidden > 4096) bad("hidden", "must be in [2, 4096]");
   if (merged_inputs < 1) bad("merged_inputs", "must be at least 1");
+  if (feature_size < 0) bad("feature_size", "must not be negative");
   if (!(max_depth_m > 0)) bad("max_depth_m", "must be positive");
 }
 
@@ -32,22 +33,29 @@ ScoreNetworkImpl::ScoreNetworkImpl(const ScoreNetworkConfig& config) : config_(c
 
 void ScoreNetworkImpl::reset() {
   const ScoreNetworkConfig& c = config_;
-  const int h = conv_out(conv_out(conv_out(c.height_px, 5, 2), 3, 2), 3, 2);
-  const int w = conv_out(conv_out(conv_out(c.width_px, 5, 2), 3, 2), 3, 2);
-  conv1_ = register_module("conv1", conv(1, c.channels, 5, 2));
-  conv2_ = register_module("conv2", conv(c.channels, c.channels, 3, 2));
-  conv3_ = register_module("conv3", conv(c.channels, c.channels, 3, 2));
-  image_fc_ = register_module("image_fc", torch::nn::Linear(c.channels * h * w, c.hidden));
+  int image_inputs = c.feature_size;
+  if (c.feature_size == 0) {
+    const int h = conv_out(conv_out(conv_out(c.height_px, 5, 2), 3, 2), 3, 2);
+    const int w = conv_out(conv_out(conv_out(c.width_px, 5, 2), 3, 2), 3, 2);
+    conv1_ = register_module("conv1", conv(1, c.channels, 5, 2));
+    conv2_ = register_module("conv2", conv(c.channels, c.channels, 3, 2));
+    conv3_ = register_module("conv3", conv(c.channels, c.channels, 3, 2));
+    image_inputs = c.channels * h * w;
+  }
+  image_fc_ = register_module("image_fc", torch::nn::Linear(image_inputs, c.hidden));
   state_fc_ = register_module("state_fc", torch::nn::Linear(c.hidden + 2, c.hidden));
   merged_fc_ = register_module("merged_fc", torch::nn::Linear(c.hidden + c.merged_inputs, c.hidden));
   out_ = register_module("out", torch::nn::Linear(c.hidden, 1));
 }
 
-torch::Tensor ScoreNetworkImpl::forward(const torch::Tensor& depth, const torch::Tensor& desired_force,
+torch::Tensor ScoreNetworkImpl::forward(const torch::Tensor& image_input, const torch::Tensor& desired_force,
                                         const torch::Tensor& merged) {
-  torch::Tensor x = torch::relu(convolve(conv1_, depth / config_.max_depth_m));
-  x = torch::relu(convolve(conv3_, torch::relu(convolve(conv2_, x))));
-  const torch::Tensor image = torch::relu(image_fc_(x.flatten(1)));
+  torch::Tensor x = image_input;
+  if (config_.feature_size == 0) {
+    x = torch::relu(convolve(conv1_, image_input / config_.max_depth_m));
+    x = torch::relu(convolve(conv3_, torch::relu(convolve(conv2_, x)))).flatten(1);
+  }
+  const torch::Tensor image = torch::relu(image_fc_(x));
   const torch::Tensor state = torch::relu(state_fc_(torch::cat({image, desired_force}, 1)));
   return out_(torch::relu(merged_fc_(torch::cat({state, merged}, 1)))).squeeze(1);
 }

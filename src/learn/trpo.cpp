@@ -37,6 +37,7 @@ TrpoConfig parse_trpo_config(const ConfigNode& n) {
   c.backtrack_factor = n.number("backtrack_factor", 0.01, 0.99, c.backtrack_factor);
   c.fvp_every = int(n.integer("fvp_every", 1, 1000, c.fvp_every));
   c.chunk_size = int(n.integer("chunk_size", 1, 100000, c.chunk_size));
+  c.entropy_coefficient = n.number("entropy_coefficient", 0.0, 10.0, c.entropy_coefficient);
   return c;
 }
 
@@ -88,7 +89,7 @@ struct Trpo::Impl {
   // the update being prepared
   TrpoBatch batch;
   std::int64_t n = 0;
-  double old_gain = 0.0;
+  double old_gain = 0.0, old_extra = 0.0;
   torch::Tensor old_mean, old_log_std, old_log_prob, old_flat;
   std::vector<FvpChunk> fvp_chunks;
   std::vector<int> fvp_owned;  ///< the chunks whose graphs this rank holds
@@ -159,6 +160,14 @@ struct Trpo::Impl {
 
   torch::Tensor log_std_of(torch::nn::Module& m) const { return m.named_parameters()[policy.log_std_name]; }
 
+  /// The parts of the objective that do not ratio the batch: beta * entropy (the log
+  /// standard deviations' sum, up to a constant) and the extra objective, of the policy itself.
+  torch::Tensor unbatched_objective() {
+    torch::Tensor o = config.entropy_coefficient * log_std_of(*policy.module).sum();
+    if (batch.extra_objective) o = o + batch.extra_objective(*policy.module);
+    return o;
+  }
+
   void build_fvp_graphs() {
     fvp_chunks.clear();
     const torch::Tensor sub = torch::arange(0, n, config.fvp_every, torch::kLong);
@@ -226,6 +235,7 @@ void Trpo::prepare(const TrpoBatch& batch) {
   m.old_log_std = m.log_std_of(*m.policy.module).detach().clone();
   m.old_log_prob = gaussian_log_prob(batch.actions, m.old_mean, m.old_log_std);
   m.old_gain = batch.advantages.to(torch::kDouble).mean().item<double>();
+  m.old_extra = m.unbatched_objective().item<double>();
   m.old_flat = flat_parameters();
   m.build_fvp_graphs();
   m.fvp_products = 0;
@@ -245,7 +255,10 @@ torch::Tensor Trpo::surrogate_gradient() {
   });
   torch::Tensor g = flat[0].at(0);
   for (std::size_t c = 1; c < flat.size(); ++c) g = g + flat[c].at(0);
-  return g;
+  const torch::AutoGradMode grad(true);
+  return g + m.flatten(torch::autograd::grad({m.unbatched_objective()}, m.optimised(*m.policy.module), {}, false,
+                                             false, true),
+                       {});
 }
 
 torch::Tensor Trpo::fisher_vector_product(const torch::Tensor& v) {
@@ -306,7 +319,8 @@ std::pair<double, double> Trpo::kl_and_gain() {
     const double* v = part.at(0).data_ptr<double>();
     kl += v[0], gain += v[1];
   }
-  return {kl, gain - m.old_gain};
+  torch::NoGradGuard no_grad;
+  return {kl, gain - m.old_gain + m.unbatched_objective().item<double>() - m.old_extra};
 }
 
 TrpoStats Trpo::line_search(const torch::Tensor& full_step, double expected_gain) {

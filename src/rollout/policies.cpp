@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 
 #include "socnav/rollout/generator_policy.h"
@@ -36,8 +37,16 @@ class StraightPolicy : public Policy {
 
 }  // namespace
 
+Action executed_action(const Action& action) {
+  const double x = action[0], y = action[1], norm = std::hypot(x, y);
+  if (!std::isfinite(norm)) return {0.0f, 0.0f};
+  if (norm <= 1.0) return action;
+  return {float(x / norm), float(y / norm)};
+}
+
 sim::VelocityCommand to_command(const Action& action, const sim::PlatformSpec& platform) {
-  return {double(action[0]) * platform.max_speed_mps, double(action[1]) * platform.max_speed_mps};
+  const Action a = executed_action(action);
+  return {double(a[0]) * platform.max_speed_mps, double(a[1]) * platform.max_speed_mps};
 }
 
 std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions& options) {

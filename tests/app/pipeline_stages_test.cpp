@@ -102,7 +102,8 @@ TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
   gail_iterations_ = 10;  // long enough to be caught in the middle
   write_presets();
   const std::string out = path("killed");
-  // start the pipeline in the background and kill it hard once GAIL has written an iteration
+  // start the pipeline in the background and kill it hard once GAIL has written its
+  // first checkpoint
   FILE* p = popen(("sh -c '" + std::string(SOCNAV_BINARY) + " pipeline --preset " + path("tiny.yaml") + " --out " +
                    out + " > " + path("killed.log") + " 2>&1 & echo $!'")
                       .c_str(),
@@ -111,10 +112,10 @@ TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
   ASSERT_EQ(fscanf(p, "%d", &pid), 1);
   pclose(p);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
-  while (!fs::exists(fs::path(out) / "gail" / "metrics.csv") && std::chrono::steady_clock::now() < deadline) {
+  while (!fs::exists(fs::path(out) / "gail" / "last.pt") && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  ASSERT_TRUE(fs::exists(fs::path(out) / "gail" / "metrics.csv")) << socnav::read_file(path("killed.log"));
+  ASSERT_TRUE(fs::exists(fs::path(out) / "gail" / "last.pt")) << socnav::read_file(path("killed.log"));
   kill(pid, SIGKILL);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_FALSE(fs::exists(fs::path(out) / "report.html"));

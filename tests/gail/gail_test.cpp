@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <unistd.h>
 
@@ -27,18 +28,29 @@ namespace {
 namespace fs = std::filesystem;
 using socnav::testing::error_of;
 
-TEST(Returns, CostsAreTheNormalisedScorePlusTheCollisionCost) {
-  // scores 1, 2, 3: mean 2, population standard deviation sqrt(2/3)
-  const std::vector<double> c = step_costs({1, 2, 3}, {false, false, true}, 10.0);
-  const double sd = std::sqrt(2.0 / 3.0);
-  EXPECT_NEAR(c[0], -1 / sd, 1e-12);
-  EXPECT_NEAR(c[1], 0.0, 1e-12);
-  EXPECT_NEAR(c[2], 1 / sd + 10.0, 1e-12);
-  // a score's offset and scale mean nothing
-  const std::vector<double> shifted = step_costs({-7.5, -5, -2.5}, {false, false, true}, 10.0);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(shifted[std::size_t(i)], c[std::size_t(i)], 1e-12);
-  // scores that do not vary cost nothing, whatever their value
-  for (const double v : step_costs({4, 4, 4}, {false, false, false}, 10.0)) EXPECT_EQ(v, 0.0);
+TEST(Returns, TheReferenceIsTheExpertMeanAndThePooledSpread) {
+  // policy 1, 3 and expert 0, 2: the expert's mean 1; all four: mean 1.5, variance 1.25
+  const ScoreReference r = score_reference({1, 3}, {0, 2});
+  EXPECT_NEAR(r.expert_mean, 1.0, 1e-12);
+  EXPECT_NEAR(r.scale, std::sqrt(1.25), 1e-12);
+  // scores that do not vary: no spread to divide by
+  EXPECT_EQ(score_reference({4, 4}, {4}).scale, 1.0);
+}
+
+TEST(Returns, CostsAreSoftplusOfTheScoreAboveTheExpertPlusCollisionAndProximity) {
+  CostConfig c;
+  c.collision = 100;
+  c.proximity_weight = 3;
+  c.proximity_range_m = 1.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  // (score - 2) / 0.5: -2, 0, 4
+  const std::vector<double> cost = step_costs({1, 2, 4}, {2.0, 0.5}, {false, false, true}, {inf, 0.6, 2.0}, c);
+  EXPECT_NEAR(cost[0], std::log(1 + std::exp(-2.0)), 1e-12);   // 0.1269: more expert-like than the expert, still > 0
+  EXPECT_NEAR(cost[1], std::log(2.0) + 3 * 0.4, 1e-12);        // the expert's level, 0.4 m inside the range
+  EXPECT_NEAR(cost[2], std::log(1 + std::exp(4.0)) + 100, 1e-12);  // a collision, out of the range
+  // a score's offset and scale mean nothing once referenced
+  const std::vector<double> moved = step_costs({-9, -5, 3}, {-5.0, 2.0}, {false, false, true}, {inf, 0.6, 2.0}, c);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(moved[std::size_t(i)], cost[std::size_t(i)], 1e-12);
 }
 
 TEST(Returns, AdvantagesAreHandComputedGae) {
@@ -57,19 +69,47 @@ TEST(Returns, AdvantagesAreHandComputedGae) {
   for (std::size_t i = 0; i < r.size(); ++i) EXPECT_NEAR(a.returns[i], a.advantages[i] + v[i], 1e-12);
 }
 
-TEST(Returns, EndingEarlyIsNeitherRewardedNorPunishedBeyondTheCollisionCost) {
-  // every step scored alike: a 3-step episode that reaches its goal, a 6-step one that
-  // times out, and a 2-step one that ends in a collision
-  const std::vector<bool> collision{false, false, false, false, false, false, false, false, false, false, true};
-  const std::vector<bool> end{false, false, true, false, false, false, false, false, true, false, true};
-  const std::vector<double> cost = step_costs(std::vector<double>(11, 0.37), collision, 10.0);
+/// The discounted return from each episode's first step (lambda = 1, zero values).
+std::vector<double> episode_returns(const std::vector<double>& cost, const std::vector<bool>& end, double gamma) {
   std::vector<double> reward(cost.size());
   for (std::size_t i = 0; i < cost.size(); ++i) reward[i] = -cost[i];
-  // lambda = 1 and zero values: advantages are the discounted returns
-  const Advantages a = generalized_advantages(reward, std::vector<double>(11, 0.0), end, 0.99, 1.0);
-  EXPECT_EQ(a.returns[0], 0.0);  // the short episode at its goal
-  EXPECT_EQ(a.returns[3], 0.0);  // the long one
-  EXPECT_NEAR(a.returns[9], -10.0 * 0.99, 1e-12);  // the collision: its explicit cost, once
+  const Advantages a = generalized_advantages(reward, std::vector<double>(cost.size(), 0.0), end, gamma, 1.0);
+  std::vector<double> first{a.returns[0]};
+  for (std::size_t i = 0; i + 1 < end.size(); ++i) {
+    if (end[i]) first.push_back(a.returns[i + 1]);
+  }
+  return first;
+}
+
+TEST(Returns, ReachingTheGoalOutReturnsCirclingInExpertLikeStatesForTheWholeHorizon) {
+  // A reaches its goal after 30 steps that score about the expert's level; B circles for
+  // the rest of a 100-step horizon in states that score a little below it (more
+  // expert-like than the expert's average), as the paper run's policy did near its goal
+  const std::vector<double> expert{-1.0, -0.5, 0.0, 0.5, 1.0};
+  std::vector<double> scores;
+  for (int t = 0; t < 30; ++t) scores.push_back(0.1 + 0.3 * std::sin(double(t)));
+  for (int t = 0; t < 100; ++t) scores.push_back(-0.2 + 0.3 * std::sin(1.3 * t));
+  std::vector<bool> end(130, false), collision(130, false);
+  end[29] = end[129] = true;
+  const std::vector<double> far(130, std::numeric_limits<double>::infinity());
+  CostConfig c;
+  const std::vector<double> r = episode_returns(step_costs(scores, score_reference(scores, expert), collision, far, c),
+                                                end, c.gamma);
+  EXPECT_GT(r[0], r[1]) << "reaching the goal " << r[0] << ", circling " << r[1];
+  // what centring the score per batch did with an absorbing state of cost 0: it paid B
+  // for every step and A's steps cost, so circling won
+  const std::vector<double> centred = episode_returns(standardized(scores), end, c.gamma);
+  EXPECT_LT(centred[0], centred[1]);
+}
+
+TEST(Returns, ACollisionCostsMoreThanTheRestOfTheHorizonAtTheExpertsLevel) {
+  // a crash ends the episode and saves the cost of the steps after it: the shipped
+  // recipes' collision cost outweighs 300 steps (the 30 s limit at 10 Hz) at log 2 each
+  for (const char* recipe : {"gail_paper", "gail_socnav", "gail_quick"}) {
+    const GailConfig g = load_gail_config(std::string(SOCNAV_CONFIGS_DIR) + "/train/" + recipe + ".yaml");
+    const double rest_of_horizon = std::log(2.0) * (1 - std::pow(g.cost.gamma, 300)) / (1 - g.cost.gamma);
+    EXPECT_GT(g.cost.collision, rest_of_horizon) << recipe;
+  }
 }
 
 // ---- GAIL on a small task with a known expert ----
@@ -106,20 +146,24 @@ const Fixture& fixture() {
   return f;
 }
 
-GailConfig small_gail(int iterations) {
+GailConfig small_gail(int iterations, const std::string& recipe) {
   const std::string yaml = "iterations: " + std::to_string(iterations) + R"(
 seed: 3
 threads: 2
 sampling: {draws: 4, episodes_per_draw: 2}
 cost: {collision: 10, gamma: 0.99, lambda: 0.95}
-critic: {channels: 8, hidden: 32, learning_rate: 1.0e-3, batch_size: 64, steps: 5, warmup_iterations: 2, warmup_steps: 20}
-trpo: {max_kl: 0.05, fvp_every: 2}
-value: {channels: 8, hidden: 32, epochs: 3, batch_size: 64}
 evaluation: {every: 5, episodes_per_scenario: 4}
 checkpoint_every: 5
-)";
-  return parse_gail_config(yaml, "test");
+)" + socnav::testing::small_gail_recipe(recipe, "max_kl: 0.05, fvp_every: 2");
+  return parse_gail_config(yaml, "test " + recipe);
 }
+
+/// Every test of a run holds for both recipes.
+class Recipe : public ::testing::TestWithParam<std::string> {
+ protected:
+  GailConfig small(int iterations) const { return small_gail(iterations, GetParam()); }
+  fs::path folder(const std::string& name) const { return small_world().root / (GetParam() + "_" + name); }
+};
 
 GailOptions forced() {
   GailOptions o;
@@ -147,17 +191,18 @@ double progress(const rollout::Policy& policy) {
   return sum / double(requests.size());
 }
 
-TEST(Gail, ClosesMostOfTheGapBetweenAWeakBcStartAndTheExpert) {
-  const std::string out = (small_world().root / "gail").string();
-  const GailSummary s = train_gail(small_gail(20), small_inputs(), out, forced());
+TEST_P(Recipe, ClosesMostOfTheGapBetweenAWeakBcStartAndTheExpert) {
+  const std::string out = folder("gail").string();
+  const GailSummary s = train_gail(small(20), small_inputs(), out, forced());
   ASSERT_TRUE(s.complete);
   const double bc = progress(*rollout::make_policy(fixture().bc));
   const double expert = progress(*rollout::make_policy("expert"));
   const double gail = progress(*rollout::make_policy(out + "/last.pt"));
   EXPECT_GT(expert - bc, 0.5) << "the BC start is meant to be weak: bc " << bc << ", expert " << expert;
   EXPECT_GT(gail - bc, 0.6 * (expert - bc)) << "bc " << bc << ", gail " << gail << ", expert " << expert;
-  // every iteration's step stayed within the trust region
-  for (const IterationMetrics& m : s.history) EXPECT_LE(m.kl, 0.05 + 1e-9) << "iteration " << m.iteration;
+  // every iteration's step stayed within the trust region (iteration 0 is the BC start)
+  ASSERT_EQ(s.history.front().iteration, 0);
+  for (std::size_t i = 1; i < s.history.size(); ++i) EXPECT_LE(s.history[i].kl, 0.05 + 1e-9) << "iteration " << i;
 }
 
 std::vector<double> parameters_of(const std::string& checkpoint) {
@@ -170,53 +215,56 @@ std::vector<double> parameters_of(const std::string& checkpoint) {
   return v;
 }
 
-TEST(Gail, AResumedRunEqualsTheUninterruptedOneWhateverTheThreadCount) {
-  const fs::path root = small_world().root;
-  GailConfig whole = small_gail(4);
-  train_gail(whole, small_inputs(), (root / "whole").string(), forced());
+TEST_P(Recipe, AResumedRunEqualsTheUninterruptedOneWhateverTheThreadCount) {
+  GailConfig whole = small(4);
+  train_gail(whole, small_inputs(), folder("whole").string(), forced());
 
-  GailConfig parts = small_gail(4);
+  GailConfig parts = small(4);
   parts.threads = 1;
   GailOptions first;
   first.force = true;
   int seen = 0;
   first.on_iteration = [&](const std::vector<IterationMetrics>&, double) { ++seen; };
   first.should_stop = [&] { return seen >= 2; };  // a Ctrl-C during iteration 2
-  const GailSummary stopped = train_gail(parts, small_inputs(), (root / "parts").string(), first);
+  const std::string parts_dir = folder("parts").string();
+  const GailSummary stopped = train_gail(parts, small_inputs(), parts_dir, first);
   EXPECT_FALSE(stopped.complete);
   EXPECT_EQ(stopped.iterations_done, 2);
   // a second run without --resume refuses the folder
-  EXPECT_NE(error_of([&] { train_gail(parts, small_inputs(), (root / "parts").string()); }).find("--resume"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { train_gail(parts, small_inputs(), parts_dir); }).find("--resume"), std::string::npos);
   GailOptions resume;
   resume.resume = true;
-  const GailSummary finished = train_gail(parts, small_inputs(), (root / "parts").string(), resume);
+  const GailSummary finished = train_gail(parts, small_inputs(), parts_dir, resume);
   ASSERT_TRUE(finished.complete);
 
-  EXPECT_EQ(parameters_of((root / "whole" / "last.pt").string()), parameters_of((root / "parts" / "last.pt").string()));
-  const learn::CheckpointMeta a = learn::read_checkpoint_meta((root / "whole" / "last.pt").string());
-  const learn::CheckpointMeta b = learn::read_checkpoint_meta((root / "parts" / "last.pt").string());
-  ASSERT_EQ(a.history.size(), 4u);
-  ASSERT_EQ(b.history.size(), 4u);
-  for (std::size_t i = 0; i < 4; ++i) {
+  EXPECT_EQ(parameters_of(folder("whole").string() + "/last.pt"), parameters_of(parts_dir + "/last.pt"));
+  const learn::CheckpointMeta a = learn::read_checkpoint_meta(folder("whole").string() + "/last.pt");
+  const learn::CheckpointMeta b = learn::read_checkpoint_meta(parts_dir + "/last.pt");
+  // iteration 0 (the BC start's held-out evaluation) and the four
+  ASSERT_EQ(a.history.size(), 5u);
+  ASSERT_EQ(b.history.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(a.history[i][0], double(i));
     // the learning columns (the first 15), not the seconds
     for (std::size_t k = 0; k < 15; ++k) {
       const double x = a.history[i][k], y = b.history[i][k];
-      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << "iteration " << i + 1 << " column " << k;
+      EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << "iteration " << i << " column " << k;
     }
   }
 }
 
-TEST(Gail, ResumingWithAnotherConfigOrDataIsRefused) {
-  const fs::path root = small_world().root;
-  train_gail(small_gail(1), small_inputs(), (root / "refuse").string(), forced());
-  GailConfig other = small_gail(2);
+TEST_P(Recipe, ResumingWithAnotherConfigOrDataIsRefused) {
+  train_gail(small(1), small_inputs(), folder("refuse").string(), forced());
+  GailConfig other = small(2);
   other.source.replace(other.source.find("collision: 10"), 13, "collision: 20");
   GailOptions resume;
   resume.resume = true;
-  const std::string e = error_of([&] { train_gail(other, small_inputs(), (root / "refuse").string(), resume); });
+  const std::string e = error_of([&] { train_gail(other, small_inputs(), folder("refuse").string(), resume); });
   EXPECT_NE(e.find("cost.collision"), std::string::npos) << e;
 }
+
+INSTANTIATE_TEST_SUITE_P(Gail, Recipe, ::testing::Values("paper", "socnav"),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 }  // namespace
 }  // namespace socnav::gail

@@ -22,7 +22,7 @@ CriticConfig small_critic(double learning_rate) {
 /// Pairs whose depth and desired force come from one distribution, the action from `action`.
 PairTensors pairs(std::int64_t n, float ax, float ay) {
   PairTensors p;
-  p.depth = 3.5 * torch::rand({n, 1, 8, 12});
+  p.image = 3.5 * torch::rand({n, 1, 8, 12});
   p.desired_force = torch::nn::functional::normalize(torch::randn({n, 2}), torch::nn::functional::NormalizeFuncOptions().dim(1));
   p.action = torch::tensor({ax, ay}).repeat({n, 1}) + 0.05 * torch::randn({n, 2});
   return p;

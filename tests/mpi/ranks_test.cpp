@@ -131,20 +131,19 @@ std::vector<float> parameters_of(const std::string& checkpoint) {
   return v;
 }
 
-TEST(Ranks, AGailRunOnTwoRanksEqualsOneProcessOfAsManyThreads) {
-  const SmallTask task(shared_folder("socnav_ranks_test"));
+class GailRecipe : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GailRecipe, ARunOnTwoRanksEqualsOneProcessOfAsManyThreads) {
+  const SmallTask task(shared_folder("socnav_ranks_test_" + GetParam()));
   gail::GailConfig config = gail::parse_gail_config(R"(iterations: 3
 seed: 3
 threads: 2
 sampling: {draws: 3, episodes_per_draw: 2}
 cost: {collision: 10, gamma: 0.99, lambda: 0.95}
-critic: {channels: 8, hidden: 32, learning_rate: 1.0e-3, batch_size: 64, steps: 3, warmup_iterations: 1, warmup_steps: 6, chunk_size: 16}
-trpo: {max_kl: 0.05, fvp_every: 2, chunk_size: 40}
-value: {channels: 8, hidden: 32, epochs: 2, batch_size: 64, chunk_size: 16}
 evaluation: {every: 3, episodes_per_scenario: 3}
 checkpoint_every: 3
-)",
-                                                    "ranks test");
+)" + socnav::testing::small_gail_recipe(GetParam(), "max_kl: 0.05, fvp_every: 2, chunk_size: 40"),
+                                                    "ranks test " + GetParam());
   gail::GailOptions force;
   force.force = true;
   // one process of two threads, on every rank at once (nothing shared)
@@ -158,7 +157,8 @@ checkpoint_every: 3
   const gail::GailSummary b = gail::train_gail(config, task.inputs(), together, shared);
   ASSERT_TRUE(a.complete && b.complete);
   ASSERT_EQ(a.history.size(), b.history.size());
-  for (std::size_t i = 0; i < a.history.size(); ++i) {
+  ASSERT_EQ(a.history.size(), 4u);  // the BC start's evaluation and three iterations
+  for (std::size_t i = 1; i < a.history.size(); ++i) {
     const gail::IterationMetrics &x = a.history[i], &y = b.history[i];
     EXPECT_EQ(x.samples, y.samples);
     EXPECT_GT(x.samples, 100);
@@ -169,6 +169,7 @@ checkpoint_every: 3
                                      {"surrogate_gain", x.surrogate_gain, y.surrogate_gain},
                                      {"success_rate", x.success_rate, y.success_rate},
                                      {"mean_min_dist_m", x.mean_min_dist_m, y.mean_min_dist_m},
+                                     {"critic_auc", x.critic_auc, y.critic_auc},
                                      {"eval_score", x.eval_score, y.eval_score}}) {
       EXPECT_TRUE(u == v || (std::isnan(u) && std::isnan(v)))
           << name << " of iteration " << i + 1 << ": " << u << " alone, " << v << " on two ranks";
@@ -185,6 +186,9 @@ checkpoint_every: 3
   ranks().any(false);
   if (ranks().is_root()) fs::remove_all(task.root);
 }
+
+INSTANTIATE_TEST_SUITE_P(Ranks, GailRecipe, ::testing::Values("paper", "socnav"),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
 TEST(Ranks, SharedRolloutsComeBackOnRankZeroInRequestOrder) {
   const fs::path scenarios = fs::path(SOCNAV_CONFIGS_DIR);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "socnav/dist/communicator.h"
+#include "socnav/gail/returns.h"
 #include "socnav/learn/adversarial_config.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sim/config.h"
@@ -48,19 +49,33 @@ struct GailConfig {
   /// Fixed horizon, seconds; 0: each scenario's own time limit.
   double horizon_s = 0.0;
 
-  /// Added to the normalised critic cost of a step that touches a pedestrian or a wall.
-  double collision_cost = 5.0;
-  double gamma = 0.995;
-  double lambda = 0.97;
+  /// The policy TRPO moves: every layer (`policy.train: all`), or the fully connected
+  /// layers only (`head`: the convolutional trunk stays the BC start's, and one pass of
+  /// it per iteration serves TRPO, a critic and a value network that read its features).
+  bool train_trunk = true;
+  /// The Gaussian's standard deviation when GAIL starts, in units of the top speed
+  /// (0: the BC checkpoint's).
+  double initial_std = 0.0;
 
+  CostConfig cost;
   learn::CriticConfig critic;
   learn::TrpoConfig trpo;
   learn::ValueConfig value;
 
+  /// Anchoring to the expert's actions (DAPG, Rajeswaran et al. 2018): TRPO maximises
+  /// weight * decay^(i - 1) times minus the behavior-cloning loss (mean squared action
+  /// error) on `batch_size` expert training pairs drawn in iteration i, besides the
+  /// surrogate. 0: none (the paper).
+  double anchor_weight = 0.0;
+  double anchor_decay = 1.0;
+  int anchor_batch_size = 512;
+
   /// A deterministic evaluation on held-out seeds (apart from the test seeds) every n
-  /// iterations picks best.pt.
+  /// iterations picks best.pt (evaluation_score).
   int evaluate_every = 10;
-  int evaluation_episodes = 5;  ///< per scenario
+  int evaluation_episodes = 10;  ///< per scenario
+  double score_min_dist_weight = 0.2;
+  double score_travel_time_weight = 0.2;
   int checkpoint_every = 10;
 
   /// The YAML text the config came from.
@@ -84,7 +99,7 @@ struct IterationMetrics {
   int iteration = 0;
   double wasserstein = 0.0;       ///< the critic's estimate E_policy[D] - E_expert[D] (last step)
   double critic_score = 0.0;      ///< mean raw score of the iteration's pairs
-  double mean_cost = 0.0;         ///< mean per-step cost (normalised score + collisions)
+  double mean_cost = 0.0;         ///< mean per-step cost (critic, collisions, proximity)
   double kl = 0.0, entropy = 0.0, surrogate_gain = 0.0;
   bool accepted = false;
   int backtracks = 0;
@@ -98,8 +113,18 @@ struct IterationMetrics {
   /// Seconds in MPI calls, waiting for other ranks included, during the sampling and
   /// during the updates (part of the times above; 0 on one process).
   double sampling_communication_s = 0.0, update_communication_s = 0.0;
-  /// The held-out evaluation of this iteration (NaN when none ran).
+  /// The held-out evaluation of this iteration (NaN when none ran): rates, mean min-dist,
+  /// the means over scenarios of min-dist and travel time over the BC start's, the score.
   double eval_success_rate = 0.0, eval_collision_rate = 0.0, eval_min_dist_m = 0.0, eval_score = 0.0;
+  double eval_min_dist_ratio = 0.0, eval_travel_time_ratio = 0.0;
+  /// What the critic sees, after its steps: the ROC AUC of the iteration's policy pairs
+  /// against held-out expert pairs (0.5: it cannot tell them apart), and the mean change
+  /// of its score when a pedestrian is added to the frame against when the action drops
+  /// from full to half speed (the probe of docs/gail.md).
+  double critic_auc = 0.0, depth_sensitivity = 0.0, action_sensitivity = 0.0;
+  /// The anchor's weight in this iteration's TRPO objective.
+  double anchor_weight = 0.0;
+  double features_s = 0.0;  ///< seconds, of total_s: the trunk's pass over the samples
 };
 
 struct GailStart {
@@ -137,9 +162,13 @@ inline const std::vector<std::string>& gail_run_files() {
   return files;
 }
 
-/// The held-out score best.pt is picked by: success rate - collision rate + 0.01 x mean
-/// min-dist (m), so that min-dist decides only between equal success and collision counts.
-double evaluation_score(double success_rate, double collision_rate, double mean_min_dist_m);
+/// The held-out score best.pt is picked by: success rate - collision rate
+/// + min_dist_weight x (mean min-dist ratio over BC - 1)
+/// - travel_time_weight x (mean travel-time ratio over BC - 1), the ratios averaged over
+/// the scenarios (a NaN ratio counts as 1). With the default 0.2, a tenth more distance
+/// is worth 0.02 (one success in 50 episodes), and so is a tenth less time.
+double evaluation_score(double success_rate, double collision_rate, double min_dist_ratio, double travel_time_ratio,
+                        double min_dist_weight, double travel_time_weight);
 
 /// Trains into `out_dir`: config.yaml, metrics.csv (every iteration), last.pt (every
 /// checkpoint_every iterations, at the end and on a stop), best.pt (a generator

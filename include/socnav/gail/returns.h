@@ -3,25 +3,55 @@
 /// What each step of GAIL's sampled episodes is worth: the cost the critic gives it and
 /// the advantages TRPO follows.
 ///
-/// Why early termination is neither rewarded nor punished by accident: every episode is
-/// seen over a fixed horizon (the scenario's time limit). One that ends by its own rule
-/// (the goal, or a collision) before the horizon stays in an absorbing state for the
-/// rest of it, and that state costs 0 per step, which is exactly the batch mean of the
-/// normalised critic cost. Ending early therefore changes the return only by what the
-/// policy did before (and a collision's explicit cost), never by a per-step offset: a
-/// WGAN score's sign means nothing, and with a raw score a policy would learn to crash
-/// (all costs positive) or to dawdle (all negative). The absorbing state's value is 0, so
-/// advantages bootstrap 0 after every episode's last step; the value network is told the
-/// time fraction of the horizon, which the horizon makes part of the state.
+/// Why reaching the goal is never worse than lingering: every episode is seen over a
+/// fixed horizon (the scenario's time limit). One that ends by its own rule (the goal, or
+/// a collision) before the horizon stays in an absorbing state for the rest of it, which
+/// costs 0 per step, and every other step costs more than 0: the critic's score enters as
+/// softplus((score - expert mean) / scale), measured against the critic's own scores of
+/// held-out expert pairs. A step as expert-like as the expert's average costs log 2, a
+/// step more expert-like costs less but never nothing, a policy-like one costs about its
+/// score. So ending sooner always saves cost, whatever the critic thinks of the states
+/// the policy could linger in; a WGAN score's offset and scale mean nothing, and centring
+/// it per batch (as socnav did first) paid a reward for every step spent in states that
+/// score below the batch mean, which taught the policy to circle near its goal.
+///
+/// The other side of that: crashing also ends the episode, so a collision must cost more
+/// than the rest of the horizon could: `CostConfig::collision` is of the horizon's size.
+/// The absorbing state's value is 0, so advantages bootstrap 0 after every episode's last
+/// step; the value network is told the time fraction of the horizon, which the horizon
+/// makes part of the state.
 
 #include <vector>
 
 namespace socnav::gail {
 
-/// Per-step costs: (score - batch mean) / batch standard deviation (0 for every step when
-/// the scores do not vary), plus `collision_cost` on each step with `collision`.
-std::vector<double> step_costs(const std::vector<double>& critic_scores, const std::vector<bool>& collision,
-                               double collision_cost);
+/// What a step costs besides the critic's word.
+struct CostConfig {
+  /// Added on a step that touches a pedestrian or a wall (the paper's collision cost).
+  double collision = 200.0;
+  /// A dense cost per metre that the robot's centre comes closer than `proximity_range_m`
+  /// to a pedestrian's centre (0: none, as the paper).
+  double proximity_weight = 0.0;
+  double proximity_range_m = 1.0;
+  double gamma = 0.995;
+  double lambda = 0.97;
+};
+
+/// Where the critic's scores stand: the mean score of held-out expert pairs, and the
+/// spread of all scores of the iteration (policy and expert pooled).
+struct ScoreReference {
+  double expert_mean = 0.0;
+  double scale = 1.0;
+};
+
+/// The reference of an iteration's scores; a spread at rounding level counts as 1.
+ScoreReference score_reference(const std::vector<double>& policy_scores, const std::vector<double>& expert_scores);
+
+/// Per-step costs: softplus((score - expert_mean) / scale), plus `collision` on each step
+/// with a collision, plus proximity_weight * max(0, proximity_range_m - min_dist_m).
+std::vector<double> step_costs(const std::vector<double>& critic_scores, const ScoreReference& reference,
+                               const std::vector<bool>& collision, const std::vector<double>& min_dist_m,
+                               const CostConfig& config);
 
 struct Advantages {
   std::vector<double> advantages;  ///< GAE(gamma, lambda)

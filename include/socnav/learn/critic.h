@@ -1,10 +1,15 @@
 #pragma once
 /// @file
-/// GAIL's Wasserstein critic (WGAN, Arjovsky et al. 2017, as the paper and InfoGAIL use
-/// it): a ScoreNetwork on (depth, desired force, action) that ascends
-/// E_policy[D(s, a)] - E_expert[D(s, a)] by RMSprop, every weight and bias clipped to
-/// [-clip, clip] after every step (the Lipschitz constraint of the original WGAN). A high
-/// score means "looks like the policy", so GAIL uses the score as the policy's cost.
+/// GAIL's Wasserstein critic (WGAN, Arjovsky et al. 2017): a ScoreNetwork on (state,
+/// desired force, action) that ascends E_policy[D(s, a)] - E_expert[D(s, a)]. A high score
+/// means "looks like the policy", so GAIL uses the score as the policy's cost.
+///
+/// Two ways to keep it Lipschitz (CriticConfig::lipschitz): the paper's (and InfoGAIL's)
+/// weight clipping to [-clip, clip] after every step, or a gradient penalty (WGAN-GP,
+/// Gulrajani et al. 2017) on random interpolates of a policy and an expert pair. Clipping
+/// every layer of a deep critic to 0.01 shrinks the path from the depth image to the score
+/// far below the action's (docs/gail.md has the measurement), so a clipped critic judges
+/// actions only; the penalty constrains the gradient without shrinking what it sees.
 
 #include <torch/torch.h>
 
@@ -22,9 +27,10 @@ class Communicator;
 namespace socnav::learn {
 
 
-/// State-action pairs: depth N x 1 x H x W (metres), desired force N x 2, action N x 2.
+/// State-action pairs: the image (depth N x 1 x H x W in metres, or N x F image features),
+/// desired force N x 2, action N x 2.
 struct PairTensors {
-  torch::Tensor depth, desired_force, action;
+  torch::Tensor image, desired_force, action;
   std::int64_t size() const { return action.defined() ? action.size(0) : 0; }
   PairTensors rows(const torch::Tensor& index) const;
 };
@@ -35,34 +41,43 @@ struct ExpertPairs {
   std::string fingerprint;  ///< of the whole data set, to tie a run to it
   int height_px = 0, width_px = 0;
 };
-/// Refuses an unfinished collection or a data set without training pairs.
-ExpertPairs load_expert_pairs(const std::string& path);
+/// Refuses an unfinished collection or a data set without pairs of the split.
+ExpertPairs load_expert_pairs(const std::string& path, bool held_out = false);
 
 class WassersteinCritic {
  public:
-  /// Randomly initialised from `seed`, weights clipped.
+  /// Randomly initialised from `seed` (weights clipped when clipping).
   /// With `ranks`, each step's chunks are shared among the ranks (every rank must take
   /// the same steps on the same rows, and keeps the same weights).
   WassersteinCritic(const CriticConfig& config, int threads, std::uint64_t seed,
                     const dist::Communicator* ranks = nullptr);
+  ~WassersteinCritic();
+  WassersteinCritic(const WassersteinCritic&) = delete;
+  WassersteinCritic& operator=(const WassersteinCritic&) = delete;
 
-  /// One step on the given rows of both sides; returns the Wasserstein estimate
-  /// E_policy[D] - E_expert[D] on them before the step.
-  double step(const PairTensors& policy, const PairTensors& expert);
+  /// One step on as many policy as expert pairs; returns the Wasserstein estimate
+  /// E_policy[D] - E_expert[D] on them before the step. `mix` (one value in [0, 1] per
+  /// pair, drawn by the caller so that runs repeat) places the gradient penalty's
+  /// interpolates: mix * expert + (1 - mix) * policy; unused when clipping.
+  double step(const PairTensors& policy, const PairTensors& expert, const torch::Tensor& mix = {});
   /// Scores of every pair, in chunks, without gradients.
   torch::Tensor score(const PairTensors& pairs);
 
   ScoreNetwork& network() { return network_; }
-  torch::optim::RMSprop& optimizer() { return optimizer_; }
+  torch::optim::Optimizer& optimizer() { return *optimizer_; }
   const CriticConfig& config() const { return config_; }
-  /// The largest |weight| or |bias| (at most `clip` after every step).
+  /// The largest |weight| or |bias| (at most `clip` after every step when clipping).
   double max_abs_parameter() const;
 
  private:
   CriticConfig config_;
   ScoreNetwork network_;
-  torch::optim::RMSprop optimizer_;
+  std::unique_ptr<torch::optim::Optimizer> optimizer_;
   ChunkedGradient gradient_;
 };
+
+/// The area under the ROC curve of `positive` scores against `negative` ones: the chance
+/// that a random positive scores above a random negative (ties count half).
+double roc_auc(const torch::Tensor& positive, const torch::Tensor& negative);
 
 }  // namespace socnav::learn

@@ -32,6 +32,15 @@ class GeneratorImpl : public torch::nn::Cloneable<GeneratorImpl> {
   /// depth: N x 1 x H x W in metres (0 = no return); desired_force: N x 2.
   GeneratorOutput forward(const torch::Tensor& depth, const torch::Tensor& desired_force);
 
+  /// The convolutional trunk alone: depth N x 1 x H x W -> N x trunk_size() image features
+  /// (what the fully connected layers read). `forward` is the heads applied to it.
+  torch::Tensor trunk(const torch::Tensor& depth);
+  /// The action mean from trunk features (N x trunk_size()) and the desired force.
+  torch::Tensor action_mean_of_trunk(const torch::Tensor& trunk_features, const torch::Tensor& desired_force);
+  int trunk_size() const;
+  /// Name prefixes of the trunk's parameters (to freeze it).
+  static std::vector<std::string> trunk_prefixes();
+
   /// Learned log standard deviation of the action (2), state independent.
   torch::Tensor log_std() const { return log_std_; }
   const GeneratorConfig& config() const { return config_; }

@@ -20,8 +20,9 @@ class ScoreNetworkImpl : public torch::nn::Cloneable<ScoreNetworkImpl> {
  public:
   explicit ScoreNetworkImpl(const ScoreNetworkConfig& config);
 
-  /// depth N x 1 x H x W, desired_force N x 2, merged N x merged_inputs -> N scores.
-  torch::Tensor forward(const torch::Tensor& depth, const torch::Tensor& desired_force, const torch::Tensor& merged);
+  /// image: depth N x 1 x H x W, or N x feature_size features; desired_force N x 2,
+  /// merged N x merged_inputs -> N scores.
+  torch::Tensor forward(const torch::Tensor& image, const torch::Tensor& desired_force, const torch::Tensor& merged);
 
   const ScoreNetworkConfig& config() const { return config_; }
   void reset() override;

@@ -50,11 +50,16 @@ struct GaussianPolicy {
 struct TrpoBatch {
   torch::Tensor actions;     ///< N x A, the actions taken
   torch::Tensor advantages;  ///< N
+  /// Optional: a differentiable objective of the policy module itself, maximised with the
+  /// surrogate under the same KL bound (GAIL's anchor to the expert's actions, DAPG's
+  /// behavior-cloning term). It must give the same value on every rank.
+  std::function<torch::Tensor(torch::nn::Module& policy)> extra_objective = nullptr;
 };
 
 struct TrpoStats {
   bool accepted = false;
-  /// Mean KL(old || new) and the surrogate's gain of the kept parameters (0 when rejected).
+  /// Mean KL(old || new) and the surrogate's gain of the kept parameters (0 when rejected);
+  /// the gain includes the entropy term and the extra objective.
   double kl = 0.0, surrogate_gain = 0.0;
   /// The gain the linear model predicted for the full step.
   double expected_gain = 0.0;
@@ -82,7 +87,8 @@ class Trpo {
   /// Records the old policy's means and log-probabilities of the batch and builds the
   /// Fisher-vector product's graphs on its subsample.
   void prepare(const TrpoBatch& batch);
-  /// The gradient of the surrogate (mean ratio x advantage) at the old parameters.
+  /// The gradient of the surrogate (mean ratio x advantage, plus the entropy term and the
+  /// extra objective) at the old parameters.
   torch::Tensor surrogate_gradient();
   /// F v (without damping) at the old parameters.
   torch::Tensor fisher_vector_product(const torch::Tensor& v);
@@ -96,7 +102,8 @@ class Trpo {
   /// The parameters TRPO moves, flattened in `module->named_parameters()` order.
   torch::Tensor flat_parameters() const;
   void set_flat_parameters(const torch::Tensor& flat);
-  /// Mean KL(old || current) and surrogate gain of the current parameters over the batch.
+  /// Mean KL(old || current) and surrogate gain (with the entropy term and the extra
+  /// objective) of the current parameters over the batch.
   std::pair<double, double> kl_and_gain();
   int fvp_samples() const;
 

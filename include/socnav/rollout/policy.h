@@ -50,7 +50,14 @@ class Policy {
   virtual Decision act(const sensors::Observation& observation, const sim::World& world) = 0;
 };
 
-/// The velocity command that `action` asks of the world's robot.
+/// What the robot executes of `action`: the action itself within the unit disc (the
+/// platform's top speed, where every expert label lies), scaled back onto its edge beyond
+/// it; zero when not finite. A stochastic policy's draw can leave the disc; the robot,
+/// the critic and every metric see this instead (the draw stays for its log-probability).
+Action executed_action(const Action& action);
+
+/// The velocity command that `action` asks of the world's robot: its executed part at
+/// the platform's top speed.
 sim::VelocityCommand to_command(const Action& action, const sim::PlatformSpec& platform);
 
 struct PolicyOptions {

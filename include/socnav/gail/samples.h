@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// An iteration's sampled steps as GAIL's updates read them (LibTorch; gail.h has none).
+
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "socnav/learn/critic.h"
+#include "socnav/rollout/engine.h"
+
+namespace socnav::gail {
+
+struct Samples {
+  /// What the critic judges: depth, desired force and the action the robot executed (the
+  /// Gaussian draw brought within the unit disc, rollout::executed_action), since every
+  /// expert label lies there and an out-of-range draw would give the policy away.
+  learn::PairTensors pairs;
+  /// What TRPO's likelihood ratios read: the Gaussian draws themselves, N x 2.
+  torch::Tensor drawn_action;
+  /// The step's place in its world's fixed horizon, N x 1 (the value network's input).
+  torch::Tensor time_fraction;
+  std::vector<bool> collision, episode_end;
+  /// Closest robot-pedestrian centre distance after each step (infinite without pedestrians).
+  std::vector<double> min_dist_m;
+};
+
+/// The steps of `results` laid end to end; `horizon_steps[w]` is world w's horizon in
+/// control steps, `height` x `width` the depth frames' size.
+Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const std::vector<int>& horizon_steps,
+                       int height, int width);
+
+}  // namespace socnav::gail
