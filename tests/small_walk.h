@@ -64,23 +64,26 @@ inline void make_small_walk_start(const std::filesystem::path& root, const std::
   learn::train_bc(b, data, bc_dir);
 }
 
-/// The two GAIL recipes at the small task's scale, the YAML of their policy, critic,
+/// The two GAIL recipes at the small task's scale, the YAML of their policy, cost, critic,
 /// value, anchor and TRPO maps (`trpo` holds the TRPO keys both share): "paper" (a
 /// weight-clipped critic on the depth image, every layer trained by TRPO) and "socnav" (a
 /// gradient-penalty critic and a value network on the BC trunk's features, only the
-/// fully connected layers trained, an anchor to the expert and an entropy term).
+/// fully connected layers trained, the proximity and time costs, an anchor to the BC start (fading
+/// fast: the start is deliberately weak) and an entropy term).
 inline std::string small_gail_recipe(const std::string& recipe, const std::string& trpo) {
   if (recipe == "paper") {
-    return "critic: {channels: 8, hidden: 32, learning_rate: 1.0e-3, batch_size: 64, steps: 4, warmup_iterations: 1, "
+    return "cost: {collision: 10, gamma: 0.99, lambda: 0.95}\n"
+           "critic: {channels: 8, hidden: 32, learning_rate: 1.0e-3, batch_size: 64, steps: 4, warmup_iterations: 1, "
            "warmup_steps: 12, chunk_size: 16}\n"
            "value: {channels: 8, hidden: 32, epochs: 3, batch_size: 64, chunk_size: 16}\n"
            "trpo: {" + trpo + "}\n";
   }
   return "policy: {train: head, initial_std: 0.3}\n"
+         "cost: {collision: 10, proximity_weight: 2.0, proximity_range_m: 1.2, time: 2.0, gamma: 0.99, lambda: 0.95}\n"
          "critic: {input: bc_features, lipschitz: gradient_penalty, optimizer: adam, hidden: 32, learning_rate: 1.0e-3, "
          "batch_size: 64, steps: 4, warmup_iterations: 1, warmup_steps: 12, chunk_size: 16}\n"
          "value: {input: bc_features, hidden: 32, epochs: 3, batch_size: 64, chunk_size: 16}\n"
-         "anchor: {weight: 0.5, decay: 0.9, batch_size: 128}\n"
+         "anchor: {to: bc_start, weight: 1.0, decay: 0.5, lateral_share: 0.05, faster_free: true, batch_size: 128}\n"
          "trpo: {" + trpo + ", entropy_coefficient: 0.01}\n";
 }
 

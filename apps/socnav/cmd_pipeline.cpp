@@ -20,6 +20,7 @@
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
 #include "socnav/eval/report_page.h"
+#include "socnav/learn/checkpoint.h"
 #include "socnav/sim/config.h"
 
 namespace socnav::app {
@@ -30,7 +31,9 @@ using nlohmann::json;
 
 /// configs/pipeline/*.yaml: which preset each stage uses.
 struct PipelinePreset {
-  std::string collect, bc, gail;
+  std::string collect, bc;
+  /// One GAIL stage per preset, each into a folder named after it.
+  std::vector<std::string> gail;
   int seeds = 10;  ///< randomized evaluation episodes per scenario besides the test seeds
   std::vector<std::string> scenarios;
   /// Evaluated beside BC and GAIL.
@@ -46,7 +49,7 @@ PipelinePreset load_preset(const std::string& path) {
   const ConfigNode n = ConfigNode::parse(p.source, path);
   p.collect = n.text("collect");
   p.bc = n.text("bc");
-  p.gail = n.text("gail");
+  p.gail = n.one_or_more_texts("gail");
   const ConfigNode e = n.child("evaluate");
   p.seeds = int(e.integer("seeds", 0, 100000));
   p.scenarios = e.texts("scenarios");
@@ -157,6 +160,33 @@ std::string seconds_text(double s) {
   return s < 120 ? fmt::format("{:.0f} s", s) : fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
 }
 
+/// The GAIL stages a run's log names (a run from before there could be several has "gail").
+std::vector<std::string> gail_stages(const json& log) {
+  if (log.contains("gail_stages")) return log.at("gail_stages").get<std::vector<std::string>>();
+  return {"gail"};
+}
+
+std::vector<std::string> stage_names(const json& log) {
+  std::vector<std::string> names{"collect", "bc"};
+  for (const std::string& g : gail_stages(log)) names.push_back(g);
+  names.push_back("evaluate");
+  return names;
+}
+
+/// The GAIL stages' names: their presets' file names, each once.
+std::vector<std::string> gail_stage_names(const std::vector<std::string>& paths, const std::string& preset_path) {
+  std::vector<std::string> names;
+  for (const std::string& p : paths) {
+    const std::string name = fs::path(p).stem().string();
+    if (std::find(names.begin(), names.end(), name) != names.end() || name == "bc" || name == "eval") {
+      throw Error(preset_path + ": gail: two stages would share the folder '" + name +
+                  "': give GAIL presets distinct file names (not bc or eval)");
+    }
+    names.push_back(name);
+  }
+  return names;
+}
+
 }  // namespace
 
 void build_report(const std::string& run_dir) {
@@ -168,24 +198,42 @@ void build_report(const std::string& run_dir) {
   r.title = "socnav run " + fs::path(run_dir).filename().string();
   r.software_version = log.data().value("software", software_version());
   if (log.data().contains("preset")) r.facts.push_back({"preset", log.data().value("preset", "")});
+  const std::vector<std::string> names = stage_names(log.data());
   double total = 0;
-  for (const char* name : {"collect", "bc", "gail", "evaluate"}) {
+  for (const std::string& name : names) {
     if (!stages.contains(name)) continue;
     const json& s = stages.at(name);
     const double sec = s.value("seconds", 0.0);
     total += sec;
-    r.facts.push_back({std::string("stage ") + name, s.value("state", "") == "done" ? seconds_text(sec) : "not finished"});
+    r.facts.push_back({"stage " + name, s.value("state", "") == "done" ? seconds_text(sec) : "not finished"});
   }
   r.facts.push_back({"stages in all", seconds_text(total)});
   const std::string eval = run_dir + "/eval";
+  const std::vector<std::string> gails = gail_stages(log.data());
+  for (const auto& [summary, where] : {std::pair{eval + "/summary.json", "On the test seeds, "},
+                                       {eval + "/random/summary.json", "On the randomized seeds, "}}) {
+    if (!fs::exists(summary)) continue;
+    for (const std::string& sentence : eval::outcome_sentences(summary, gails, where)) r.outcome.push_back(sentence);
+  }
+  for (const std::string& g : gails) {
+    const std::string best = run_dir + "/" + g + "/best.pt";
+    if (fs::exists(best) && learn::read_checkpoint_meta(best).best_epoch == 0) {
+      r.outcome.push_back(g + "'s best.pt is the BC start: no GAIL iteration beat it on its held-out seeds.");
+    }
+  }
   if (fs::exists(eval + "/summary.json")) r.evaluations.push_back({"Test seeds (10 per scenario)", eval + "/summary.json"});
   if (fs::exists(eval + "/random/summary.json")) {
     r.evaluations.push_back({"Randomized seeds", eval + "/random/summary.json"});
   }
-  r.figures = {
-      {"Behavior cloning losses (the paper's Fig. 6)", "mean +- one standard deviation over batches, per task and split",
-       run_dir + "/bc/losses.png"},
-      {"GAIL training curves", "critic, sampled episodes, closest approach, the TRPO step", run_dir + "/gail/curves.png"},
+  r.figures = {{"Behavior cloning losses (the paper's Fig. 6)",
+                "mean +- one standard deviation over batches, per task and split", run_dir + "/bc/losses.png"}};
+  for (const std::string& g : gails) {
+    r.figures.push_back({"GAIL training curves: " + g,
+                         "the critic (its Wasserstein estimate, what it tells apart and what it sees), sampled and "
+                         "held-out episodes, the TRPO step",
+                         run_dir + "/" + g + "/curves.png"});
+  }
+  const std::vector<eval::ReportFigure> evaluation_figures{
       {"Min-dist ratio over BC (the paper's Fig. 7)", "test seeds", eval + "/fig7_min_dist.png"},
       {"Travel-time ratio over BC (the paper's Fig. 7)", "test seeds", eval + "/fig7_travel_time.png"},
       {"Trajectories (the paper's Fig. 8)", "robot red, pedestrians blue, lines thickening with time",
@@ -193,9 +241,10 @@ void build_report(const std::string& run_dir) {
       {"Min-dist ratio over BC, randomized seeds", "", eval + "/random/fig7_min_dist.png"},
       {"Travel-time ratio over BC, randomized seeds", "", eval + "/random/fig7_travel_time.png"},
   };
+  r.figures.insert(r.figures.end(), evaluation_figures.begin(), evaluation_figures.end());
   if (log.data().contains("preset_text")) r.texts.push_back({"pipeline preset", log.data().value("preset_text", "")});
-  for (const char* name : {"collect", "bc", "gail", "evaluate"}) {
-    if (stages.contains(name)) r.texts.push_back({std::string("stage ") + name, stages.at(name).value("config", "")});
+  for (const std::string& name : names) {
+    if (stages.contains(name)) r.texts.push_back({"stage " + name, stages.at(name).value("config", "")});
   }
   eval::write_report_page(run_dir + "/report.html", r);
 }
@@ -205,11 +254,14 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   const sim::ConfigPaths paths{global.configs_dir};
   const std::string preset_path = paths.resolve("pipeline", preset_name);
   const PipelinePreset p = load_preset(preset_path);
-  const std::string collect_path = paths.resolve("collect", p.collect), bc_path = paths.resolve("train", p.bc),
-                    gail_path = paths.resolve("train", p.gail);
-  for (const auto& [what, path] : {std::pair{"collect", collect_path}, {"bc", bc_path}, {"gail", gail_path}}) {
+  const std::string collect_path = paths.resolve("collect", p.collect), bc_path = paths.resolve("train", p.bc);
+  std::vector<std::string> gail_paths;
+  for (const std::string& g : p.gail) gail_paths.push_back(paths.resolve("train", g));
+  for (const auto& [what, path] : {std::pair{"collect", collect_path}, {"bc", bc_path}}) {
     check_input_file(path, std::string("the ") + what + " preset of " + preset_path);
   }
+  for (const std::string& path : gail_paths) check_input_file(path, "a gail preset of " + preset_path);
+  const std::vector<std::string> gail_names = gail_stage_names(gail_paths, preset_path);
   check_output_folder(out);
   fs::create_directories(out);
   StageLog log(out + "/stages.json");
@@ -217,6 +269,7 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   log.root()["preset"] = preset_name;
   log.root()["preset_text"] = p.source;
   log.root()["software"] = version;
+  log.root()["gail_stages"] = gail_names;
 
   const std::string data = out + "/expert.h5";
   const std::string collect_text = read_file(collect_path);
@@ -233,16 +286,20 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
     train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", started, !started, std::nullopt});
   });
 
-  const std::string gail_text = read_file(gail_path);
-  const std::string fp_gail = fingerprint({"gail", gail_text, world, fp_collect, fp_bc});
-  run_stage(log, "gail", fp_gail, out + "/gail/best.pt", gail_text, [&](bool resume) {
-    const bool started = resume && fs::exists(out + "/gail/last.pt");
-    train_gail(global, TrainGailRequest{gail_path, out + "/bc/best.pt", data, out + "/gail", started, !started,
-                                        std::nullopt});
-  });
+  std::vector<std::string> fp_gail;
+  for (std::size_t k = 0; k < gail_paths.size(); ++k) {
+    const std::string gail_text = read_file(gail_paths[k]), dir = out + "/" + gail_names[k];
+    fp_gail.push_back(fingerprint({"gail", gail_text, world, fp_collect, fp_bc}));
+    run_stage(log, gail_names[k], fp_gail.back(), dir + "/best.pt", gail_text, [&](bool resume) {
+      const bool started = resume && fs::exists(dir + "/last.pt");
+      train_gail(global, TrainGailRequest{gail_paths[k], out + "/bc/best.pt", data, dir, started, !started,
+                                          std::nullopt});
+    });
+  }
 
   EvaluateRequest e;
-  e.policies = {out + "/bc/best.pt", out + "/gail/best.pt"};
+  e.policies = {out + "/bc/best.pt"};
+  for (const std::string& g : gail_names) e.policies.push_back(out + "/" + g + "/best.pt");
   e.policies.insert(e.policies.end(), p.baselines.begin(), p.baselines.end());
   e.scenarios = p.scenarios;
   e.out = out + "/eval";
@@ -251,13 +308,18 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   e.force = true;
   std::string scenarios_text;
   for (const std::string& s : p.scenarios) scenarios_text += s + " ";
-  const std::string eval_text = fmt::format("policies: bc, gail, {}\nseeds: {}\nscenarios: [{}]\n",
-                                            fmt::join(p.baselines, ", "), p.seeds, scenarios_text);
-  const std::string fp_eval = fingerprint({"evaluate", eval_text, world, fp_bc, fp_gail});
+  const std::string eval_text = fmt::format("policies: bc, {}, {}\nseeds: {}\nscenarios: [{}]\n",
+                                            fmt::join(gail_names, ", "), fmt::join(p.baselines, ", "), p.seeds,
+                                            scenarios_text);
+  std::vector<std::string> eval_inputs{"evaluate", eval_text, world, fp_bc};
+  eval_inputs.insert(eval_inputs.end(), fp_gail.begin(), fp_gail.end());
+  const std::string fp_eval = fingerprint(eval_inputs);
   run_stage(log, "evaluate", fp_eval, e.out + "/summary.json", eval_text,
             [&](bool) { evaluate_policies(global, e); });
 
-  const std::string fp_report = fingerprint({"report", fp_collect, fp_bc, fp_gail, fp_eval, p.source});
+  std::vector<std::string> report_inputs{"report", fp_collect, fp_bc, fp_eval, p.source};
+  report_inputs.insert(report_inputs.end(), fp_gail.begin(), fp_gail.end());
+  const std::string fp_report = fingerprint(report_inputs);
   run_stage(log, "report", fp_report, out + "/report.html", "", [&](bool) { build_report(out); });
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   spdlog::info("pipeline: done in {} -> {}/report.html", seconds_text(seconds), out);

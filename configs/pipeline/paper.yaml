@@ -5,7 +5,7 @@
 # (README, "Behavior cloning in closed loop").
 collect: dart
 bc: bc_paper
-gail: gail_paper
+gail: [gail_paper, gail_socnav]   # both recipes, each into a folder of its name
 evaluate:
   seeds: 50
   scenarios: []

@@ -3,7 +3,7 @@
 # and GAIL are short.
 collect: dart        # configs/collect/
 bc: bc_quick         # configs/train/
-gail: gail_quick     # configs/train/
+gail: gail_quick     # configs/train/ (socnav's recipe, short); a list trains several
 evaluate:
   seeds: 10          # randomized episodes per scenario, besides the 10 test seeds
   scenarios: []      # all six

@@ -22,8 +22,9 @@ policy:
   # pass per iteration then serves TRPO and the value network: 300 iterations in a
   # fraction of the time (docs/gail.md: speed, and the held-out score of both).
   train: head
-  # BC's e^-1 (37% of top speed) made 10-40% of the sampled episodes collide
-  initial_std: 0.15
+  # BC's e^-1 (37% of top speed) made 10-40% of the sampled episodes collide; 0.07 keeps
+  # the draws near the policy (docs/gail.md, recipe log)
+  initial_std: 0.07
 cost:
   # a collision ends the episode and so saves the rest of the horizon's cost (about log 2
   # per step at the expert's level, 107 over 300 steps discounted): it must cost more
@@ -54,10 +55,13 @@ trpo:
   backtrack_factor: 0.5
   fvp_every: 5         # Fisher-vector products on every 5th pair, as OpenAI baselines
   chunk_size: 100
-  # without it the standard deviation collapsed (entropy 0.84 -> -1.68 nats in 300 iterations)
-  entropy_coefficient: 0.01
+  # without it the standard deviation collapsed (entropy 0.84 -> -1.68 nats in 300
+  # iterations); 0.01 made it grow instead (0.15 -> 0.31 in 280 iterations)
+  entropy_coefficient: 0.002
 value:
-  input: bc_features   # fully connected layers on BC's trunk features (the paper names no value network)
+  # fully connected layers on BC's trunk features, the time fraction and the goal distance
+  # (the paper names no value network)
+  input: bc_features
   hidden: 64
   learning_rate: 1.0e-3
   epochs: 5
@@ -66,6 +70,9 @@ value:
 evaluation:
   every: 10
   episodes_per_scenario: 10  # held-out seeds, deterministic: picks best.pt
-  min_dist_weight: 0.2       # evaluation_score: a tenth more distance is worth 0.02 ...
-  travel_time_weight: 0.2    # ... and so is a tenth less time
+  # evaluation_score: a tenth more distance is worth 0.05; time within 3% of BC's is free,
+  # each hundredth beyond costs 0.02
+  min_dist_weight: 0.5
+  travel_time_weight: 2.0
+  travel_time_slack: 0.03
 checkpoint_every: 10

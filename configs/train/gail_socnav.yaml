@@ -1,7 +1,6 @@
-# socnav's GAIL recipe at the paper's scale: the paper's Algorithm 1 (300 iterations of 6 x
-# 3 episodes, TRPO) with a critic that sees people, a cost that keeps distance, and an
-# anchor to the expert while the critic is young. Every choice and its measured effect:
-# docs/gail.md ("Two recipes").
+# socnav's GAIL recipe at the paper's scale: Algorithm 1 with TRPO, and what made GAIL keep
+# more distance than BC here without getting much slower. Every choice and its measured
+# effect: docs/gail.md ("Two recipes", "Recipe log").
 # Start it from a behavior-cloning checkpoint (--bc) trained on the same data set (--data).
 iterations: 300
 seed: 1
@@ -13,24 +12,29 @@ world:
   platform: ""         # each scenario's own
 sampling:
   draws: 6
-  episodes_per_draw: 3
+  # twice the paper's 3: with 18 episodes an iteration's gradient was mostly noise
+  episodes_per_draw: 6
   horizon_s: 0         # 0: each scenario's time limit, the fixed horizon of every episode
 policy:
-  train: head          # the fully connected layers; the trunk stays BC's (gail_paper says why)
-  initial_std: 0.15    # BC's e^-1 made 10-40% of the sampled episodes collide
+  train: head          # the fully connected layers; the trunk stays BC's (docs/gail.md, "Speed")
+  # BC's e^-1 made 10-40% of the sampled episodes collide
+  initial_std: 0.07
 cost:
   # a collision ends the episode and so saves the rest of the horizon's cost (about log 2
   # per step at the expert's level, 107 over 300 steps discounted): it must cost more
   collision: 200.0
   # a dense cost for every metre the robot's centre comes closer than 1.2 m to a person's
-  proximity_weight: 1.0
+  proximity_weight: 2.0
   proximity_range_m: 1.2
+  # a cost of every step until the episode ends: finishing sooner pays
+  time: 2.0
   gamma: 0.995
   lambda: 0.97
 critic:
-  # fully connected layers on BC's trunk features (which were trained to see people: the
-  # social-force head reads them), the desired force and the executed action, kept
-  # Lipschitz by a gradient penalty (WGAN-GP) instead of clipping
+  # fully connected layers on BC's trunk features (trained to see people: the social-force
+  # head reads them), standardised by their spread over the expert's frames, the desired
+  # force and the executed action; kept Lipschitz by a gradient penalty (WGAN-GP) instead
+  # of clipping, which made the paper's critic blind to the depth image
   input: bc_features
   lipschitz: gradient_penalty
   gradient_penalty: 10.0
@@ -53,14 +57,20 @@ trpo:
   backtrack_factor: 0.5
   fvp_every: 5
   chunk_size: 100
-  entropy_coefficient: 0.01
+  # 0.01 made the standard deviation grow (0.15 -> 0.31); none let it collapse in the paper run
+  entropy_coefficient: 0.002
 anchor:
-  # DAPG: minus BC's loss on expert pairs in TRPO's objective, fading (half-life ~35 iterations)
-  weight: 1.0
-  decay: 0.98
+  # a restoring force toward the BC start's own actions on the iteration's states: without
+  # it 300 noisy TRPO steps are a random walk that only ever slows the robot down. It holds
+  # the forward component (speed) from below only and leaves the steering almost free
+  to: bc_start
+  weight: 100.0
+  decay: 1.0
+  lateral_share: 0.05
+  faster_free: true
   batch_size: 512
 value:
-  input: bc_features
+  input: bc_features   # and the time fraction and the goal distance (docs/gail.md)
   hidden: 64
   learning_rate: 1.0e-3
   epochs: 5
@@ -69,6 +79,9 @@ value:
 evaluation:
   every: 10
   episodes_per_scenario: 10
-  min_dist_weight: 0.2
-  travel_time_weight: 0.2
+  # evaluation_score: a tenth more distance is worth 0.05; time within 3% of BC's is free,
+  # each hundredth beyond costs 0.02
+  min_dist_weight: 0.5
+  travel_time_weight: 2.0
+  travel_time_slack: 0.03
 checkpoint_every: 10

@@ -285,6 +285,14 @@ std::vector<std::string> ConfigNode::texts(const std::string& key) const {
   return out;
 }
 
+std::vector<std::string> ConfigNode::one_or_more_texts(const std::string& key) const {
+  const YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);
+  if (!value.IsSequence()) return {text(key)};
+  std::vector<std::string> out = texts(key);
+  if (out.empty()) fail(key, "must name at least one");
+  return out;
+}
+
 std::vector<std::int64_t> ConfigNode::integers(const std::string& key, std::int64_t lo, std::int64_t hi) const {
   impl_->read_keys->insert(key);
   const YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "canvas.h"
@@ -13,6 +14,10 @@ namespace socnav::eval {
 namespace {
 
 constexpr double kLeft = 70, kRight = 20, kTop = 64, kBottom = 50, kHeight = 440;
+/// The ratio axis ends here at most: a floor policy's ratios of 3 to 5 (untrained's
+/// travel time) would squash the boxes near 1 that the figure is for. Boxes beyond are
+/// cut at the edge, with an arrow and their median written there.
+constexpr double kRatioCeiling = 2.5;
 
 // the paper's green for the reference and blue for the second policy, then tab10's others
 constexpr std::array<std::array<double, 3>, 8> kPalette = {{{0.17, 0.63, 0.17},
@@ -51,7 +56,8 @@ Samples normalised_samples(const Evaluation& ev, RatioMetric metric) {
 
 struct Plot {
   double x0, x1, y_top, y_bottom, lo, hi;
-  double py(double v) const { return y_bottom - (v - lo) / (hi - lo) * (y_bottom - y_top); }
+  /// The y pixel of v, kept inside the plot.
+  double py(double v) const { return y_bottom - (std::clamp(v, lo, hi) - lo) / (hi - lo) * (y_bottom - y_top); }
 };
 
 Plot fit(const Samples& samples, double width) {
@@ -63,8 +69,9 @@ Plot fit(const Samples& samples, double width) {
       hi = std::max(hi, values.back());
     }
   }
+  hi = std::min(hi, kRatioCeiling);
   const double pad = hi - lo > 1e-9 ? 0.08 * (hi - lo) : 0.5;
-  return {kLeft, width - kRight, kTop, kHeight - kBottom, lo - pad, hi + pad};
+  return {kLeft, width - kRight, kTop, kHeight - kBottom, lo - pad, std::min(hi + pad, kRatioCeiling)};
 }
 
 void draw_axes(cairo_t* cr, const Plot& p, const std::string& y_label) {
@@ -127,10 +134,21 @@ void draw_box(cairo_t* cr, const Plot& p, const std::vector<double>& v, double c
   cairo_stroke(cr);
   cairo_set_source_rgb(cr, c[0], c[1], c[2]);
   for (const double x : v) {
-    if (x >= low && x <= high) continue;
+    if ((x >= low && x <= high) || x > p.hi) continue;
     cairo_arc(cr, cx, p.py(x), 2.5, 0, 2 * kPi);
     cairo_fill(cr);
   }
+  if (v.back() <= p.hi) return;
+  // beyond the axis: an arrow at the edge and the median
+  cairo_move_to(cr, cx - 6, p.y_top + 9);
+  cairo_line_to(cr, cx + 6, p.y_top + 9);
+  cairo_line_to(cr, cx, p.y_top + 1);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", med);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  draw_text(cr, cx, p.y_top + 21, text, 10, 0.5);
 }
 
 void draw_legend(cairo_t* cr, const std::vector<std::string>& policies, double x) {

@@ -105,22 +105,31 @@ void draw_series(cairo_t* cr, const Series& s, const Axes& a) {
 
 }  // namespace
 
-void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels) {
+void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels, int columns) {
   if (panels.empty()) throw Error(path + ": a plot needs at least one panel");
-  write_canvas(path, int(kPanelW * panels.size()), int(kPanelH), [&](cairo_t* cr) {
+  const std::size_t per_row = columns > 0 ? std::size_t(columns) : panels.size();
+  const std::size_t panel_rows = (panels.size() + per_row - 1) / per_row;
+  // legends below the panels, two entries a row, so that they never cover a curve
+  constexpr double kRow = 17, kColumns = 2;
+  std::size_t rows = 0;
+  for (const PlotPanel& p : panels) rows = std::max(rows, (p.series.size() + 1) / std::size_t(kColumns));
+  const double height = kPanelH + 8 + kRow * double(rows);
+  write_canvas(path, int(kPanelW * double(std::min(per_row, panels.size()))), int(height * double(panel_rows)),
+               [&](cairo_t* cr) {
     for (std::size_t i = 0; i < panels.size(); ++i) {
-      const Axes a = fit(panels[i], double(i) * kPanelW, 0.0);
+      const Axes a = fit(panels[i], double(i % per_row) * kPanelW, double(i / per_row) * height);
       draw_axes(cr, panels[i], a);
       for (const Series& s : panels[i].series) draw_series(cr, s, a);
-      // legend, top right
-      double y = a.oy + kTop + 18;
-      for (const Series& s : panels[i].series) {
+      const double column_w = (kPanelW - kLeft - kRight) / kColumns;
+      for (std::size_t k = 0; k < panels[i].series.size(); ++k) {
+        const Series& s = panels[i].series[k];
+        const double x = a.ox + kLeft + column_w * double(k % std::size_t(kColumns));
+        const double y = a.oy + kPanelH + 4 + kRow * double(k / std::size_t(kColumns));
         cairo_set_source_rgb(cr, s.r, s.g, s.b);
-        cairo_rectangle(cr, a.ox + kPanelW - kRight - 150, y - 9, 18, 10);
+        cairo_rectangle(cr, x, y - 9, 18, 10);
         cairo_fill(cr);
         cairo_set_source_rgb(cr, 0, 0, 0);
-        draw_text(cr, a.ox + kPanelW - kRight - 126, y, s.name, 12);
-        y += 17;
+        draw_text(cr, x + 24, y, s.name, 12);
       }
     }
   });

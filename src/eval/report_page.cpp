@@ -52,17 +52,33 @@ std::string number(const nlohmann::json& v, const char* format) {
   return text;
 }
 
-/// One row per (scenario, policy): outcomes, the two metrics and the paper's ratios.
-std::string evaluation_table(const ReportEvaluation& e) {
+nlohmann::json read_summary(const std::string& path) {
   nlohmann::json s;
   try {
-    s = nlohmann::json::parse(read_file(e.summary_json_path));
+    s = nlohmann::json::parse(read_file(path));
   } catch (const nlohmann::json::exception& x) {
-    throw Error(e.summary_json_path + ": not a readable evaluation summary: " + x.what());
+    throw Error(path + ": not a readable evaluation summary: " + x.what());
   }
-  if (s.value("format", "") != "socnav-evaluation-summary") {
-    throw Error(e.summary_json_path + ": not a socnav evaluation summary");
-  }
+  if (s.value("format", "") != "socnav-evaluation-summary") throw Error(path + ": not a socnav evaluation summary");
+  return s;
+}
+
+std::string format(const char* f, double v) {
+  char text[64];
+  std::snprintf(text, sizeof text, f, v);
+  return text;
+}
+
+/// "23% more" / "4% less" / "as much" for a ratio of 1.23 / 0.96 / 1.00.
+std::string percent_change(double ratio, const char* more, const char* less) {
+  const long pct = std::lround(100.0 * std::abs(ratio - 1.0));
+  if (pct == 0) return "";
+  return std::to_string(pct) + "% " + (ratio > 1 ? more : less);
+}
+
+/// One row per (scenario, policy): outcomes, the two metrics and the paper's ratios.
+std::string evaluation_table(const ReportEvaluation& e) {
+  const nlohmann::json s = read_summary(e.summary_json_path);
   std::ostringstream h;
   h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
     << "<th>episodes</th><th>success</th><th>collision</th><th>timeout</th><th>min-dist (m)</th>"
@@ -104,6 +120,7 @@ figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ddd; 
 figcaption { font-size: .9em; color: #555; }
 pre { background: #f6f6f6; padding: .7em; overflow-x: auto; font-size: .8em; }
 .note { font-size: .85em; color: #555; } .missing { color: #a00; }
+.outcome { font-size: 1.05em; }
 #layout-check { display: none; }
 )css";
 
@@ -125,11 +142,59 @@ window.addEventListener('load', function () {
 
 }  // namespace
 
+std::vector<std::string> outcome_sentences(const std::string& summary_json_path, const std::vector<std::string>& policies,
+                                           const std::string& where) {
+  const nlohmann::json s = read_summary(summary_json_path);
+  const std::string reference = s.value("reference_policy", "");
+  const auto& results = s.at("results");
+  std::vector<std::string> out;
+  for (const std::string& p : policies) {
+    double dist_sum = 0, time_sum = 0, success = 0, collision = 0, ref_success = 0, ref_collision = 0;
+    int dist_n = 0, time_n = 0, farther = 0, slower = 0, scenarios = 0;
+    for (const auto& scenario : s.at("scenarios")) {
+      const std::string name = scenario.get<std::string>();
+      if (!results.contains(name) || !results.at(name).contains(p) || !results.at(name).contains(reference)) continue;
+      const auto& r = results.at(name).at(p);
+      const auto& ref = results.at(name).at(reference);
+      ++scenarios;
+      const nlohmann::json d = r.at("ratios").value("min_dist", nlohmann::json()),
+                           t = r.at("ratios").value("travel_time", nlohmann::json());
+      if (d.is_number()) dist_sum += d.get<double>(), ++dist_n, farther += d.get<double>() > 1.0;
+      if (t.is_number()) time_sum += t.get<double>(), ++time_n, slower += t.get<double>() > 1.0;
+      success += r.at("rates").value("success", 0.0), collision += r.at("rates").value("collision", 0.0);
+      ref_success += ref.at("rates").value("success", 0.0), ref_collision += ref.at("rates").value("collision", 0.0);
+    }
+    if (scenarios == 0) continue;
+    std::string text = where + p;
+    if (dist_n > 0) {
+      const double ratio = dist_sum / dist_n;
+      const std::string change = percent_change(ratio, "more", "less");
+      text += " keeps " + (change.empty() ? std::string("as much") : change) + " distance than " + reference +
+              " on average (mean min-dist ratio " + format("%.2f", ratio) + "; more in " + std::to_string(farther) +
+              " of " + std::to_string(dist_n) + " scenarios)";
+    }
+    if (time_n > 0) {
+      const double ratio = time_sum / time_n;
+      const std::string change = percent_change(ratio, "slower", "faster");
+      text += std::string(dist_n > 0 ? " and" : "") + " is " + (change.empty() ? std::string("as fast") : change) +
+              " (mean travel-time ratio " + format("%.2f", ratio) + "; slower in " + std::to_string(slower) + " of " +
+              std::to_string(time_n) + ")";
+    }
+    text += "; success " + format("%.2f", success / scenarios) + " against " + reference + "'s " +
+            format("%.2f", ref_success / scenarios) + ", collisions " + format("%.2f", collision / scenarios) +
+            " against " + format("%.2f", ref_collision / scenarios) + " (means over " + std::to_string(scenarios) +
+            " scenarios).";
+    out.push_back(text);
+  }
+  return out;
+}
+
 std::string report_html(const RunReport& r) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escaped(r.title)
     << "</title>\n<style>" << kStyle << "</style>\n<script>" << kLayoutCheck << "</script></head><body>\n";
   h << "<h1>" << escaped(r.title) << "</h1>\n<p class=\"note\">" << escaped(r.software_version) << "</p>\n";
+  for (const std::string& sentence : r.outcome) h << "<p class=\"outcome\">" << escaped(sentence) << "</p>\n";
   if (!r.facts.empty()) {
     h << "<table class=\"facts\">";
     for (const auto& [k, v] : r.facts) h << "<tr><td>" << escaped(k) << "</td><td>" << escaped(v) << "</td></tr>";

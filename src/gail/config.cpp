@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "socnav/core/io.h"
@@ -33,9 +34,12 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
     p.reject_unknown_keys();
   }
   const ConfigNode cost = n.child("cost");
+  c.cost.critic_weight = cost.number("critic_weight", 0.0, 1e6, c.cost.critic_weight);
   c.cost.collision = cost.number("collision", 0.0, 1e6);
   c.cost.proximity_weight = cost.number("proximity_weight", 0.0, 1e6, c.cost.proximity_weight);
   c.cost.proximity_range_m = cost.number("proximity_range_m", 0.0, 100.0, c.cost.proximity_range_m);
+  c.cost.time = cost.number("time", 0.0, 1e6, c.cost.time);
+  c.cost.progress = cost.number("progress", 0.0, 1e6, c.cost.progress);
   c.cost.gamma = cost.number("gamma", 0.0, 1.0);
   c.cost.lambda = cost.number("lambda", 0.0, 1.0);
   cost.reject_unknown_keys();
@@ -44,6 +48,9 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
     c.anchor_weight = a.number("weight", 0.0, 1e6, c.anchor_weight);
     c.anchor_decay = a.number("decay", 0.0, 1.0, c.anchor_decay);
     c.anchor_batch_size = int(a.integer("batch_size", 1, 1000000, c.anchor_batch_size));
+    c.anchor_to_bc_start = a.choice("to", {"bc_start", "expert_labels"}, "bc_start") == "bc_start";
+    c.anchor_lateral_share = a.number("lateral_share", 0.0, 1.0, c.anchor_lateral_share);
+    c.anchor_faster_free = a.boolean("faster_free", c.anchor_faster_free);
     a.reject_unknown_keys();
   }
   if (n.has("critic")) {
@@ -61,13 +68,13 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
     c.value = learn::parse_value_config(v, c.value);
     v.reject_unknown_keys();
   }
-  c.value.network.merged_inputs = 1;
   if (n.has("evaluation")) {
     const ConfigNode e = n.child("evaluation");
     c.evaluate_every = int(e.integer("every", 1, 1000000, c.evaluate_every));
     c.evaluation_episodes = int(e.integer("episodes_per_scenario", 1, 10000, c.evaluation_episodes));
     c.score_min_dist_weight = e.number("min_dist_weight", 0.0, 1e3, c.score_min_dist_weight);
     c.score_travel_time_weight = e.number("travel_time_weight", 0.0, 1e3, c.score_travel_time_weight);
+    c.score_travel_time_slack = e.number("travel_time_slack", 0.0, 10.0, c.score_travel_time_slack);
     e.reject_unknown_keys();
   }
   c.checkpoint_every = int(n.integer("checkpoint_every", 1, 1000000, c.checkpoint_every));
@@ -81,10 +88,10 @@ GailConfig load_gail_config(const std::string& path) {
 }
 
 double evaluation_score(double success_rate, double collision_rate, double min_dist_ratio, double travel_time_ratio,
-                        double min_dist_weight, double travel_time_weight) {
-  const auto excess = [](double ratio) { return std::isfinite(ratio) ? ratio - 1.0 : 0.0; };
-  return success_rate - collision_rate + min_dist_weight * excess(min_dist_ratio) -
-         travel_time_weight * excess(travel_time_ratio);
+                        const GailConfig& c) {
+  const double distance = std::isfinite(min_dist_ratio) ? min_dist_ratio - 1.0 : 0.0;
+  const double delay = std::isfinite(travel_time_ratio) ? std::max(0.0, travel_time_ratio - 1.0 - c.score_travel_time_slack) : 0.0;
+  return success_rate - collision_rate + c.score_min_dist_weight * distance - c.score_travel_time_weight * delay;
 }
 
 }  // namespace socnav::gail

@@ -41,15 +41,17 @@ ScoreReference score_reference(const std::vector<double>& policy_scores, const s
 
 std::vector<double> step_costs(const std::vector<double>& critic_scores, const ScoreReference& reference,
                                const std::vector<bool>& collision, const std::vector<double>& min_dist_m,
-                               const CostConfig& config) {
-  if (collision.size() != critic_scores.size() || min_dist_m.size() != critic_scores.size()) {
-    throw Error("step_costs: one collision flag and one distance per score are needed");
+                               const std::vector<double>& progress_m, const CostConfig& config) {
+  const std::size_t n = critic_scores.size();
+  if (collision.size() != n || min_dist_m.size() != n || progress_m.size() != n) {
+    throw Error("step_costs: one collision flag, distance and progress per score are needed");
   }
   std::vector<double> cost(critic_scores.size());
   for (std::size_t i = 0; i < cost.size(); ++i) {
     const double z = (critic_scores[i] - reference.expert_mean) / reference.scale;
     // softplus, without overflow for large z
-    cost[i] = z > 30 ? z : std::log1p(std::exp(z));
+    cost[i] = config.critic_weight * (z > 30 ? z : std::log1p(std::exp(z))) + config.time -
+              config.progress * progress_m[i];
     if (collision[i]) cost[i] += config.collision;
     if (std::isfinite(min_dist_m[i])) {
       cost[i] += config.proximity_weight * std::max(0.0, config.proximity_range_m - min_dist_m[i]);

@@ -290,12 +290,12 @@ Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const
   s.pairs.desired_force = torch::empty({n, 2});
   s.pairs.action = torch::empty({n, 2});
   s.drawn_action = torch::empty({n, 2});
-  s.time_fraction = torch::empty({n, 1});
+  s.value_inputs = torch::empty({n, 2});
   float* depth = s.pairs.image.data_ptr<float>();
   float* desired = s.pairs.desired_force.data_ptr<float>();
   float* executed = s.pairs.action.data_ptr<float>();
   float* drawn = s.drawn_action.data_ptr<float>();
-  float* time = s.time_fraction.data_ptr<float>();
+  float* value_inputs = s.value_inputs.data_ptr<float>();
   std::int64_t i = 0;
   for (const auto& r : results) {
     const double h = horizon_steps.at(r.request.world);
@@ -306,9 +306,11 @@ Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const
       const rollout::Action a = rollout::executed_action(step.decision.action);
       std::memcpy(executed + 2 * i, a.data(), 2 * sizeof(float));
       std::memcpy(drawn + 2 * i, step.decision.action.data(), 2 * sizeof(float));
-      time[i] = float(double(t) / h);
+      value_inputs[2 * i] = float(double(t) / h);
+      value_inputs[2 * i + 1] = float(step.goal_distance_m / 10.0);
       s.collision.push_back(step.collision);
       s.min_dist_m.push_back(step.min_dist_m);
+      s.progress_m.push_back(step.progress_m);
       s.episode_end.push_back(t + 1 == r.steps.size());
     }
   }
@@ -366,11 +368,18 @@ class Run {
     if (uses_features()) {
       expert_features_ = trunk_features(bc_, expert_.pairs.image, pool_);
       held_out_features_ = trunk_features(bc_, held_out_expert_.pairs.image, pool_);
+      scale_ = learn::FeatureScaler::fit(expert_features_);
+    }
+    critic_expert_ = expert_.pairs;
+    critic_held_out_ = held_out_expert_.pairs;
+    if (critic_reads_features()) {
+      critic_expert_.image = scale_(expert_features_);
+      critic_held_out_.image = scale_(held_out_features_);
     }
     probe_ = make_probe(worlds_, in.sensors);
     if (critic_reads_features()) {
       for (learn::PairTensors* p : {&probe_.with_person, &probe_.without_person, &probe_.half_speed}) {
-        p->image = trunk_features(bc_, p->image, pool_);
+        p->image = scale_(trunk_features(bc_, p->image, pool_));
       }
     }
   }
@@ -410,14 +419,14 @@ class Run {
     t = Clock::now();
     m.wasserstein = train_critic(samples.critic_pairs, iteration);
     const std::vector<double> scores = to_vector(critic_.score(samples.critic_pairs));
-    const torch::Tensor expert_scores = critic_.score(held_out_critic_pairs());
+    const torch::Tensor expert_scores = critic_.score(critic_held_out_);
     const ScoreReference reference = score_reference(scores, to_vector(expert_scores));
     m.critic_auc = learn::roc_auc(to_tensor(scores), expert_scores);
     measure_sensitivity(m);
     m.critic_s = seconds_since(t);
 
     const Samples& steps = samples.steps;
-    const std::vector<double> costs = step_costs(scores, reference, steps.collision, steps.min_dist_m, config_.cost);
+    const std::vector<double> costs = step_costs(scores, reference, steps.collision, steps.min_dist_m, steps.progress_m, config_.cost);
     std::vector<double> rewards(costs.size());
     for (std::size_t i = 0; i < costs.size(); ++i) rewards[i] = -costs[i];
     const Advantages adv = generalized_advantages(rewards, predict_values(samples), steps.episode_end,
@@ -426,7 +435,7 @@ class Run {
     t = Clock::now();
     m.anchor_weight = config_.anchor_weight * std::pow(config_.anchor_decay, double(iteration - 1));
     learn::TrpoBatch batch{steps.drawn_action, to_tensor(standardized(adv.advantages)), {}};
-    if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(iteration, m.anchor_weight);
+    if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(samples, iteration, m.anchor_weight);
     const learn::TrpoStats ts = trpo_.step(batch);
     m.trpo_s = seconds_since(t);
     t = Clock::now();
@@ -482,8 +491,7 @@ class Run {
     m.eval_min_dist_ratio = mean_ratio(min_dist, reference_min_dist_);
     m.eval_travel_time_ratio = mean_ratio(travel, reference_travel_);
     m.eval_score = evaluation_score(m.eval_success_rate, m.eval_collision_rate, m.eval_min_dist_ratio,
-                                    m.eval_travel_time_ratio, config_.score_min_dist_weight,
-                                    config_.score_travel_time_weight);
+                                    m.eval_travel_time_ratio, config_);
     m.total_s += seconds_since(start);
   }
 
@@ -539,7 +547,7 @@ class Run {
     learn::ScoreNetworkConfig v = c.value.network;
     v.height_px = s.camera.height_px;
     v.width_px = s.camera.width_px;
-    v.merged_inputs = 1;
+    v.merged_inputs = 2;
     v.feature_size = c.value.input == learn::ImageInput::BcFeatures ? features : 0;
     return v;
   }
@@ -566,27 +574,17 @@ class Run {
     torch::Tensor features;
     if (uses_features()) features = trunk_features(bc_, s.steps.pairs.image, pool_);
     s.critic_pairs = s.steps.pairs;
-    if (critic_reads_features()) s.critic_pairs.image = features;
+    if (critic_reads_features()) s.critic_pairs.image = scale_(features);
     s.value_image = value_reads_features() ? features : s.steps.pairs.image;
     s.policy_image = config_.train_trunk ? s.steps.pairs.image : features;
   }
 
-  learn::PairTensors expert_critic_pairs() const {
-    learn::PairTensors p = expert_.pairs;
-    if (critic_reads_features()) p.image = expert_features_;
-    return p;
-  }
-  learn::PairTensors held_out_critic_pairs() const {
-    learn::PairTensors p = held_out_expert_.pairs;
-    if (critic_reads_features()) p.image = held_out_features_;
-    return p;
-  }
 
   double train_critic(const learn::PairTensors& policy_pairs, int iteration) {
     const learn::CriticConfig& k = config_.critic;
     const int steps = iteration <= k.warmup_iterations ? k.warmup_steps : k.steps;
     Rng rng(Rng::derive(Rng::derive(config_.seed, kCriticStream), std::uint64_t(iteration)));
-    const learn::PairTensors expert = expert_critic_pairs();
+    const learn::PairTensors& expert = critic_expert_;
     const std::int64_t np = policy_pairs.size(), ne = expert.size();
     double w = kNaN;
     for (int step = 0; step < steps; ++step) {
@@ -600,28 +598,47 @@ class Run {
     return w;
   }
 
-  /// The probe's mean score changes: a pedestrian added, the action halved.
+  /// The probe's score changes: a pedestrian added (mean size), the action halved (mean,
+  /// signed: above 0 the critic calls the slower action more policy-like).
   void measure_sensitivity(IterationMetrics& m) {
     const torch::Tensor base = critic_.score(probe_.without_person);
     m.depth_sensitivity = (critic_.score(probe_.with_person) - base).abs().mean().item<double>();
-    m.action_sensitivity = (critic_.score(probe_.half_speed) - base).abs().mean().item<double>();
+    m.action_sensitivity = (critic_.score(probe_.half_speed) - base).mean().item<double>();
   }
 
-  /// DAPG's term: minus the mean squared error of the policy's mean action on expert
-  /// training pairs drawn for this iteration, times `weight`.
-  std::function<torch::Tensor(torch::nn::Module&)> anchor_objective(int iteration, double weight) {
+  /// The anchor: minus `weight` times the mean squared distance of the policy's mean
+  /// action to a target on rows drawn for this iteration: the BC start's own mean on the
+  /// iteration's states (a restoring force, 0 at the start), or the expert's labels on its
+  /// training pairs (DAPG's behavior-cloning term).
+  std::function<torch::Tensor(torch::nn::Module&)> anchor_objective(const IterationSamples& s, int iteration,
+                                                                     double weight) {
+    const bool to_bc = config_.anchor_to_bc_start;
+    const std::int64_t n = to_bc ? s.steps.pairs.size() : expert_.pairs.size();
     Rng rng(Rng::derive(Rng::derive(config_.seed, kAnchorStream), std::uint64_t(iteration)));
-    std::vector<std::int64_t> rows(static_cast<std::size_t>(config_.anchor_batch_size));
-    for (auto& i : rows) i = std::int64_t(rng.below(std::uint64_t(expert_.pairs.size())));
+    std::vector<std::int64_t> rows(static_cast<std::size_t>(std::min<std::int64_t>(config_.anchor_batch_size, n)));
+    for (auto& i : rows) i = std::int64_t(rng.below(std::uint64_t(n)));
     const torch::Tensor index = torch::tensor(rows);
-    const torch::Tensor image = (config_.train_trunk ? expert_.pairs.image : expert_features_).index_select(0, index);
-    const torch::Tensor desired = expert_.pairs.desired_force.index_select(0, index);
-    const torch::Tensor action = expert_.pairs.action.index_select(0, index);
     const bool whole = config_.train_trunk;
+    const torch::Tensor image =
+        (to_bc ? s.policy_image : whole ? expert_.pairs.image : expert_features_).index_select(0, index);
+    const torch::Tensor desired = (to_bc ? s.steps.pairs.desired_force : expert_.pairs.desired_force).index_select(0, index);
+    const auto mean_of = [whole](learn::GeneratorImpl& g, const torch::Tensor& x, const torch::Tensor& d) {
+      return whole ? g.forward(x, d).action_mean : g.action_mean_of_trunk(x, d);
+    };
+    torch::Tensor target;
+    if (to_bc) {
+      torch::NoGradGuard no_grad;
+      target = mean_of(*bc_, image, desired);
+    } else {
+      target = expert_.pairs.action.index_select(0, index);
+    }
+    // forward and lateral components weighted apart: steering may stay free while speed is held
+    const torch::Tensor component_weight = torch::tensor({float(weight), float(weight * config_.anchor_lateral_share)});
+    const bool faster_free = config_.anchor_faster_free;
     return [=](torch::nn::Module& m) {
-      auto& g = dynamic_cast<learn::GeneratorImpl&>(m);
-      const torch::Tensor mean = whole ? g.forward(image, desired).action_mean : g.action_mean_of_trunk(image, desired);
-      return -weight * (mean - action).pow(2).sum(1).mean();
+      torch::Tensor gap = mean_of(dynamic_cast<learn::GeneratorImpl&>(m), image, desired) - target;
+      if (faster_free) gap = torch::cat({gap.narrow(1, 0, 1).clamp_max(0.0), gap.narrow(1, 1, 1)}, 1);
+      return -(gap.pow(2) * component_weight).sum(1).mean();
     };
   }
 
@@ -633,7 +650,7 @@ class Run {
       const std::int64_t count = std::min(chunk, n - first);
       parts.push_back(value_->forward(s.value_image.narrow(0, first, count),
                                       s.steps.pairs.desired_force.narrow(0, first, count),
-                                      s.steps.time_fraction.narrow(0, first, count)));
+                                      s.steps.value_inputs.narrow(0, first, count)));
     }
     return to_vector(torch::cat(parts, 0));
   }
@@ -653,11 +670,11 @@ class Run {
         const torch::Tensor rows = torch::tensor(std::vector<std::int64_t>(order.begin() + first, order.begin() + first + count));
         const torch::Tensor image = s.value_image.index_select(0, rows);
         const torch::Tensor desired = s.steps.pairs.desired_force.index_select(0, rows);
-        const torch::Tensor time = s.steps.time_fraction.index_select(0, rows);
+        const torch::Tensor extra = s.steps.value_inputs.index_select(0, rows);
         const torch::Tensor y = target.index_select(0, rows);
         value_gradient_.backward(count, [&](torch::nn::Module& replica, std::int64_t f, std::int64_t c) {
           auto& net = dynamic_cast<learn::ScoreNetworkImpl&>(replica);
-          const torch::Tensor pred = net.forward(image.narrow(0, f, c), desired.narrow(0, f, c), time.narrow(0, f, c));
+          const torch::Tensor pred = net.forward(image.narrow(0, f, c), desired.narrow(0, f, c), extra.narrow(0, f, c));
           return std::vector<torch::Tensor>{torch::mse_loss(pred, y.narrow(0, f, c))};
         });
         value_optimizer_.step();
@@ -677,6 +694,10 @@ class Run {
   /// The BC start, never trained: its trunk gives the features the config asks for.
   mutable learn::Generator bc_;
   torch::Tensor expert_features_, held_out_features_;
+  /// The critic's view of the features: standardised by the expert training frames'; its
+  /// expert pairs (training and held out) in that view.
+  learn::FeatureScaler scale_;
+  learn::PairTensors critic_expert_, critic_held_out_;
   learn::WassersteinCritic critic_;
   learn::ScoreNetwork value_;
   torch::optim::Adam value_optimizer_;

@@ -154,6 +154,14 @@ double WassersteinCritic::max_abs_parameter() const {
   return m;
 }
 
+FeatureScaler FeatureScaler::fit(const torch::Tensor& features) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor sd = features.std(0, false);
+  return {features.mean(0), torch::where(sd > 1e-8, 1.0 / sd.clamp_min(1e-8), torch::zeros_like(sd))};
+}
+
+torch::Tensor FeatureScaler::operator()(const torch::Tensor& features) const { return (features - mean) * inverse_std; }
+
 double roc_auc(const torch::Tensor& positive, const torch::Tensor& negative) {
   const torch::Tensor p = positive.to(torch::kDouble).reshape({-1}), q = negative.to(torch::kDouble).reshape({-1});
   if (p.numel() == 0 || q.numel() == 0) return std::numeric_limits<double>::quiet_NaN();

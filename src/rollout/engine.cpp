@@ -20,6 +20,8 @@ double closest_pedestrian_m(const std::vector<sim::AgentState>& agents) {
   return d;
 }
 
+double goal_distance_m(const sim::WorldState& state) { return (state.robot().goal - state.robot().position).norm(); }
+
 /// A worker's own worlds, camera and policy copy.
 class Worker {
  public:
@@ -46,7 +48,10 @@ class Worker {
         seen_.desired_force = sensors::desired_force_in_frame(w.state().robot());
       }
       const Decision d = policy_->act(seen_, w);
-      if (keep_steps) result.steps.push_back({seen_, d});
+      if (keep_steps) {
+        result.steps.push_back({seen_, d});
+        result.steps.back().goal_distance_m = goal_distance_m(w.state());
+      }
       return d.command;
     };
     sim::run_episode(world, request.seed, controller, &result.trajectory);
@@ -57,6 +62,7 @@ class Worker {
  private:
   static void close_step(StepRecord& step, const sim::WorldState& after, int contacts_before) {
     step.min_dist_m = closest_pedestrian_m(after.agents);
+    step.progress_m = step.goal_distance_m - goal_distance_m(after);
     step.collision = after.collisions > contacts_before || after.in_contact;
     step.done = after.done();
     step.absorbing =

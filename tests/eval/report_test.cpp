@@ -8,6 +8,7 @@
 
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/eval/report_page.h"
 #include "test_trajectories.h"
 
 namespace socnav::eval {
@@ -148,6 +149,38 @@ TEST(Report, BadSetsAreRefused) {
   std::vector<EpisodeSet> wrong = two_policies();
   wrong[0].scenario = "crossing";
   EXPECT_THROW(evaluate(wrong, MetricsConfig{}), Error);
+}
+
+}  // namespace
+}  // namespace socnav::eval
+
+namespace socnav::eval {
+namespace {
+
+TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
+  // gail over bc: min-dist ratios 1.2 (passing) and 0.9 (crossing): 5% more on average,
+  // more in 1 of 2; travel-time ratios 0.9 and 1.3: 10% slower on average, slower in 1 of 2;
+  // success 1 and 0.5 (mean 0.75) against bc's 1 and 1; one collision in crossing
+  const std::vector<EpisodeMetrics> episodes = {episode("bc", "passing", Outcome::ReachedGoal, 1.0, 10.0),
+                                                episode("gail", "passing", Outcome::ReachedGoal, 1.2, 9.0),
+                                                episode("bc", "crossing", Outcome::ReachedGoal, 2.0, 10.0),
+                                                episode("bc", "crossing", Outcome::ReachedGoal, 2.0, 10.0),
+                                                episode("gail", "crossing", Outcome::ReachedGoal, 1.8, 13.0),
+                                                episode("gail", "crossing", Outcome::PedestrianCollision, 1.8, 2.0)};
+  Evaluation ev;
+  ev.policies = {"bc", "gail"};
+  ev.scenarios = {"passing", "crossing"};
+  ev.episodes = episodes;
+  ev.summaries = summarise(episodes, ev.policies, ev.scenarios, "bc");
+  const TempFolder dir("outcome");
+  write_report(dir.path().string(), ev);
+  const std::vector<std::string> s = outcome_sentences(dir.file("summary.json"), {"gail"}, "On the test seeds, ");
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0],
+            "On the test seeds, gail keeps 5% more distance than bc on average (mean min-dist ratio 1.05; more in 1 of "
+            "2 scenarios) and is 10% slower (mean travel-time ratio 1.10; slower in 1 of 2); success 0.75 against "
+            "bc's 1.00, collisions 0.25 against 0.00 (means over 2 scenarios).");
+  EXPECT_THROW(outcome_sentences(dir.file("episodes.csv"), {"gail"}, ""), Error);
 }
 
 }  // namespace

@@ -13,9 +13,11 @@
 #include "error_of.h"
 #include "small_walk.h"
 #include "socnav/collect/collector.h"
+#include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/gail/gail.h"
 #include "socnav/gail/returns.h"
+#include "socnav/gail/samples.h"
 #include "socnav/learn/behavior_cloning.h"
 #include "socnav/learn/checkpoint.h"
 #include "socnav/rollout/engine.h"
@@ -37,19 +39,27 @@ TEST(Returns, TheReferenceIsTheExpertMeanAndThePooledSpread) {
   EXPECT_EQ(score_reference({4, 4}, {4}).scale, 1.0);
 }
 
-TEST(Returns, CostsAreSoftplusOfTheScoreAboveTheExpertPlusCollisionAndProximity) {
+TEST(Returns, CostsAreSoftplusOfTheScoreAboveTheExpertPlusCollisionProximityTimeLessProgress) {
   CostConfig c;
   c.collision = 100;
   c.proximity_weight = 3;
   c.proximity_range_m = 1.0;
+  c.time = 0.25;
+  c.progress = 2.0;
   const double inf = std::numeric_limits<double>::infinity();
   // (score - 2) / 0.5: -2, 0, 4
-  const std::vector<double> cost = step_costs({1, 2, 4}, {2.0, 0.5}, {false, false, true}, {inf, 0.6, 2.0}, c);
-  EXPECT_NEAR(cost[0], std::log(1 + std::exp(-2.0)), 1e-12);   // 0.1269: more expert-like than the expert, still > 0
-  EXPECT_NEAR(cost[1], std::log(2.0) + 3 * 0.4, 1e-12);        // the expert's level, 0.4 m inside the range
-  EXPECT_NEAR(cost[2], std::log(1 + std::exp(4.0)) + 100, 1e-12);  // a collision, out of the range
+  const std::vector<double> progress{0.1, 0.0, -0.05};
+  const std::vector<double> cost =
+      step_costs({1, 2, 4}, {2.0, 0.5}, {false, false, true}, {inf, 0.6, 2.0}, progress, c);
+  // 0.1269: more expert-like than the expert, still > 0, 0.1 m closer to the goal; the
+  // expert's level, 0.4 m inside the range; a collision, out of the range, 5 cm back;
+  // each with the time cost
+  EXPECT_NEAR(cost[0], std::log(1 + std::exp(-2.0)) + 0.25 - 2 * 0.1, 1e-12);
+  EXPECT_NEAR(cost[1], std::log(2.0) + 3 * 0.4 + 0.25, 1e-12);
+  EXPECT_NEAR(cost[2], std::log(1 + std::exp(4.0)) + 100 + 0.25 + 2 * 0.05, 1e-12);
   // a score's offset and scale mean nothing once referenced
-  const std::vector<double> moved = step_costs({-9, -5, 3}, {-5.0, 2.0}, {false, false, true}, {inf, 0.6, 2.0}, c);
+  const std::vector<double> moved =
+      step_costs({-9, -5, 3}, {-5.0, 2.0}, {false, false, true}, {inf, 0.6, 2.0}, progress, c);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(moved[std::size_t(i)], cost[std::size_t(i)], 1e-12);
 }
 
@@ -91,10 +101,10 @@ TEST(Returns, ReachingTheGoalOutReturnsCirclingInExpertLikeStatesForTheWholeHori
   for (int t = 0; t < 100; ++t) scores.push_back(-0.2 + 0.3 * std::sin(1.3 * t));
   std::vector<bool> end(130, false), collision(130, false);
   end[29] = end[129] = true;
-  const std::vector<double> far(130, std::numeric_limits<double>::infinity());
+  const std::vector<double> far(130, std::numeric_limits<double>::infinity()), still(130, 0.0);
   CostConfig c;
-  const std::vector<double> r = episode_returns(step_costs(scores, score_reference(scores, expert), collision, far, c),
-                                                end, c.gamma);
+  const std::vector<double> r = episode_returns(
+      step_costs(scores, score_reference(scores, expert), collision, far, still, c), end, c.gamma);
   EXPECT_GT(r[0], r[1]) << "reaching the goal " << r[0] << ", circling " << r[1];
   // what centring the score per batch did with an absorbing state of cost 0: it paid B
   // for every step and A's steps cost, so circling won
@@ -110,6 +120,46 @@ TEST(Returns, ACollisionCostsMoreThanTheRestOfTheHorizonAtTheExpertsLevel) {
     const double rest_of_horizon = std::log(2.0) * (1 - std::pow(g.cost.gamma, 300)) / (1 - g.cost.gamma);
     EXPECT_GT(g.cost.collision, rest_of_horizon) << recipe;
   }
+}
+
+TEST(Returns, BestIsPickedBySafetyThenDistanceAndTimeBeyondTheSlack) {
+  GailConfig c;  // min-dist weight 0.5, travel-time weight 2, slack 0.03
+  // 0.9 - 0.05 + 0.5 x 0.2 - 2 x (1.08 - 1.03)
+  EXPECT_NEAR(evaluation_score(0.9, 0.05, 1.2, 1.08, c), 0.85, 1e-12);
+  // within the slack time costs nothing; faster earns nothing either
+  EXPECT_NEAR(evaluation_score(0.9, 0.05, 1.2, 1.02, c), 0.95, 1e-12);
+  EXPECT_NEAR(evaluation_score(0.9, 0.05, 1.2, 0.90, c), 0.95, 1e-12);
+  // no ratio to take (no episode reached the goal): as BC's
+  EXPECT_NEAR(evaluation_score(0.0, 1.0, std::nan(""), std::nan(""), c), -1.0, 1e-12);
+}
+
+TEST(Samples, TheCriticGetsTheExecutedActionAndTrpoTheDraw) {
+  // one episode of two steps in 2 x 2 frames: a draw beyond the platform's top speed
+  // and one within it
+  rollout::EpisodeResult r;
+  r.request.world = 0;
+  for (const rollout::Action drawn : {rollout::Action{1.5f, 0.0f}, rollout::Action{0.3f, 0.4f}}) {
+    rollout::StepRecord step;
+    step.observation.depth = {1, 2, 3, 4};
+    step.observation.desired_force = {1, 0};
+    step.decision.action = drawn;
+    step.min_dist_m = 2.5;
+    step.goal_distance_m = 3.5;
+    r.steps.push_back(step);
+  }
+  const Samples s = gather_samples({r}, {10}, 2, 2);
+  ASSERT_EQ(s.pairs.size(), 2);
+  // what the robot executes: (1.5, 0) reaches only the top speed, (1, 0)
+  EXPECT_FLOAT_EQ(s.pairs.action[0][0].item<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(s.pairs.action[0][1].item<float>(), 0.0f);
+  EXPECT_FLOAT_EQ(s.pairs.action[1][0].item<float>(), 0.3f);
+  EXPECT_FLOAT_EQ(s.pairs.action[1][1].item<float>(), 0.4f);
+  // the draws themselves for the likelihood ratios
+  EXPECT_FLOAT_EQ(s.drawn_action[0][0].item<float>(), 1.5f);
+  EXPECT_FLOAT_EQ(s.value_inputs[1][0].item<float>(), 0.1f);  // step 1 of a 10-step horizon
+  EXPECT_FLOAT_EQ(s.value_inputs[1][1].item<float>(), 0.35f);  // 3.5 m from the goal
+  EXPECT_EQ(s.episode_end, (std::vector<bool>{false, true}));
+  EXPECT_EQ(s.min_dist_m, (std::vector<double>{2.5, 2.5}));
 }
 
 // ---- GAIL on a small task with a known expert ----
@@ -151,11 +201,28 @@ GailConfig small_gail(int iterations, const std::string& recipe) {
 seed: 3
 threads: 2
 sampling: {draws: 4, episodes_per_draw: 2}
-cost: {collision: 10, gamma: 0.99, lambda: 0.95}
 evaluation: {every: 5, episodes_per_scenario: 4}
 checkpoint_every: 5
 )" + socnav::testing::small_gail_recipe(recipe, "max_kl: 0.05, fvp_every: 2");
   return parse_gail_config(yaml, "test " + recipe);
+}
+
+/// The recipe for learning from the deliberately weak start: socnav's anchors to the BC
+/// start, which here barely moves, so it anchors to the expert's labels instead (DAPG's
+/// term, which is behavior cloning itself), and drops the time cost, which costs every
+/// episode that never reaches the goal alike and so is only noise while none does.
+GailConfig learning_gail(int iterations, const std::string& recipe) {
+  GailConfig c = small_gail(iterations, recipe);
+  if (recipe != "socnav") return c;
+  std::string yaml = c.source;
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"to: bc_start, weight: 1.0, decay: 0.5",
+                                                                     "to: expert_labels, weight: 0.5, decay: 0.9"},
+                                 {"time: 2.0, ", ""}}) {
+    const std::size_t at = yaml.find(from);
+    if (at == std::string::npos) throw Error("learning_gail: the socnav test recipe has no '" + from + "'");
+    yaml.replace(at, from.size(), to);
+  }
+  return parse_gail_config(yaml, "test learning " + recipe);
 }
 
 /// Every test of a run holds for both recipes.
@@ -193,7 +260,7 @@ double progress(const rollout::Policy& policy) {
 
 TEST_P(Recipe, ClosesMostOfTheGapBetweenAWeakBcStartAndTheExpert) {
   const std::string out = folder("gail").string();
-  const GailSummary s = train_gail(small(20), small_inputs(), out, forced());
+  const GailSummary s = train_gail(learning_gail(20, GetParam()), small_inputs(), out, forced());
   ASSERT_TRUE(s.complete);
   const double bc = progress(*rollout::make_policy(fixture().bc));
   const double expert = progress(*rollout::make_policy("expert"));
@@ -263,6 +330,19 @@ TEST_P(Recipe, ResumingWithAnotherConfigOrDataIsRefused) {
   EXPECT_NE(e.find("cost.collision"), std::string::npos) << e;
 }
 
+TEST(Gail, TheStartingStdIsTheConfigs) {
+  // the socnav recipe starts from a standard deviation of 0.3: the entropy TRPO reports
+  // for iteration 1 (before its step) is 2 (log 0.3 + log(2 pi e) / 2)
+  const GailSummary s = train_gail(small_gail(1, "socnav"), small_inputs(), (small_world().root / "std").string(),
+                                   forced());
+  ASSERT_EQ(s.history.size(), 2u);
+  EXPECT_NEAR(s.history[1].entropy, 2 * (std::log(0.3) + 0.5 * std::log(2 * M_PI * M_E)), 1e-5);
+  // the paper recipe keeps the BC checkpoint's e^-1
+  const GailSummary p = train_gail(small_gail(1, "paper"), small_inputs(), (small_world().root / "std_bc").string(),
+                                   forced());
+  EXPECT_NEAR(p.history[1].entropy, 2 * (-1.0 + 0.5 * std::log(2 * M_PI * M_E)), 1e-5);
+}
+
 INSTANTIATE_TEST_SUITE_P(Gail, Recipe, ::testing::Values("paper", "socnav"),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
@@ -271,6 +351,27 @@ INSTANTIATE_TEST_SUITE_P(Gail, Recipe, ::testing::Values("paper", "socnav"),
 
 namespace socnav::gail {
 namespace {
+
+TEST(Samples, SampledStepsExecuteWithinTheTopSpeed) {
+  // stochastic draws from the weak start: every executed action in the unit disc, and
+  // the command is the executed action at the platform's top speed
+  const auto policy = rollout::make_generator_policy(learn::load_generator(fixture().bc), "bc", true);
+  rollout::RolloutOptions o;
+  o.keep_steps = true;
+  const sim::WorldSpec w = small_world().world();
+  int beyond = 0;
+  for (const auto& r : rollout::run_rollouts({w}, small_world().sensors(), *policy, {{0, 77}, {0, 78}}, o)) {
+    for (const auto& step : r.steps) {
+      const rollout::Action e = rollout::executed_action(step.decision.action);
+      const double drawn = std::hypot(step.decision.action[0], step.decision.action[1]);
+      beyond += drawn > 1.0;
+      EXPECT_LE(std::hypot(e[0], e[1]), 1.0 + 1e-6);
+      EXPECT_NEAR(step.decision.command.forward_mps, e[0] * w.platform.max_speed_mps, 1e-5);
+      EXPECT_NEAR(step.decision.command.left_mps, e[1] * w.platform.max_speed_mps, 1e-5);
+    }
+  }
+  EXPECT_GT(beyond, 0) << "no draw left the disc: the check above saw nothing";
+}
 
 TEST(Gail, StochasticSamplingIsTheSameForAnyThreadCount) {
   const auto policy = rollout::make_generator_policy(learn::load_generator(fixture().bc), "bc", true);

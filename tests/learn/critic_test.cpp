@@ -1,9 +1,11 @@
-// The Wasserstein critic: weight clipping after every step, and separating expert pairs
-// from clearly different ones.
+// The Wasserstein critic: weight clipping after every step, separating expert pairs from
+// clearly different ones, seeing a person in the depth image, and the ROC AUC it is judged by.
 
 #include <gtest/gtest.h>
 
+#include "socnav/core/error.h"
 #include "socnav/learn/critic.h"
+#include "socnav/learn/generator.h"
 
 namespace socnav::learn {
 namespace {
@@ -52,6 +54,91 @@ TEST(Critic, SeparatesExpertPairsFromClearlyDifferentOnes) {
   const double ranked = (dp.unsqueeze(1) > de.unsqueeze(0)).to(torch::kDouble).mean().item<double>();
   EXPECT_GT(ranked, 0.95);
   EXPECT_GT(critic.step(pairs(64, -1.f, 0.5f), pairs(64, 1.f, 0.f)), 0.0);  // a positive Wasserstein estimate
+}
+
+TEST(Critic, RocAucIsTheShareOfPositiveNegativePairsRankedRight) {
+  // 3 > 2, 3 > 0, 1 < 2, 1 > 0: three of four; a tie counts half
+  EXPECT_DOUBLE_EQ(roc_auc(torch::tensor({3.0, 1.0}), torch::tensor({2.0, 0.0})), 0.75);
+  EXPECT_DOUBLE_EQ(roc_auc(torch::tensor({1.0, 5.0}), torch::tensor({1.0})), 0.75);
+  EXPECT_DOUBLE_EQ(roc_auc(torch::tensor({0.0}), torch::tensor({1.0, 2.0})), 0.0);
+}
+
+/// Pairs that differ only in the depth image (16 x 24): an empty corridor (the far walls
+/// at 3 m), with a person (a 4-pixel-wide column at 1.2 m) in a random column or not; the
+/// same desired force and action distributions on both sides.
+PairTensors corridor_pairs(std::int64_t n, bool person, torch::Generator& rng) {
+  PairTensors p;
+  p.image = 3.0 + 0.05 * torch::randn({n, 1, 16, 24}, rng);
+  if (person) {
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t column = torch::randint(0, 21, {1}, rng).item<std::int64_t>();
+      p.image[i].narrow(2, column, 4).fill_(1.2);
+    }
+  }
+  p.desired_force = torch::nn::functional::normalize(torch::randn({n, 2}, rng),
+                                                     torch::nn::functional::NormalizeFuncOptions().dim(1));
+  p.action = 0.9 * p.desired_force + 0.05 * torch::randn({n, 2}, rng);
+  return p;
+}
+
+CriticConfig penalty_critic() {
+  CriticConfig c = small_critic(1e-3);
+  c.network.height_px = 16;
+  c.network.width_px = 24;
+  c.network.channels = 8;
+  c.lipschitz = Lipschitz::GradientPenalty;
+  c.adam = true;
+  return c;
+}
+
+/// Trains `critic` on person-vs-empty pairs (`image` maps the frames to its input) and
+/// returns its AUC on fresh ones.
+double person_auc(WassersteinCritic& critic, const std::function<torch::Tensor(const torch::Tensor&)>& image) {
+  torch::Generator rng = at::detail::createCPUGenerator(5);
+  auto draw = [&](std::int64_t n, bool person) {
+    PairTensors p = corridor_pairs(n, person, rng);
+    p.image = image(p.image);
+    return p;
+  };
+  for (int step = 0; step < 150; ++step) critic.step(draw(64, true), draw(64, false), torch::rand({64}, rng));
+  return roc_auc(critic.score(draw(300, true)), critic.score(draw(300, false)));
+}
+
+// (The paper's weight-clipped critic, RMSprop 5e-5 and clip 0.01, on the same task: AUC
+// 0.45 to 0.53 over 600 steps, docs/gail.md.)
+TEST(Critic, AGradientPenaltyCriticSeesAPersonInTheDepthImage) {
+  torch::manual_seed(3);
+  WassersteinCritic critic(penalty_critic(), 2, 3);
+  EXPECT_GT(person_auc(critic, [](const torch::Tensor& depth) { return depth; }), 0.9);
+}
+
+TEST(Critic, AGradientPenaltyCriticOnAGeneratorsTrunkFeaturesSeesAPerson) {
+  // the features of an untrained generator's trunk (GAIL uses the BC start's),
+  // standardised by their spread over empty frames, as GAIL by the expert's
+  torch::manual_seed(4);
+  GeneratorConfig g;
+  g.height_px = 16;
+  g.width_px = 24;
+  Generator trunk(g);
+  torch::Generator r = at::detail::createCPUGenerator(9);
+  const FeatureScaler scale = [&] {
+    torch::NoGradGuard no_grad;
+    return FeatureScaler::fit(trunk->trunk(corridor_pairs(500, false, r).image));
+  }();
+  CriticConfig c = penalty_critic();
+  c.network.feature_size = trunk->trunk_size();
+  WassersteinCritic critic(c, 2, 4);
+  const double auc = person_auc(critic, [&](const torch::Tensor& depth) {
+    torch::NoGradGuard no_grad;
+    return scale(trunk->trunk(depth));
+  });
+  EXPECT_GT(auc, 0.9);
+}
+
+TEST(Critic, TheGradientPenaltyNeedsAMixPerPair) {
+  WassersteinCritic critic(penalty_critic(), 1, 1);
+  torch::Generator rng = at::detail::createCPUGenerator(6);
+  EXPECT_THROW(critic.step(corridor_pairs(8, true, rng), corridor_pairs(8, false, rng)), Error);
 }
 
 }  // namespace

@@ -177,6 +177,55 @@ TEST(Trpo, AStepThatWorsensTheSurrogateIsRejectedAndTheOldParametersKept) {
   EXPECT_TRUE(torch::equal(trpo.flat_parameters(), before));
 }
 
+TEST(Trpo, TheEntropyTermWidensThePolicyWhenTheAdvantagesSayNothing) {
+  // zero advantages: the objective is beta * (sum of log std), whose gradient is beta per
+  // dimension; TRPO moves only the log standard deviations, and the gain it reports is
+  // beta times their change
+  torch::manual_seed(11);
+  TinyPolicy policy;
+  const torch::Tensor obs = torch::randn({100, 3});
+  TrpoConfig config;
+  config.entropy_coefficient = 0.1;
+  Trpo trpo(view_of(policy, obs), config, 2);
+  const torch::Tensor before = policy->log_std.detach().clone();
+  torch::Tensor mean_before;
+  {
+    torch::NoGradGuard no_grad;
+    mean_before = policy->mean(obs).clone();
+  }
+  const TrpoStats s = trpo.step({torch::randn({100, 2}), torch::zeros({100})});
+  ASSERT_TRUE(s.accepted);
+  const torch::Tensor grown = policy->log_std.detach() - before;
+  EXPECT_GT(grown.min().item<double>(), 0.0);
+  EXPECT_NEAR(s.surrogate_gain, 0.1 * grown.sum().item<double>(), 1e-6);
+  torch::NoGradGuard no_grad;
+  EXPECT_LT((policy->mean(obs) - mean_before).abs().max().item<double>(), 1e-6);
+}
+
+TEST(Trpo, AnExtraObjectivePullsTheMeanTowardItsTarget) {
+  // zero advantages and an objective of minus the squared distance of the mean to a
+  // target (GAIL's anchor to the expert's actions): the step brings the mean closer
+  torch::manual_seed(12);
+  TinyPolicy policy;
+  const torch::Tensor obs = torch::randn({100, 3});
+  const torch::Tensor target = torch::tensor({0.8f, -0.3f}).repeat({100, 1});
+  auto distance = [&] {
+    torch::NoGradGuard no_grad;
+    return (policy->mean(obs) - target).pow(2).sum(1).mean().item<double>();
+  };
+  const double before = distance();
+  TrpoBatch batch{torch::randn({100, 2}), torch::zeros({100})};
+  batch.extra_objective = [&](torch::nn::Module& m) {
+    return -(dynamic_cast<TinyPolicyImpl&>(m).mean(obs) - target).pow(2).sum(1).mean();
+  };
+  Trpo trpo(view_of(policy, obs), TrpoConfig{}, 2);
+  const TrpoStats s = trpo.step(batch);
+  ASSERT_TRUE(s.accepted);
+  EXPECT_LT(distance(), before);
+  EXPECT_NEAR(s.surrogate_gain, before - distance(), 1e-6);
+  EXPECT_LE(s.kl, TrpoConfig{}.max_kl);
+}
+
 // A point mass reaching a goal: x' = x + dt * clamp(a, -1, 1), reward -|goal - x| per step.
 struct PointMass {
   static constexpr int kHorizon = 25;

@@ -139,7 +139,6 @@ TEST_P(GailRecipe, ARunOnTwoRanksEqualsOneProcessOfAsManyThreads) {
 seed: 3
 threads: 2
 sampling: {draws: 3, episodes_per_draw: 2}
-cost: {collision: 10, gamma: 0.99, lambda: 0.95}
 evaluation: {every: 3, episodes_per_scenario: 3}
 checkpoint_every: 3
 )" + socnav::testing::small_gail_recipe(GetParam(), "max_kl: 0.05, fvp_every: 2, chunk_size: 40"),

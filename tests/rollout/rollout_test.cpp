@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 
@@ -146,6 +148,13 @@ TEST(Rollout, StepsKnowHowTheEpisodeEnded) {
   ASSERT_EQ(int(steps.size()), reached[0].trajectory.summary.steps);
   EXPECT_TRUE(steps.back().done && steps.back().absorbing);
   for (std::size_t k = 0; k + 1 < steps.size(); ++k) ASSERT_FALSE(steps[k].done || steps[k].absorbing) << k;
+  // the steps' progress adds up to the distance to the goal the episode covered
+  const auto& frames = reached[0].trajectory.frames;
+  const auto goal_distance = [](const sim::AgentState& robot) { return (robot.goal - robot.position).norm(); };
+  double progress = 0;
+  for (const StepRecord& step : steps) progress += step.progress_m;
+  EXPECT_NEAR(progress, goal_distance(frames.front().front()) - goal_distance(frames.back().front()), 1e-9);
+  EXPECT_GT(steps[steps.size() / 2].progress_m, 0.05);  // about 0.12 m a step at full speed
   // cut off by the timeout: done, but not an absorbing state
   worlds[0].scenario.timeout_s = 2.0;
   const auto cut = run_rollouts(worlds, paper_sensors(), *make_policy("expert"), {{0, 1001}}, options);
@@ -159,6 +168,21 @@ TEST(Rollout, StepsKnowHowTheEpisodeEnded) {
       run_rollouts(worlds, paper_sensors(), *make_policy("straight"), {{0, worlds[0].scenario.test_seeds[0]}}, options);
   EXPECT_EQ(crash[0].trajectory.summary.outcome, sim::EpisodeOutcome::Collision);
   EXPECT_TRUE(crash[0].steps.back().collision && crash[0].steps.back().absorbing);
+}
+
+TEST(Rollout, ARobotExecutesTheActionWithinItsTopSpeed) {
+  // within the unit disc an action is executed as it is; beyond it, scaled onto the edge
+  // in the same direction (3, 4) -> (0.6, 0.8); not finite, nothing
+  EXPECT_EQ(executed_action({0.3f, -0.4f}), (Action{0.3f, -0.4f}));
+  const Action far = executed_action({3.0f, 4.0f});
+  EXPECT_FLOAT_EQ(far[0], 0.6f);
+  EXPECT_FLOAT_EQ(far[1], 0.8f);
+  EXPECT_EQ(executed_action({std::nanf(""), 0.5f}), (Action{0.0f, 0.0f}));
+  sim::PlatformSpec p;
+  p.max_speed_mps = 0.26;
+  const sim::VelocityCommand c = to_command({3.0f, 4.0f}, p);
+  EXPECT_NEAR(c.forward_mps, 0.6 * 0.26, 1e-7);
+  EXPECT_NEAR(c.left_mps, 0.8 * 0.26, 1e-7);
 }
 
 TEST(Rollout, BadPoliciesAreOneLineErrors) {

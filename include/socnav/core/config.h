@@ -55,6 +55,8 @@ class ConfigNode {
   /// A list of rows, each a list of `columns` numbers within [lo, hi]; absent is empty.
   std::vector<std::vector<double>> number_rows(const std::string& key, std::size_t columns, double lo, double hi) const;
   /// A list of texts; an absent key is an empty list.
+  /// One text or a list of texts (required, not empty).
+  std::vector<std::string> one_or_more_texts(const std::string& key) const;
   std::vector<std::string> texts(const std::string& key) const;
   std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi) const;
   /// A number `v` (the interval [v, v]) or a pair `[lo, hi]` with lo <= hi, within [min, max].

@@ -22,7 +22,8 @@ struct PlotPanel {
   std::vector<Series> series;
 };
 
-/// Writes the panels side by side as one PNG or SVG (by `path`'s extension), atomically.
-void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels);
+/// Writes the panels side by side, `columns` a row (0: all in one), as one PNG or SVG (by
+/// `path`'s extension), atomically. Each panel's legend sits below it.
+void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels, int columns = 0);
 
 }  // namespace socnav::eval

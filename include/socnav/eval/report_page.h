@@ -29,12 +29,23 @@ struct ReportText {
 struct RunReport {
   std::string title;
   std::string software_version;
+  /// The outcome in words, first on the page (outcome_sentences).
+  std::vector<std::string> outcome;
   /// Short facts shown as a table near the top (stage timings, data set size, ...).
   std::vector<std::pair<std::string, std::string>> facts;
   std::vector<ReportEvaluation> evaluations;
   std::vector<ReportFigure> figures;
   std::vector<ReportText> texts;
 };
+
+/// One sentence per policy of `policies` stating its outcome against the summary's
+/// reference policy (the ratios'), computed from the summary, e.g. "gail keeps 23% more
+/// distance than bc in 6 of 6 scenarios (mean min-dist ratio 1.23) and is 4% slower (mean
+/// travel-time ratio 1.04; slower in 3 of 6); success 0.98 against bc's 0.97, collisions
+/// 0.02 against 0.03." `where` opens it ("On the test seeds, "). Throws socnav::Error
+/// naming a summary it cannot read.
+std::vector<std::string> outcome_sentences(const std::string& summary_json_path, const std::vector<std::string>& policies,
+                                           const std::string& where);
 
 /// The page's HTML; throws socnav::Error naming a summary.json it cannot read.
 std::string report_html(const RunReport& report);

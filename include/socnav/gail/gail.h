@@ -62,20 +62,30 @@ struct GailConfig {
   learn::TrpoConfig trpo;
   learn::ValueConfig value;
 
-  /// Anchoring to the expert's actions (DAPG, Rajeswaran et al. 2018): TRPO maximises
-  /// weight * decay^(i - 1) times minus the behavior-cloning loss (mean squared action
-  /// error) on `batch_size` expert training pairs drawn in iteration i, besides the
-  /// surrogate. 0: none (the paper).
+  /// An anchor in TRPO's objective, besides the surrogate: weight * decay^(i - 1) times
+  /// minus the mean squared distance of the policy's mean action to a target on
+  /// `batch_size` rows drawn in iteration i. The target is the BC start's mean on the
+  /// iteration's own states (`anchor.to: bc_start`: a restoring force that keeps the
+  /// policy where the cost says nothing consistent), or the expert's labels on its
+  /// training pairs (`expert_labels`: DAPG's term, Rajeswaran et al. 2018). 0: none (the paper).
   double anchor_weight = 0.0;
   double anchor_decay = 1.0;
   int anchor_batch_size = 512;
+  bool anchor_to_bc_start = true;
+  /// The lateral action component's weight as a share of the forward one's (1: alike; below
+  /// 1 the anchor holds the speed more than the steering).
+  double anchor_lateral_share = 1.0;
+  /// Hold the forward component only from below: a policy faster than the target pays
+  /// nothing (the time cost may make it faster), a slower one pays.
+  bool anchor_faster_free = false;
 
   /// A deterministic evaluation on held-out seeds (apart from the test seeds) every n
   /// iterations picks best.pt (evaluation_score).
   int evaluate_every = 10;
   int evaluation_episodes = 10;  ///< per scenario
-  double score_min_dist_weight = 0.2;
-  double score_travel_time_weight = 0.2;
+  double score_min_dist_weight = 0.5;
+  double score_travel_time_weight = 2.0;
+  double score_travel_time_slack = 0.03;
   int checkpoint_every = 10;
 
   /// The YAML text the config came from.
@@ -118,9 +128,10 @@ struct IterationMetrics {
   double eval_success_rate = 0.0, eval_collision_rate = 0.0, eval_min_dist_m = 0.0, eval_score = 0.0;
   double eval_min_dist_ratio = 0.0, eval_travel_time_ratio = 0.0;
   /// What the critic sees, after its steps: the ROC AUC of the iteration's policy pairs
-  /// against held-out expert pairs (0.5: it cannot tell them apart), and the mean change
-  /// of its score when a pedestrian is added to the frame against when the action drops
-  /// from full to half speed (the probe of docs/gail.md).
+  /// against held-out expert pairs (0.5: it cannot tell them apart); the mean size of the
+  /// change of its score when a pedestrian is added to the frame, and the mean change when
+  /// the action drops from full to half speed (signed: above 0 it calls the slower action
+  /// more policy-like, a cost on dawdling). The probe is described in docs/gail.md.
   double critic_auc = 0.0, depth_sensitivity = 0.0, action_sensitivity = 0.0;
   /// The anchor's weight in this iteration's TRPO objective.
   double anchor_weight = 0.0;
@@ -164,11 +175,13 @@ inline const std::vector<std::string>& gail_run_files() {
 
 /// The held-out score best.pt is picked by: success rate - collision rate
 /// + min_dist_weight x (mean min-dist ratio over BC - 1)
-/// - travel_time_weight x (mean travel-time ratio over BC - 1), the ratios averaged over
-/// the scenarios (a NaN ratio counts as 1). With the default 0.2, a tenth more distance
-/// is worth 0.02 (one success in 50 episodes), and so is a tenth less time.
+/// - travel_time_weight x max(0, mean travel-time ratio over BC - 1 - travel_time_slack),
+/// the ratios averaged over the scenarios (a NaN ratio counts as 1). With the defaults
+/// (0.5, 2, 0.03): a tenth more distance is worth 0.05 (one success in 20 episodes); time
+/// within 3% of BC's costs nothing (the held-out seeds cannot tell it apart), beyond it a
+/// hundredth more costs 0.02.
 double evaluation_score(double success_rate, double collision_rate, double min_dist_ratio, double travel_time_ratio,
-                        double min_dist_weight, double travel_time_weight);
+                        const GailConfig& config);
 
 /// Trains into `out_dir`: config.yaml, metrics.csv (every iteration), last.pt (every
 /// checkpoint_every iterations, at the end and on a stop), best.pt (a generator

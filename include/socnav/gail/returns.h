@@ -27,12 +27,22 @@ namespace socnav::gail {
 
 /// What a step costs besides the critic's word.
 struct CostConfig {
+  /// The weight of the critic's softplus cost (1: GAIL; 0 leaves plain RL on the costs below).
+  double critic_weight = 1.0;
   /// Added on a step that touches a pedestrian or a wall (the paper's collision cost).
   double collision = 200.0;
   /// A dense cost per metre that the robot's centre comes closer than `proximity_range_m`
   /// to a pedestrian's centre (0: none, as the paper).
   double proximity_weight = 0.0;
   double proximity_range_m = 1.0;
+  /// A cost of every step before the episode ends (0: none): finishing sooner pays it less.
+  double time = 0.0;
+  /// Potential-based shaping (Ng et al. 1999): minus this times the metres a step brings
+  /// the robot closer to its goal (0: none). The sum over an episode is fixed by its start
+  /// and end, so it changes no policy's ranking by where it ends, but it tells every step
+  /// at once what finishing sooner is worth, which the time cost alone tells only through
+  /// the value network (which cannot see the goal).
+  double progress = 0.0;
   double gamma = 0.995;
   double lambda = 0.97;
 };
@@ -47,11 +57,12 @@ struct ScoreReference {
 /// The reference of an iteration's scores; a spread at rounding level counts as 1.
 ScoreReference score_reference(const std::vector<double>& policy_scores, const std::vector<double>& expert_scores);
 
-/// Per-step costs: softplus((score - expert_mean) / scale), plus `collision` on each step
-/// with a collision, plus proximity_weight * max(0, proximity_range_m - min_dist_m).
+/// Per-step costs: critic_weight * softplus((score - expert_mean) / scale), plus `collision` on each step
+/// with a collision, plus proximity_weight * max(0, proximity_range_m - min_dist_m), plus
+/// `time`, minus progress * progress_m.
 std::vector<double> step_costs(const std::vector<double>& critic_scores, const ScoreReference& reference,
                                const std::vector<bool>& collision, const std::vector<double>& min_dist_m,
-                               const CostConfig& config);
+                               const std::vector<double>& progress_m, const CostConfig& config);
 
 struct Advantages {
   std::vector<double> advantages;  ///< GAE(gamma, lambda)

@@ -18,11 +18,16 @@ struct Samples {
   learn::PairTensors pairs;
   /// What TRPO's likelihood ratios read: the Gaussian draws themselves, N x 2.
   torch::Tensor drawn_action;
-  /// The step's place in its world's fixed horizon, N x 1 (the value network's input).
-  torch::Tensor time_fraction;
+  /// What the value network knows besides the image and the desired force, N x 2: the
+  /// step's place in its world's fixed horizon, and the robot's distance to its goal
+  /// before the step in units of 10 m. The policy sees neither; the value network may
+  /// (it only lowers the variance of the advantages): without the distance, the cost of
+  /// every step still to come is a guess, and a slower policy looks no worse.
+  torch::Tensor value_inputs;
   std::vector<bool> collision, episode_end;
-  /// Closest robot-pedestrian centre distance after each step (infinite without pedestrians).
-  std::vector<double> min_dist_m;
+  /// Closest robot-pedestrian centre distance after each step (infinite without
+  /// pedestrians), and how much closer to its goal each step brought the robot.
+  std::vector<double> min_dist_m, progress_m;
 };
 
 /// The steps of `results` laid end to end; `horizon_steps[w]` is world w's horizon in

@@ -85,7 +85,7 @@ struct TrpoConfig {
 TrpoConfig parse_trpo_config(const ConfigNode& node);
 
 struct ValueConfig {
-  /// Its merged input is the episode's time fraction (1 value).
+  /// Its merged inputs are the time fraction of the horizon and the goal distance (gail/samples.h).
   ScoreNetworkConfig network;
   ImageInput input = ImageInput::Depth;
   /// Adam, fitted to the returns after every policy step.

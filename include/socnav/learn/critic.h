@@ -76,6 +76,16 @@ class WassersteinCritic {
   ChunkedGradient gradient_;
 };
 
+/// Per-feature standardisation with statistics fitted once: what a critic reads of the BC
+/// trunk's features, so that its gradient penalty measures every feature in its own spread
+/// over the expert's frames (raw trunk features differ in scale by orders of magnitude).
+/// A feature that does not vary there reads 0.
+struct FeatureScaler {
+  torch::Tensor mean, inverse_std;
+  static FeatureScaler fit(const torch::Tensor& features);
+  torch::Tensor operator()(const torch::Tensor& features) const;
+};
+
 /// The area under the ROC curve of `positive` scores against `negative` ones: the chance
 /// that a random positive scores above a random negative (ties count half).
 double roc_auc(const torch::Tensor& positive, const torch::Tensor& negative);

@@ -29,6 +29,9 @@ struct StepRecord {
   Decision decision;
   /// Closest robot-pedestrian centre distance after the step, metres.
   double min_dist_m = 0.0;
+  /// The robot's distance to its goal before the step, and how much closer the step
+  /// brought it, metres.
+  double goal_distance_m = 0.0, progress_m = 0.0;
   /// The step ended the episode (goal, collision, timeout or numerical error).
   bool done = false;
   /// The robot touched a pedestrian or a wall during the step.
