@@ -1,35 +1,60 @@
 #!/usr/bin/env python3
-"""Prints the README's Results table from a pipeline run's evaluation summaries.
+"""Prints the README's Results tables from an evaluation folder or a pipeline run.
 
-usage: scripts/results_table.py runs/paper
-Per scenario: GAIL's min-dist and travel-time ratios over BC (the paper's Fig. 7), and
-the success and collision rates of the expert, BC and GAIL, on the test seeds and on the
-randomized seeds.
+usage: scripts/results_table.py [--compact] RUN_OR_EVAL_DIR
+Per scenario and policy: the min-dist and travel-time ratios over the reference (BC; the
+paper's Fig. 7), success, collisions, min-dist and travel time, on the test seeds and on
+the randomized seeds. --compact prints one row per scenario, the policies side by side.
+A pipeline run's folder (with eval/) or an evaluation's own folder (with summary.json)
+both work.
 """
 import json
+import os
 import sys
 
 
-def table(path, title):
-    s = json.load(open(path))
-    r = s["results"]
-    rows = [f"**{title}**", "",
-            "| scenario | min-dist GAIL/BC | travel time GAIL/BC | min-dist m: BC / GAIL / expert | "
-            "success: expert / BC / GAIL | collision: expert / BC / GAIL |",
-            "| --- | --- | --- | --- | --- | --- |"]
+def fmt(v, digits=3):
+    return "–" if v is None else f"{v:.{digits}f}"
+
+
+def long_table(s):
+    r, ref = s["results"], s["reference_policy"]
+    rows = ["| scenario | policy | min-dist ratio | travel-time ratio | success | collision | min-dist m | travel time s |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for sc in s["scenarios"]:
-        g, b, e = r[sc]["gail"], r[sc]["bc"], r[sc]["expert"]
-        fmt = lambda v: "–" if v is None else f"{v:.3f}"
-        md = lambda x: fmt(x["metrics"]["min_dist_m"].get("mean"))
-        rows.append(
-            f"| {sc} | {fmt(g['ratios'].get('min_dist'))} | {fmt(g['ratios'].get('travel_time'))} | "
-            f"{md(b)} / {md(g)} / {md(e)} | "
-            f"{e['rates']['success']:.2f} / {b['rates']['success']:.2f} / {g['rates']['success']:.2f} | "
-            f"{e['rates']['collision']:.2f} / {b['rates']['collision']:.2f} / {g['rates']['collision']:.2f} |")
-    return "\n".join(rows)
+        for p in s["policies"]:
+            x = r[sc].get(p)
+            if x is None:
+                continue
+            m = x["metrics"]
+            rows.append(f"| {sc if p == ref else ''} | {p} | {fmt(x['ratios'].get('min_dist'))} | "
+                        f"{fmt(x['ratios'].get('travel_time'))} | {x['rates']['success']:.2f} | "
+                        f"{x['rates']['collision']:.2f} | {fmt(m['min_dist_m'].get('mean'))} | "
+                        f"{fmt(m['travel_time_s'].get('mean'), 2)} |")
+    return rows
 
 
-run = sys.argv[1]
-print(table(f"{run}/eval/summary.json", "test seeds (10 per scenario)"))
-print()
-print(table(f"{run}/eval/random/summary.json", "randomized seeds"))
+def compact_table(s):
+    r, ref = s["results"], s["reference_policy"]
+    others = [p for p in s["policies"] if p != ref]
+    ratio_heads = " / ".join(p for p in others)
+    all_heads = " / ".join(s["policies"])
+    rows = [f"| scenario | min-dist ratio: {ratio_heads} | travel-time ratio: {ratio_heads} | "
+            f"success: {all_heads} | collision: {all_heads} |", "| --- | --- | --- | --- | --- |"]
+    for sc in s["scenarios"]:
+        x = r[sc]
+        ratio = lambda k: " / ".join(fmt(x[p]["ratios"].get(k), 2) for p in others)
+        rate = lambda k: " / ".join(f"{x[p]['rates'][k]:.2f}" for p in s["policies"])
+        rows.append(f"| {sc} | {ratio('min_dist')} | {ratio('travel_time')} | {rate('success')} | {rate('collision')} |")
+    return rows
+
+
+args = [a for a in sys.argv[1:] if a != "--compact"]
+table = compact_table if "--compact" in sys.argv else long_table
+folder = args[0]
+if os.path.exists(f"{folder}/eval/summary.json"):
+    folder = f"{folder}/eval"
+for path, title in [(f"{folder}/summary.json", "test seeds (10 per scenario)"),
+                    (f"{folder}/random/summary.json", "randomized seeds")]:
+    if os.path.exists(path):
+        print("\n".join([f"**{title}**", ""] + table(json.load(open(path)))) + "\n")

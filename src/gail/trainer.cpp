@@ -196,6 +196,12 @@ std::vector<double> to_vector(const torch::Tensor& t) {
   return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
 }
 
+double mean_of(const std::vector<double>& v) {
+  double sum = 0;
+  for (const double x : v) sum += x;
+  return sum / double(v.size());
+}
+
 torch::Tensor to_tensor(const std::vector<double>& v) {
   return torch::tensor(std::vector<float>(v.begin(), v.end()), torch::kFloat32);
 }
@@ -415,49 +421,13 @@ class Run {
     prepare_inputs(samples);
     m.features_s = seconds_since(t);
     current_ = &samples;
-
-    t = Clock::now();
-    m.wasserstein = train_critic(samples.critic_pairs, iteration);
-    const std::vector<double> scores = to_vector(critic_.score(samples.critic_pairs));
-    const torch::Tensor expert_scores = critic_.score(critic_held_out_);
-    const ScoreReference reference = score_reference(scores, to_vector(expert_scores));
-    m.critic_auc = learn::roc_auc(to_tensor(scores), expert_scores);
-    measure_sensitivity(m);
-    m.critic_s = seconds_since(t);
-
-    const Samples& steps = samples.steps;
-    const std::vector<double> costs = step_costs(scores, reference, steps.collision, steps.min_dist_m, steps.progress_m, config_.cost);
-    std::vector<double> rewards(costs.size());
-    for (std::size_t i = 0; i < costs.size(); ++i) rewards[i] = -costs[i];
-    const Advantages adv = generalized_advantages(rewards, predict_values(samples), steps.episode_end,
-                                                  config_.cost.gamma, config_.cost.lambda);
-
-    t = Clock::now();
-    m.anchor_weight = config_.anchor_weight * std::pow(config_.anchor_decay, double(iteration - 1));
-    learn::TrpoBatch batch{steps.drawn_action, to_tensor(standardized(adv.advantages)), {}};
-    if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(samples, iteration, m.anchor_weight);
-    const learn::TrpoStats ts = trpo_.step(batch);
-    m.trpo_s = seconds_since(t);
-    t = Clock::now();
-    fit_value(samples, adv.returns, iteration);
-    m.value_s = seconds_since(t);
-    m.update_communication_s = communication_s() - communication_before - m.sampling_communication_s;
+    const std::vector<double> costs = judge(samples, iteration, m);
+    update(samples, costs, iteration, m);
     current_ = nullptr;
+    m.update_communication_s = communication_s() - communication_before - m.sampling_communication_s;
 
-    double score_sum = 0, cost_sum = 0;
-    for (std::size_t i = 0; i < scores.size(); ++i) score_sum += scores[i], cost_sum += costs[i];
-    m.critic_score = score_sum / double(scores.size());
-    m.mean_cost = cost_sum / double(costs.size());
-    m.kl = ts.kl;
-    m.entropy = ts.entropy;
-    m.surrogate_gain = ts.surrogate_gain;
-    m.accepted = ts.accepted;
-    m.backtracks = ts.backtracks;
-    m.gradient_s = ts.gradient_s;
-    m.fvp_s = ts.fvp_s;
-    m.line_search_s = ts.line_search_s;
     m.episodes = counts.episodes;
-    m.samples = int(scores.size());
+    m.samples = int(costs.size());
     m.success_rate = counts.rate(counts.successes);
     m.collision_rate = counts.rate(counts.collisions);
     m.timeout_rate = counts.rate(counts.timeouts);
@@ -556,6 +526,49 @@ class Run {
   bool value_reads_features() const { return config_.value.input == learn::ImageInput::BcFeatures; }
   bool uses_features() const { return critic_reads_features() || value_reads_features() || !config_.train_trunk; }
 
+  /// The critic's steps and what it says of the iteration: every step's cost (and the
+  /// critic's numbers in `m`).
+  std::vector<double> judge(const IterationSamples& samples, int iteration, IterationMetrics& m) {
+    const auto t = Clock::now();
+    m.wasserstein = train_critic(samples.critic_pairs, iteration);
+    const std::vector<double> scores = to_vector(critic_.score(samples.critic_pairs));
+    const torch::Tensor expert_scores = critic_.score(critic_held_out_);
+    m.critic_auc = learn::roc_auc(to_tensor(scores), expert_scores);
+    measure_sensitivity(m);
+    m.critic_s = seconds_since(t);
+    const Samples& steps = samples.steps;
+    const std::vector<double> costs = step_costs(scores, score_reference(scores, to_vector(expert_scores)),
+                                                 steps.collision, steps.min_dist_m, steps.progress_m, config_.cost);
+    m.critic_score = mean_of(scores);
+    m.mean_cost = mean_of(costs);
+    return costs;
+  }
+
+  /// The TRPO step on the advantages of `costs`, then the value fit.
+  void update(const IterationSamples& samples, const std::vector<double>& costs, int iteration, IterationMetrics& m) {
+    std::vector<double> rewards(costs.size());
+    for (std::size_t i = 0; i < costs.size(); ++i) rewards[i] = -costs[i];
+    const Advantages adv = generalized_advantages(rewards, predict_values(samples), samples.steps.episode_end,
+                                                  config_.cost.gamma, config_.cost.lambda);
+    auto t = Clock::now();
+    m.anchor_weight = config_.anchor_weight * std::pow(config_.anchor_decay, double(iteration - 1));
+    learn::TrpoBatch batch{samples.steps.drawn_action, to_tensor(standardized(adv.advantages)), {}};
+    if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(samples, iteration, m.anchor_weight);
+    const learn::TrpoStats ts = trpo_.step(batch);
+    m.trpo_s = seconds_since(t);
+    m.kl = ts.kl;
+    m.entropy = ts.entropy;
+    m.surrogate_gain = ts.surrogate_gain;
+    m.accepted = ts.accepted;
+    m.backtracks = ts.backtracks;
+    m.gradient_s = ts.gradient_s;
+    m.fvp_s = ts.fvp_s;
+    m.line_search_s = ts.line_search_s;
+    t = Clock::now();
+    fit_value(samples, adv.returns, iteration);
+    m.value_s = seconds_since(t);
+  }
+
   std::optional<std::vector<rollout::EpisodeResult>> sample(int iteration, const std::function<bool()>& should_stop) {
     const std::vector<rollout::EpisodeRequest> requests = sampling_requests(worlds_, config_, iteration, held_out_);
     const auto sampler = rollout::make_generator_policy(policy_, "gail", true);
@@ -622,13 +635,13 @@ class Run {
     const torch::Tensor image =
         (to_bc ? s.policy_image : whole ? expert_.pairs.image : expert_features_).index_select(0, index);
     const torch::Tensor desired = (to_bc ? s.steps.pairs.desired_force : expert_.pairs.desired_force).index_select(0, index);
-    const auto mean_of = [whole](learn::GeneratorImpl& g, const torch::Tensor& x, const torch::Tensor& d) {
+    const auto action_mean = [whole](learn::GeneratorImpl& g, const torch::Tensor& x, const torch::Tensor& d) {
       return whole ? g.forward(x, d).action_mean : g.action_mean_of_trunk(x, d);
     };
     torch::Tensor target;
     if (to_bc) {
       torch::NoGradGuard no_grad;
-      target = mean_of(*bc_, image, desired);
+      target = action_mean(*bc_, image, desired);
     } else {
       target = expert_.pairs.action.index_select(0, index);
     }
@@ -636,7 +649,7 @@ class Run {
     const torch::Tensor component_weight = torch::tensor({float(weight), float(weight * config_.anchor_lateral_share)});
     const bool faster_free = config_.anchor_faster_free;
     return [=](torch::nn::Module& m) {
-      torch::Tensor gap = mean_of(dynamic_cast<learn::GeneratorImpl&>(m), image, desired) - target;
+      torch::Tensor gap = action_mean(dynamic_cast<learn::GeneratorImpl&>(m), image, desired) - target;
       if (faster_free) gap = torch::cat({gap.narrow(1, 0, 1).clamp_max(0.0), gap.narrow(1, 1, 1)}, 1);
       return -(gap.pow(2) * component_weight).sum(1).mean();
     };
