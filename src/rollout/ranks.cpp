@@ -89,6 +89,8 @@ dist::Bytes pack_results(const std::vector<EpisodeResult>& results) {
       w.put(s.observation.desired_force);
       w.put(s.decision);
       w.put(s.min_dist_m);
+      w.put(s.goal_distance_m);
+      w.put(s.progress_m);
       w.put(s.done);
       w.put(s.collision);
       w.put(s.absorbing);
@@ -110,6 +112,8 @@ std::vector<EpisodeResult> unpack_results(const dist::Bytes& block) {
       s.observation.desired_force = r.get<std::array<float, 2>>();
       s.decision = r.get<Decision>();
       s.min_dist_m = r.get<double>();
+      s.goal_distance_m = r.get<double>();
+      s.progress_m = r.get<double>();
       s.done = r.get<bool>();
       s.collision = r.get<bool>();
       s.absorbing = r.get<bool>();

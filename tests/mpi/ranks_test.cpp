@@ -161,7 +161,7 @@ checkpoint_every: 3
     const gail::IterationMetrics &x = a.history[i], &y = b.history[i];
     EXPECT_EQ(x.samples, y.samples);
     EXPECT_GT(x.samples, 100);
-    EXPECT_GT(x.kl, 0.0) << "iteration " << i + 1 << " did not move the policy: the comparison would be empty";
+    EXPECT_GT(x.kl, 0.0) << "iteration " << x.iteration << " did not move the policy: the comparison would be empty";
     for (const auto& [name, u, v] : {std::tuple{"wasserstein", x.wasserstein, y.wasserstein},
                                      {"mean_cost", x.mean_cost, y.mean_cost},
                                      {"kl", x.kl, y.kl},
@@ -171,7 +171,7 @@ checkpoint_every: 3
                                      {"critic_auc", x.critic_auc, y.critic_auc},
                                      {"eval_score", x.eval_score, y.eval_score}}) {
       EXPECT_TRUE(u == v || (std::isnan(u) && std::isnan(v)))
-          << name << " of iteration " << i + 1 << ": " << u << " alone, " << v << " on two ranks";
+          << name << " of iteration " << x.iteration << ": " << u << " alone, " << v << " on two ranks";
     }
     EXPECT_EQ(y.sampling_communication_s > 0, ranks().size() > 1);
   }
@@ -199,6 +199,7 @@ TEST(Ranks, SharedRolloutsComeBackOnRankZeroInRequestOrder) {
   for (std::uint64_t s = 0; s < 5; ++s) requests.push_back({std::size_t(s % 2), 40 + s});
   const auto expert = rollout::make_policy("expert");
   rollout::RolloutOptions o;
+  o.keep_steps = true;
   const auto alone = rollout::run_rollouts(worlds, sensors, *expert, requests, o);
   o.ranks = &ranks();
   o.results_on_every_rank = false;
@@ -218,6 +219,21 @@ TEST(Ranks, SharedRolloutsComeBackOnRankZeroInRequestOrder) {
     EXPECT_EQ(x.frames.back().front().position, y.frames.back().front().position);
     EXPECT_EQ(x.summary.min_dist_m, y.summary.min_dist_m);
     EXPECT_EQ(x.summary.outcome, y.summary.outcome);
+    // every field GAIL reads of a step crosses the ranks
+    ASSERT_EQ(alone[i].steps.size(), shared[i].steps.size());
+    for (std::size_t t = 0; t < alone[i].steps.size(); ++t) {
+      const rollout::StepRecord &a = alone[i].steps[t], &b = shared[i].steps[t];
+      EXPECT_EQ(a.observation.depth, b.observation.depth);
+      EXPECT_EQ(a.observation.desired_force, b.observation.desired_force);
+      EXPECT_EQ(a.decision.action, b.decision.action);
+      EXPECT_EQ(a.decision.log_prob, b.decision.log_prob);
+      EXPECT_EQ(a.min_dist_m, b.min_dist_m);
+      EXPECT_EQ(a.goal_distance_m, b.goal_distance_m) << "step " << t;
+      EXPECT_EQ(a.progress_m, b.progress_m) << "step " << t;
+      EXPECT_EQ(a.done, b.done);
+      EXPECT_EQ(a.collision, b.collision);
+      EXPECT_EQ(a.absorbing, b.absorbing);
+    }
   }
 }
 
