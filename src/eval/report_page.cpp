@@ -169,7 +169,7 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
     if (dist_n > 0) {
       const double ratio = dist_sum / dist_n;
       const std::string change = percent_change(ratio, "more", "less");
-      text += " keeps " + (change.empty() ? std::string("as much") : change) + " distance than " + reference +
+      text += (change.empty() ? " keeps as much distance as " : " keeps " + change + " distance than ") + reference +
               " on average (mean min-dist ratio " + format("%.2f", ratio) + "; more in " + std::to_string(farther) +
               " of " + std::to_string(dist_n) + " scenarios)";
     }

@@ -87,10 +87,19 @@ GailConfig load_gail_config(const std::string& path) {
   return parse_gail_config(read_file(path), path);
 }
 
-double evaluation_score(double success_rate, double collision_rate, double min_dist_ratio, double travel_time_ratio,
-                        const GailConfig& c) {
-  const double distance = std::isfinite(min_dist_ratio) ? min_dist_ratio - 1.0 : 0.0;
-  const double delay = std::isfinite(travel_time_ratio) ? std::max(0.0, travel_time_ratio - 1.0 - c.score_travel_time_slack) : 0.0;
+double evaluation_score(double success_rate, double collision_rate, const std::vector<double>& min_dist_ratios,
+                        const std::vector<double>& travel_time_ratios, const GailConfig& c) {
+  const auto mean_over = [](const std::vector<double>& ratios, const auto& term) {
+    double sum = 0;
+    int n = 0;
+    for (const double r : ratios) {
+      if (std::isfinite(r)) sum += term(r), ++n;
+    }
+    return n > 0 ? sum / n : 0.0;
+  };
+  const double distance = mean_over(min_dist_ratios, [](double r) { return r - 1.0; });
+  const double delay =
+      mean_over(travel_time_ratios, [&](double r) { return std::max(0.0, r - 1.0 - c.score_travel_time_slack); });
   return success_rate - collision_rate + c.score_min_dist_weight * distance - c.score_travel_time_weight * delay;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -173,13 +174,19 @@ struct EpisodeCounts {
   double mean_travel_time() const { return travel_count > 0 ? travel_sum_s / travel_count : kNaN; }
 };
 
-/// The mean over worlds of value / reference, over the worlds where both are finite.
-double mean_ratio(const std::vector<double>& value, const std::vector<double>& reference) {
+/// value / reference per world (NaN where either is missing).
+std::vector<double> ratios(const std::vector<double>& value, const std::vector<double>& reference) {
+  std::vector<double> r;
+  for (std::size_t w = 0; w < value.size(); ++w) r.push_back(value[w] / reference[w]);
+  return r;
+}
+
+/// The mean of the finite values.
+double finite_mean(const std::vector<double>& v) {
   double sum = 0;
   int n = 0;
-  for (std::size_t w = 0; w < value.size(); ++w) {
-    const double r = value[w] / reference[w];
-    if (std::isfinite(r)) sum += r, ++n;
+  for (const double x : v) {
+    if (std::isfinite(x)) sum += x, ++n;
   }
   return n > 0 ? sum / n : kNaN;
 }
@@ -458,10 +465,11 @@ class Run {
     m.eval_success_rate = all.rate(all.successes);
     m.eval_collision_rate = all.rate(all.collisions);
     m.eval_min_dist_m = all.mean_min_dist();
-    m.eval_min_dist_ratio = mean_ratio(min_dist, reference_min_dist_);
-    m.eval_travel_time_ratio = mean_ratio(travel, reference_travel_);
-    m.eval_score = evaluation_score(m.eval_success_rate, m.eval_collision_rate, m.eval_min_dist_ratio,
-                                    m.eval_travel_time_ratio, config_);
+    const std::vector<double> dist_ratios = ratios(min_dist, reference_min_dist_);
+    const std::vector<double> time_ratios = ratios(travel, reference_travel_);
+    m.eval_min_dist_ratio = finite_mean(dist_ratios);
+    m.eval_travel_time_ratio = finite_mean(time_ratios);
+    m.eval_score = evaluation_score(m.eval_success_rate, m.eval_collision_rate, dist_ratios, time_ratios, config_);
     m.total_s += seconds_since(start);
   }
 
@@ -774,6 +782,12 @@ void check_inputs(const GailConfig& c, const GailInputs& in, const learn::Expert
   if (c.evaluate_every < 1 || c.checkpoint_every < 1) throw Error("train-gail: evaluate_every and checkpoint_every must be positive");
 }
 
+std::string evaluated_checkpoint(const std::string& out_dir, int iteration) {
+  char name[32];
+  std::snprintf(name, sizeof name, "iteration_%04d.pt", iteration);
+  return out_dir + "/evaluated/" + name;
+}
+
 /// The held-out split: the critic's scores of it place the expert's level and its AUC.
 learn::ExpertPairs load_held_out_pairs(const std::string& data) {
   try {
@@ -819,7 +833,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
         throw Error(out_dir + " holds a GAIL run (" + list_folder(out_dir) +
                     "): add --resume to continue it or --force to start over");
       }
-      for (const fs::path& p : existing) fs::remove(p);
+      for (const fs::path& p : existing) fs::remove_all(p);
     }
     if (options.resume && !fs::exists(last)) throw Error(last + ": no run to resume (no last.pt)");
   }
@@ -895,6 +909,13 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
     }
     if (it % config.evaluate_every == 0 || it == config.iterations) {
       run.evaluate(*m);
+      if (root) {
+        // every evaluated policy stays, to choose from by another rule than best.pt's
+        learn::CheckpointMeta at = meta;
+        at.epoch = it;
+        fs::create_directories(out_dir + "/evaluated");
+        run.save(evaluated_checkpoint(out_dir, it), at, false);
+      }
       if (m->eval_score > summary.best_score) {
         summary.best_score = m->eval_score;
         summary.best_iteration = it;

@@ -122,15 +122,15 @@ TEST(Returns, ACollisionCostsMoreThanTheRestOfTheHorizonAtTheExpertsLevel) {
   }
 }
 
-TEST(Returns, BestIsPickedBySafetyThenDistanceAndTimeBeyondTheSlack) {
+TEST(Returns, BestIsPickedBySafetyThenDistanceAndTimeBeyondTheSlackPerScenario) {
   GailConfig c;  // min-dist weight 0.5, travel-time weight 2, slack 0.03
-  // 0.9 - 0.05 + 0.5 x 0.2 - 2 x (1.08 - 1.03)
-  EXPECT_NEAR(evaluation_score(0.9, 0.05, 1.2, 1.08, c), 0.85, 1e-12);
-  // within the slack time costs nothing; faster earns nothing either
-  EXPECT_NEAR(evaluation_score(0.9, 0.05, 1.2, 1.02, c), 0.95, 1e-12);
-  EXPECT_NEAR(evaluation_score(0.9, 0.05, 1.2, 0.90, c), 0.95, 1e-12);
+  // two scenarios: min-dist ratios 1.3 and 1.1 (mean excess 0.2); travel-time ratios 1.08
+  // (0.05 beyond the slack) and 0.90 (within): 0.9 - 0.05 + 0.5 x 0.2 - 2 x (0.05 + 0) / 2
+  EXPECT_NEAR(evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.08, 0.90}, c), 0.90, 1e-12);
+  // a faster scenario does not pay for a slower one: the mean ratio 0.99 alone would cost nothing
+  EXPECT_LT(evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.08, 0.90}, c), evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.0, 1.0}, c));
   // no ratio to take (no episode reached the goal): as BC's
-  EXPECT_NEAR(evaluation_score(0.0, 1.0, std::nan(""), std::nan(""), c), -1.0, 1e-12);
+  EXPECT_NEAR(evaluation_score(0.0, 1.0, {std::nan("")}, {std::nan("")}, c), -1.0, 1e-12);
 }
 
 TEST(Samples, TheCriticGetsTheExecutedActionAndTrpoTheDraw) {
@@ -305,6 +305,8 @@ TEST_P(Recipe, AResumedRunEqualsTheUninterruptedOneWhateverTheThreadCount) {
   ASSERT_TRUE(finished.complete);
 
   EXPECT_EQ(parameters_of(folder("whole").string() + "/last.pt"), parameters_of(parts_dir + "/last.pt"));
+  // the policy of every held-out evaluation is kept (here only the last iteration's)
+  EXPECT_EQ(parameters_of(parts_dir + "/evaluated/iteration_0004.pt"), parameters_of(parts_dir + "/last.pt"));
   const learn::CheckpointMeta a = learn::read_checkpoint_meta(folder("whole").string() + "/last.pt");
   const learn::CheckpointMeta b = learn::read_checkpoint_meta(parts_dir + "/last.pt");
   // iteration 0 (the BC start's held-out evaluation) and the four

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "socnav/core/error.h"
 #include "socnav/learn/critic.h"
 #include "socnav/learn/generator.h"
@@ -61,6 +63,14 @@ TEST(Critic, RocAucIsTheShareOfPositiveNegativePairsRankedRight) {
   EXPECT_DOUBLE_EQ(roc_auc(torch::tensor({3.0, 1.0}), torch::tensor({2.0, 0.0})), 0.75);
   EXPECT_DOUBLE_EQ(roc_auc(torch::tensor({1.0, 5.0}), torch::tensor({1.0})), 0.75);
   EXPECT_DOUBLE_EQ(roc_auc(torch::tensor({0.0}), torch::tensor({1.0, 2.0})), 0.0);
+}
+
+TEST(Critic, FeaturesAreStandardisedByTheirSpreadAndAConstantOneReadsZero) {
+  // column 0: 1, 2, 3 (mean 2, population sd sqrt(2/3)); column 1 constant
+  const FeatureScaler s = FeatureScaler::fit(torch::tensor({{1.0f, 5.0f}, {2.0f, 5.0f}, {3.0f, 5.0f}}));
+  const torch::Tensor y = s(torch::tensor({{3.0f, 7.0f}}));
+  EXPECT_NEAR(y[0][0].item<double>(), 1.0 / std::sqrt(2.0 / 3.0), 1e-5);
+  EXPECT_EQ(y[0][1].item<double>(), 0.0);
 }
 
 /// Pairs that differ only in the depth image (16 x 24): an empty corridor (the far walls

@@ -169,23 +169,26 @@ struct GailSummary {
 
 /// The files a run writes into its folder.
 inline const std::vector<std::string>& gail_run_files() {
-  static const std::vector<std::string> files{"config.yaml", "metrics.csv", "best.pt", "last.pt", "curves.png"};
+  static const std::vector<std::string> files{"config.yaml", "metrics.csv", "best.pt", "last.pt", "curves.png",
+                                              "evaluated"};
   return files;
 }
 
-/// The held-out score best.pt is picked by: success rate - collision rate
-/// + min_dist_weight x (mean min-dist ratio over BC - 1)
-/// - travel_time_weight x max(0, mean travel-time ratio over BC - 1 - travel_time_slack),
-/// the ratios averaged over the scenarios (a NaN ratio counts as 1). With the defaults
-/// (0.5, 2, 0.03): a tenth more distance is worth 0.05 (one success in 20 episodes); time
-/// within 3% of BC's costs nothing (the held-out seeds cannot tell it apart), beyond it a
-/// hundredth more costs 0.02.
-double evaluation_score(double success_rate, double collision_rate, double min_dist_ratio, double travel_time_ratio,
-                        const GailConfig& config);
+/// The held-out score best.pt is picked by, from per-scenario ratios over the BC start's
+/// means (a NaN ratio is left out): success rate - collision rate
+/// + min_dist_weight x mean over scenarios of (min-dist ratio - 1)
+/// - travel_time_weight x mean over scenarios of max(0, travel-time ratio - 1 - travel_time_slack).
+/// With the defaults (0.5, 2, 0.03): a tenth more distance is worth 0.05 (one success in 20
+/// episodes); a scenario's time within 3% of BC's costs nothing (10 held-out episodes
+/// cannot tell it apart), beyond it a hundredth more costs 0.02 / scenarios. The time is
+/// judged per scenario, so a faster one does not pay for a slower one.
+double evaluation_score(double success_rate, double collision_rate, const std::vector<double>& min_dist_ratios,
+                        const std::vector<double>& travel_time_ratios, const GailConfig& config);
 
 /// Trains into `out_dir`: config.yaml, metrics.csv (every iteration), last.pt (every
 /// checkpoint_every iterations, at the end and on a stop), best.pt (a generator
-/// checkpoint `evaluate` reads). Locks the folder; refuses one with run files unless
+/// checkpoint `evaluate` reads), and evaluated/iteration_NNNN.pt, the policy of every
+/// held-out evaluation. Locks the folder; refuses one with run files unless
 /// `resume` or `force`.
 GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const std::string& out_dir,
                        const GailOptions& options = {});
