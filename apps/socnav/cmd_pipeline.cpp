@@ -125,11 +125,15 @@ class StageLog {
 using Clock = std::chrono::steady_clock;
 
 /// Runs a stage unless it already finished with the same fingerprint and its output is
-/// there; a stage that started with the same fingerprint but did not finish is resumed.
-/// Fingerprints cover the inputs (configs, the world's files, upstream stages), not the
-/// software version, which each stage records: a rebuilt socnav keeps finished stages.
-void run_stage(StageLog& log, const std::string& name, const std::string& fp, const std::string& output,
-               const std::string& config_text, const std::function<void(bool resume)>& body) {
+/// there; a stage that started with the same fingerprint but did not finish is resumed
+/// when `resume_from` (its checkpoint; empty: none) is there. Fingerprints cover the
+/// inputs (configs, the world's files, upstream stages), not the software version, which
+/// each stage records: a rebuilt socnav keeps finished stages. Returns what the stages
+/// after it fingerprint: a token that changes whenever the stage runs again, so that a
+/// rerun (say of a removed folder) reruns everything downstream.
+std::string run_stage(StageLog& log, const std::string& name, const std::string& fp, const std::string& output,
+                      const std::string& config_text, const std::string& resume_from,
+                      const std::function<void(bool resume)>& body) {
   json& s = log.stage(name);
   if (!s.is_object()) s = json::object();
   const bool same = s.value("fingerprint", "") == fp;
@@ -137,9 +141,9 @@ void run_stage(StageLog& log, const std::string& name, const std::string& fp, co
     spdlog::info("pipeline: {:<8} skipped: made from the same inputs ({})", name, output);
     s["ran"] = false;
     log.save();
-    return;
+    return s.value("made", fp);  // a log from before the tokens: the fingerprint stood for the output
   }
-  const bool resume = same && s.value("state", "") == "started";
+  const bool resume = same && s.value("state", "") == "started" && !resume_from.empty() && fs::exists(resume_from);
   const std::string why = resume ? "resuming where it was interrupted"
                           : !s.contains("fingerprint") ? "no earlier output"
                           : !same ? "its inputs changed"
@@ -153,7 +157,10 @@ void run_stage(StageLog& log, const std::string& name, const std::string& fp, co
   done["state"] = "done";
   done["ran"] = true;
   done["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto made_ns = std::chrono::system_clock::now().time_since_epoch().count();
+  done["made"] = fingerprint({fp, std::to_string(made_ns)});
   log.save();
+  return done["made"].get<std::string>();
 }
 
 std::string seconds_text(double s) {
@@ -273,28 +280,26 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
 
   const std::string data = out + "/expert.h5";
   const std::string collect_text = read_file(collect_path);
-  const std::string fp_collect = fingerprint({"collect", collect_text, world});
-  run_stage(log, "collect", fp_collect, data, collect_text, [&](bool resume) {
-    const bool partial = resume && fs::exists(data + ".partial");
-    collect_dataset(global, CollectRequest{collect_path, data, partial, !partial, 0});
-  });
+  const std::string made_collect =
+      run_stage(log, "collect", fingerprint({"collect", collect_text, world}), data, collect_text, data + ".partial",
+                [&](bool resume) { collect_dataset(global, CollectRequest{collect_path, data, resume, !resume, 0}); });
 
   const std::string bc_text = read_file(bc_path);
-  const std::string fp_bc = fingerprint({"bc", bc_text, fp_collect});
-  run_stage(log, "bc", fp_bc, out + "/bc/best.pt", bc_text, [&](bool resume) {
-    const bool started = resume && fs::exists(out + "/bc/last.pt");
-    train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", started, !started, std::nullopt});
-  });
+  const std::string made_bc = run_stage(log, "bc", fingerprint({"bc", bc_text, made_collect}), out + "/bc/best.pt",
+                                        bc_text, out + "/bc/last.pt", [&](bool resume) {
+                                          train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", resume,
+                                                                                !resume, std::nullopt});
+                                        });
 
-  std::vector<std::string> fp_gail;
+  std::vector<std::string> made_gail;
   for (std::size_t k = 0; k < gail_paths.size(); ++k) {
     const std::string gail_text = read_file(gail_paths[k]), dir = out + "/" + gail_names[k];
-    fp_gail.push_back(fingerprint({"gail", gail_text, world, fp_collect, fp_bc}));
-    run_stage(log, gail_names[k], fp_gail.back(), dir + "/best.pt", gail_text, [&](bool resume) {
-      const bool started = resume && fs::exists(dir + "/last.pt");
-      train_gail(global, TrainGailRequest{gail_paths[k], out + "/bc/best.pt", data, dir, started, !started,
-                                          std::nullopt});
-    });
+    made_gail.push_back(run_stage(
+        log, gail_names[k], fingerprint({"gail", gail_text, world, made_collect, made_bc}), dir + "/best.pt",
+        gail_text, dir + "/last.pt", [&](bool resume) {
+          train_gail(global, TrainGailRequest{gail_paths[k], out + "/bc/best.pt", data, dir, resume, !resume,
+                                              std::nullopt});
+        }));
   }
 
   EvaluateRequest e;
@@ -311,16 +316,14 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   const std::string eval_text = fmt::format("policies: bc, {}, {}\nseeds: {}\nscenarios: [{}]\n",
                                             fmt::join(gail_names, ", "), fmt::join(p.baselines, ", "), p.seeds,
                                             scenarios_text);
-  std::vector<std::string> eval_inputs{"evaluate", eval_text, world, fp_bc};
-  eval_inputs.insert(eval_inputs.end(), fp_gail.begin(), fp_gail.end());
-  const std::string fp_eval = fingerprint(eval_inputs);
-  run_stage(log, "evaluate", fp_eval, e.out + "/summary.json", eval_text,
-            [&](bool) { evaluate_policies(global, e); });
+  std::vector<std::string> eval_inputs{"evaluate", eval_text, world, made_bc};
+  eval_inputs.insert(eval_inputs.end(), made_gail.begin(), made_gail.end());
+  const std::string made_eval = run_stage(log, "evaluate", fingerprint(eval_inputs), e.out + "/summary.json",
+                                          eval_text, "", [&](bool) { evaluate_policies(global, e); });
 
-  std::vector<std::string> report_inputs{"report", fp_collect, fp_bc, fp_eval, p.source};
-  report_inputs.insert(report_inputs.end(), fp_gail.begin(), fp_gail.end());
-  const std::string fp_report = fingerprint(report_inputs);
-  run_stage(log, "report", fp_report, out + "/report.html", "", [&](bool) { build_report(out); });
+  std::vector<std::string> report_inputs{"report", made_collect, made_bc, made_eval, p.source};
+  report_inputs.insert(report_inputs.end(), made_gail.begin(), made_gail.end());
+  run_stage(log, "report", fingerprint(report_inputs), out + "/report.html", "", "", [&](bool) { build_report(out); });
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   spdlog::info("pipeline: done in {} -> {}/report.html", seconds_text(seconds), out);
 }

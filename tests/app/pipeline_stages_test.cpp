@@ -1,7 +1,7 @@
 // `socnav pipeline` end to end on a tiny preset: every stage runs, a second run skips
-// them all, a changed stage config reruns that stage and those after it only, a stage
-// killed mid-way is never taken for finished output; and the report page as headless
-// Chromium renders it.
+// them all, a changed stage config or a removed output reruns that stage and those after
+// it only, a stage killed mid-way is never taken for finished output; and the report page
+// as headless Chromium renders it.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -96,6 +96,15 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
   ASSERT_EQ(fourth.exit_code, 0) << fourth.output;
   EXPECT_TRUE(skipped(fourth, "collect") && skipped(fourth, "bc")) << fourth.output;
   for (const char* s : {"gail", "evaluate", "report"}) EXPECT_TRUE(ran(fourth, s)) << s << "\n" << fourth.output;
+
+  // a removed GAIL folder: GAIL trains again from the same inputs, and what was made from
+  // the old policy (evaluation, report) is made again
+  fs::remove_all(fs::path(out) / "gail");
+  const CommandRun fifth = pipeline(out);
+  ASSERT_EQ(fifth.exit_code, 0) << fifth.output;
+  EXPECT_TRUE(skipped(fifth, "collect") && skipped(fifth, "bc")) << fifth.output;
+  EXPECT_NE(fifth.output.find("pipeline: gail     runs: its output is missing"), std::string::npos) << fifth.output;
+  for (const char* s : {"evaluate", "report"}) EXPECT_TRUE(ran(fifth, s)) << s << "\n" << fifth.output;
 }
 
 TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
