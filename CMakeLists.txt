@@ -72,13 +72,6 @@ endif()
 
 include(cmake/socnav_module.cmake)
 
-# recorded in the data sets socnav writes, so that a file says what made it
-execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE SOCNAV_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SOCNAV_GIT_COMMIT)
-  set(SOCNAV_GIT_COMMIT "unknown")
-endif()
-
 add_subdirectory(src/core)
 add_subdirectory(src/dist)
 add_subdirectory(src/sim)

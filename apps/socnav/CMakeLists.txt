@@ -5,9 +5,7 @@
 # collection (a command of socnav, a stage of socnav-learn's demo)
 add_library(socnav_front_end STATIC front_end.cpp cmd_collect.cpp)
 target_include_directories(socnav_front_end PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(socnav_front_end PRIVATE SOCNAV_DEFAULT_CONFIGS="${PROJECT_SOURCE_DIR}/configs"
-                                                    SOCNAV_VERSION="${PROJECT_VERSION}"
-                                                    SOCNAV_GIT_COMMIT="${SOCNAV_GIT_COMMIT}")
+target_compile_definitions(socnav_front_end PRIVATE SOCNAV_DEFAULT_CONFIGS="${PROJECT_SOURCE_DIR}/configs")
 target_link_libraries(socnav_front_end PUBLIC socnav::collect socnav::dist CLI11::CLI11 spdlog::spdlog PRIVATE socnav_warnings)
 
 add_executable(socnav main.cpp cmd_dataset.cpp cmd_render.cpp cmd_scenarios.cpp cmd_simulate.cpp)

@@ -108,8 +108,6 @@ bool is_learning_command(const std::string& name) {
   return std::any_of(commands.begin(), commands.end(), [&](const CommandSummary& c) { return c.name == name; });
 }
 
-std::string software_version() { return std::string("socnav ") + SOCNAV_VERSION + " (git " + SOCNAV_GIT_COMMIT + ")"; }
-
 void add_global_options(CLI::App& app, GlobalOptions& global) {
   app.description("socnav: socially compliant navigation from raw depth, by imitation of the social force model");
   app.require_subcommand(1);

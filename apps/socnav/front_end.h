@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "socnav/core/version.h"
 
 namespace socnav::app {
 
@@ -22,8 +23,6 @@ struct CommandSummary {
 const std::vector<CommandSummary>& learning_commands();
 bool is_learning_command(const std::string& name);
 
-/// "socnav 0.1.0 (git ...)", what `--version` prints and files record.
-std::string software_version();
 
 /// The root of either executable: its description, `--configs` (accepted before or after
 /// the command) and `--version`. Call before adding the commands, which inherit the

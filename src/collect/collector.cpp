@@ -13,6 +13,7 @@
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/rng.h"
+#include "socnav/core/version.h"
 #include "socnav/data/dataset.h"
 #include "socnav/dist/bytes.h"
 #include "socnav/expert/social_force_expert.h"
@@ -198,7 +199,7 @@ Setup load_setup(const CollectConfig& c, const sim::ConfigPaths& paths) {
   at["seed"] = std::to_string(c.seed);
   at["sim_config"] = read_file(paths.sim(c.sim_config));
   at["sensor_config"] = read_file(sensor_path);
-  at["software"] = std::string("socnav ") + SOCNAV_VERSION + " (git " + SOCNAV_GIT_COMMIT + ")";
+  at["software"] = software_version();
   at["labels"] =
       "vectors in the recording agent's frame (x forward, y left); action = next social-force velocity / the "
       "agent's top speed; social_force before k_soc, from agents inside the camera's field of view and range";

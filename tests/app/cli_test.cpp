@@ -189,6 +189,20 @@ TEST(Cli, VersionNamesTheReleaseAndCommitInBothPrograms) {
   EXPECT_EQ(socnav_learn("--version").output, socnav("--version").output);
 }
 
+TEST(Cli, VersionNamesTheCommitTheBinaryWasBuiltFromNotTheOneCMakeWasConfiguredAt) {
+  const std::string source = std::filesystem::path(SOCNAV_CONFIGS_DIR).parent_path().string();
+  FILE* git = popen(("git -C '" + source + "' describe --always --dirty 2>/dev/null").c_str(), "r");
+  ASSERT_NE(git, nullptr);
+  char line[128] = {0};
+  const bool read = std::fgets(line, sizeof line, git) != nullptr;
+  pclose(git);
+  if (!read) GTEST_SKIP() << "not a git checkout";
+  std::string commit = line;
+  commit.erase(commit.find_last_not_of(" \n") + 1);
+  EXPECT_NE(socnav("--version").output.find("(git " + commit + ")"), std::string::npos)
+      << socnav("--version").output << " vs git describe " << commit;
+}
+
 void expect_unknown_command(const std::string& args, const std::string& first_line,
                             const std::vector<std::string>& listed) {
   const CommandRun r = socnav(args);
