@@ -20,7 +20,7 @@ for f in "$run/expert.h5" "$run/bc/best.pt"; do
 done
 mkdir -p "$out"
 short() { sed -e "s/^iterations: .*/iterations: $iterations/" -e "s/^  every: .*/  every: $iterations/" "$@"; }
-short configs/train/gail_paper.yaml | sed -e "s/^  train: head/  train: all/" -e "s/^  input: bc_features .*/  input: depth/" \
+short configs/train/gail_paper.yaml | sed -e "s/^  train: head/  train: all/" -e "s/^  input: bc_features.*/  input: depth/" \
   > "$out/paper_all_layers.yaml"
 short configs/train/gail_paper.yaml > "$out/gail_paper.yaml"
 short configs/train/gail_socnav.yaml > "$out/gail_socnav.yaml"
