@@ -16,7 +16,7 @@ target_link_libraries(socnav PRIVATE socnav_front_end socnav::data socnav::eval 
 target_link_options(socnav PRIVATE LINKER:--as-needed)
 
 add_executable(socnav-learn main_learn.cpp cmd_demo.cpp cmd_evaluate.cpp cmd_export.cpp cmd_gail.cpp cmd_pipeline.cpp
-                            cmd_train.cpp)
+                            cmd_train.cpp trained_platform.cpp)
 target_link_libraries(socnav-learn PRIVATE socnav_front_end socnav::deploy socnav::gail socnav::learn socnav::rollout socnav::eval socnav::expert socnav::sim
                                            socnav_warnings)
 # socnav runs socnav-learn from its own folder: building one builds both

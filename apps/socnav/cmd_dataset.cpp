@@ -6,9 +6,11 @@
 #include <sstream>
 
 #include "commands.h"
+#include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/data/dataset.h"
 #include "socnav/sensors/image_io.h"
+#include "socnav/sim/config.h"
 
 namespace socnav::app {
 namespace {
@@ -41,6 +43,12 @@ void print_info(const std::string& path) {
   std::cout << fmt::format("{}: {} pairs, images {} x {}\n", path, reader.size(), reader.shape().width,
                            reader.shape().height);
   if (const auto sw = attrs.find("software"); sw != attrs.end()) std::cout << "made by " << sw->second << "\n";
+  for (const auto& [key, text] : attrs) {
+    if (key.rfind("platform.", 0) != 0) continue;
+    const sim::PlatformSpec p = sim::parse_platform(ConfigNode::parse(text, path + " (" + key + ")"));
+    std::cout << fmt::format("recorded on platform {} ({} m/s, camera {} m)\n", p.name, p.max_speed_mps,
+                             p.camera.height_m);
+  }
   if (!reader.complete()) {
     std::cout << "INCOMPLETE: an interrupted collection (only its finished episodes are here); the same "
                  "`socnav collect` command with --resume finishes it\n";

@@ -18,6 +18,7 @@
 #include "socnav/eval/report.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/rollout/engine.h"
+#include "trained_platform.h"
 
 namespace socnav::app {
 namespace {
@@ -139,16 +140,28 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
     }
   }
   std::vector<std::string> scenarios = o.scenarios.empty() ? paths.scenario_names() : o.scenarios;
+  std::vector<std::string> checkpoints;
+  for (const std::string& p : o.policies) {
+    if (fs::is_regular_file(p)) checkpoints.push_back(p);
+  }
+  // every policy drives the platform the checkpoints were trained for, the baselines too
+  const std::optional<sim::PlatformSpec> platform = platform_for(checkpoints, o.platform, paths);
   std::vector<sim::WorldSpec> worlds;
-  for (const std::string& s : scenarios) worlds.push_back(sim::load_world_spec(paths, s, o.sim_config, o.platform));
+  for (const std::string& s : scenarios) {
+    worlds.push_back(sim::load_world_spec(paths, s, o.sim_config));
+    if (platform) worlds.back().platform = *platform;
+  }
   const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", o.sensor_config));
   std::vector<std::string> names;
   const auto policies = load_policies(o, sensors, names);
   warn_if_bound(ranks, o.threads, "evaluate");
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
   const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
-  spdlog::info("evaluate: {} policies on {} scenarios, {} test episodes per policy{}{}", policies.size(),
-               worlds.size(), tests.size(),
+  spdlog::info("evaluate: {} policies on {} scenarios ({}), {} test episodes per policy{}{}", policies.size(),
+               worlds.size(),
+               platform ? "platform " + platform->name + (o.platform.empty() ? ", the checkpoints'" : "")
+                        : "each scenario's platform",
+               tests.size(),
                o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "",
                ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
   evaluate_into(o.out, worlds, sensors, policies, names, tests, o, interrupt, ranks);
@@ -179,7 +192,9 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--sim-config", o->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
   cmd->add_option("--sensor-config", o->sensor_config, "sensor preset or YAML file")->capture_default_str();
-  cmd->add_option("--platform", o->platform, "robot platform preset or YAML file (default: each scenario's)");
+  cmd->add_option("--platform", o->platform,
+                  "robot platform preset or YAML file (default: the one the checkpoints were trained for, else each "
+                  "scenario's)");
   cmd->add_flag("--stochastic", o->stochastic, "checkpoints draw actions from their Gaussian (seeded per episode)");
   cmd->add_flag("--force", o->force, "replace an earlier evaluation in --out");
   cmd->callback([o, &global] { evaluate_policies(global, *o); });

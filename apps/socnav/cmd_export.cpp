@@ -12,18 +12,10 @@
 #include "socnav/learn/checkpoint.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sim/config.h"
+#include "trained_platform.h"
 
 namespace socnav::app {
 namespace {
-
-/// The platform the training config names (a top-level `platform:` key), else sim_agent,
-/// the platform of every preset that names none.
-std::string trained_platform(const std::string& checkpoint) {
-  const learn::CheckpointMeta meta = learn::read_checkpoint_meta(checkpoint);
-  const ConfigNode config = ConfigNode::parse(meta.config, checkpoint + " (training config)");
-  const std::string named = config.has("platform") ? config.text("platform") : "";
-  return named.empty() ? "sim_agent" : named;
-}
 
 /// "400x250" -> 400, 250.
 deploy::CropRegion parse_crop(const std::string& text) {
@@ -48,8 +40,7 @@ void add_export_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--policy", opts->policy, "generator checkpoint (e.g. runs/bc/best.pt)")->required();
   cmd->add_option("--out", opts->out, "policy file to write (e.g. policy.socnav)")->required();
   cmd->add_option("--platform", opts->platform,
-                  "platform preset or YAML file the policy was trained for (default: the training config's, else "
-                  "sim_agent)");
+                  "platform preset or YAML file the policy was trained for (default: the one its checkpoint records)");
   cmd->add_option("--sensor-config", opts->sensor_config, "sensor preset or YAML file it was trained with")
       ->capture_default_str();
   cmd->add_option("--crop", opts->crop, "centred crop of the robot's depth image that covers the trained field of view")
@@ -62,7 +53,12 @@ void add_export_command(CLI::App& app, const GlobalOptions& global) {
     deploy::ExportRequest r;
     r.checkpoint = opts->policy;
     r.out = opts->out;
-    r.platform = sim::load_platform(paths.platform(opts->platform.empty() ? trained_platform(opts->policy) : opts->platform));
+    const std::optional<sim::PlatformSpec> platform = platform_for({opts->policy}, opts->platform, paths);
+    if (!platform) {
+      throw Error(opts->policy + " does not record the platform it was trained for (an older socnav made it): "
+                  "name it with --platform");
+    }
+    r.platform = *platform;
     const sensors::CameraConfig camera = sensors::load_sensor_config(paths.resolve("sensors", opts->sensor_config)).camera;
     r.hfov_deg = camera.hfov_deg;
     r.near_m = camera.near_m;

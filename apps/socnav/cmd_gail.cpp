@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "commands.h"
 #include "front_end.h"
@@ -10,6 +11,7 @@
 #include "socnav/eval/line_plot.h"
 #include "socnav/gail/gail.h"
 #include "socnav/sim/config.h"
+#include "trained_platform.h"
 
 namespace socnav::app {
 namespace {
@@ -82,8 +84,13 @@ void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
   const sim::ConfigPaths paths{global.configs_dir};
   gail::GailInputs inputs;
   const std::vector<std::string> scenarios = config.scenarios.empty() ? paths.scenario_names() : config.scenarios;
+  // sampled on the platform the BC start was trained for unless the config names one
+  // (which train_gail refuses when it is another)
+  const std::optional<sim::PlatformSpec> trained =
+      config.platform.empty() && std::filesystem::is_regular_file(r.bc) ? recorded_platform(r.bc) : std::nullopt;
   for (const std::string& s : scenarios) {
     inputs.worlds.push_back(sim::load_world_spec(paths, s, config.sim_config, config.platform));
+    if (trained) inputs.worlds.back().platform = *trained;
   }
   inputs.sensors = sensors::load_sensor_config(paths.resolve("sensors", config.sensor_config));
   inputs.bc_checkpoint = r.bc;

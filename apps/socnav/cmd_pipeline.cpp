@@ -216,6 +216,16 @@ void build_report(const std::string& run_dir) {
   }
   r.facts.push_back({"stages in all", seconds_text(total)});
   const std::string eval = run_dir + "/eval";
+  if (fs::exists(eval + "/summary.json")) {
+    const json per_scenario = json::parse(read_file(eval + "/summary.json")).value("platforms", json::object());
+    std::vector<std::string> platforms;
+    for (const auto& [scenario, names] : per_scenario.items()) {
+      for (const std::string& p : names.get<std::vector<std::string>>()) {
+        if (std::find(platforms.begin(), platforms.end(), p) == platforms.end()) platforms.push_back(p);
+      }
+    }
+    if (!platforms.empty()) r.facts.push_back({"platform", fmt::format("{}", fmt::join(platforms, ", "))});
+  }
   const std::vector<std::string> gails = gail_stages(log.data());
   for (const auto& [summary, where] : {std::pair{eval + "/summary.json", "On the test seeds, "},
                                        {eval + "/random/summary.json", "On the randomized seeds, "}}) {

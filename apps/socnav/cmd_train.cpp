@@ -12,6 +12,7 @@
 #include "socnav/learn/behavior_cloning.h"
 #include "socnav/learn/model_info.h"
 #include "socnav/sim/config.h"
+#include "trained_platform.h"
 
 namespace socnav::app {
 namespace {
@@ -174,6 +175,13 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
                              m.flops / 1e6);
     std::cout << fmt::format("latency         {:>10.3f} ms per decision (median of {}, batch 1, {} thread{})\n",
                              m.latency_ms, m.latency_runs, threads, threads == 1 ? "" : "s");
+    if (!opts->checkpoint.empty()) {
+      const std::optional<sim::PlatformSpec> p = recorded_platform(opts->checkpoint);
+      std::cout << fmt::format("trained for     {}\n",
+                               p ? fmt::format("platform {} ({} m/s, camera {} m)", p->name, p->max_speed_mps,
+                                               p->camera.height_m)
+                                 : "a platform it does not record (an older socnav made it)");
+    }
   });
 }
 

@@ -188,7 +188,10 @@ Evaluation evaluate(const std::vector<EpisodeSet>& sets, const MetricsConfig& co
   for (const EpisodeSet& set : sets) {
     add_unique(ev.policies, set.policy);
     add_unique(ev.scenarios, set.scenario);
-    for (const sim::Trajectory& t : set.trajectories) ev.episodes.push_back(compute_metrics(t, config, set.policy));
+    for (const sim::Trajectory& t : set.trajectories) {
+      ev.episodes.push_back(compute_metrics(t, config, set.policy));
+      add_unique(ev.platforms[set.scenario], t.platform);
+    }
   }
   ev.summaries = summarise(ev.episodes, ev.policies, ev.scenarios, ev.policies.front());
   return ev;
@@ -217,6 +220,7 @@ std::string summary_json(const Evaluation& ev) {
   j["reference_policy"] = ev.policies.empty() ? ordered_json(nullptr) : ordered_json(ev.policies.front());
   j["policies"] = ev.policies;
   j["scenarios"] = ev.scenarios;
+  j["platforms"] = ev.platforms;
   j["config"] = {{"intimate_m", ev.config.intimate_m},
                  {"personal_m", ev.config.personal_m},
                  {"k_soc", ev.config.k_soc},

@@ -26,6 +26,7 @@
 #include "socnav/rollout/engine.h"
 #include "socnav/rollout/generator_policy.h"
 #include "socnav/sensors/observation.h"
+#include "socnav/sim/config.h"
 
 namespace socnav::gail {
 namespace {
@@ -768,7 +769,18 @@ void check_inputs(const GailConfig& c, const GailInputs& in, const learn::Expert
   // (the held-out split has the training split's frame size: one data set)
   if (in.worlds.empty()) throw Error("train-gail: no scenarios to sample from");
   const auto& cam = in.sensors.camera;
-  const learn::GeneratorConfig g = learn::read_checkpoint_meta(in.bc_checkpoint).model;
+  const learn::CheckpointMeta bc = learn::read_checkpoint_meta(in.bc_checkpoint);
+  if (!bc.platform.empty()) {
+    const sim::PlatformSpec trained = sim::parse_platform(ConfigNode::parse(bc.platform, in.bc_checkpoint + " (platform)"));
+    for (const sim::WorldSpec& w : in.worlds) {
+      if (sim::platform_yaml(w.platform) != sim::platform_yaml(trained)) {
+        throw Error("train-gail: " + w.scenario.name + " would run platform " + w.platform.name + " but " +
+                    in.bc_checkpoint + " was trained on data of platform " + trained.name +
+                    ": leave world.platform empty to sample on " + trained.name);
+      }
+    }
+  }
+  const learn::GeneratorConfig g = bc.model;
   if (g.width_px != cam.width_px || g.height_px != cam.height_px) {
     throw Error(in.bc_checkpoint + ": the generator takes " + std::to_string(g.width_px) + " x " +
                 std::to_string(g.height_px) + " depth frames but the camera renders " + std::to_string(cam.width_px) +
@@ -850,6 +862,9 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
   meta.kind = "gail";
   meta.config = config.source;
   meta.data_fingerprint = run.fingerprint();
+  const learn::CheckpointMeta start_meta = learn::read_checkpoint_meta(inputs.bc_checkpoint);
+  meta.platform = start_meta.platform;
+  meta.sensor_config = start_meta.sensor_config;
   meta.model = run.policy()->config();
   // the BC start is the one to beat and the reference of the ratios: iteration 0 of the
   // held-out evaluation (deterministic, so a resumed run measures it again alike)

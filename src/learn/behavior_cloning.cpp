@@ -136,6 +136,17 @@ void prepare_folder(const std::string& dir, const BcOptions& o) {
 }
 
 /// One training run: the data, the trainer and where things go.
+
+/// The platform file a data set was recorded with (its "platform.NAME" attribute), or ""
+/// when it names none or several.
+std::string recorded_platform(const data::Attributes& attributes) {
+  std::string found;
+  int platforms = 0;
+  for (const auto& [key, text] : attributes) {
+    if (key.rfind("platform.", 0) == 0) found = text, ++platforms;
+  }
+  return platforms == 1 ? found : "";
+}
 struct Run {
   const BcConfig& config;
   const std::string text;  // the config as stored with the run
@@ -250,6 +261,9 @@ struct Run {
     meta.epoch = epochs_done;
     meta.config = text;
     meta.data_fingerprint = fingerprint;
+    meta.platform = recorded_platform(reader.attributes());
+    const auto sensors = reader.attributes().find("sensor_config");
+    if (sensors != reader.attributes().end()) meta.sensor_config = sensors->second;
     meta.best_epoch = summary.best_epoch;
     meta.best_eval = summary.best_eval_total;
     for (const EpochMetrics& h : summary.history) meta.history.push_back(to_row(h));

@@ -79,6 +79,11 @@ CheckpointMeta read_meta(torch::serialize::InputArchive& a, const std::string& p
   m.epoch = read_int(a, "epoch", path);
   m.config = read_string(a, "config", path);
   m.data_fingerprint = read_string(a, "data_fingerprint", path);
+  // absent from the checkpoints of socnav before it recorded them: unknown
+  for (auto [key, field] : {std::pair{"platform", &m.platform}, {"sensor_config", &m.sensor_config}}) {
+    c10::IValue v;
+    if (a.try_read(key, v) && v.isString()) *field = v.toStringRef();
+  }
   m.best_eval = read_double(a, "best_eval", path);
   m.best_epoch = read_int(a, "best_epoch", path);
   m.model.height_px = int(read_int(a, "model/height_px", path));
@@ -112,6 +117,8 @@ void save_checkpoint(const std::string& path, Generator& model, torch::optim::Op
   archive.write("epoch", c10::IValue(meta.epoch));
   archive.write("config", c10::IValue(meta.config));
   archive.write("data_fingerprint", c10::IValue(meta.data_fingerprint));
+  archive.write("platform", c10::IValue(meta.platform));
+  archive.write("sensor_config", c10::IValue(meta.sensor_config));
   archive.write("best_eval", c10::IValue(meta.best_eval));
   archive.write("best_epoch", c10::IValue(meta.best_epoch));
   const GeneratorConfig& g = model->config();

@@ -1,6 +1,6 @@
-// `socnav export` as a user meets it: the platform recorded (the training config's or
-// sim_agent by default, or the one given), an existing file kept unless --force, bad flags
-// refused in one line before anything is written.
+// `socnav export` as a user meets it: the platform recorded (the one given for a
+// checkpoint that records none; platform_cli_test has one that does), an existing file
+// kept unless --force, bad flags refused in one line before anything is written.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -23,10 +23,15 @@ TEST(ExportCli, RecordsThePlatformAndKeepsAnExistingFileUnlessForced) {
   const std::string ckpt = socnav::deploy::testing::make_checkpoint("export_cli");
   const std::string out = (dir / "policy.socnav").string();
 
-  const auto r = socnav("export --policy " + ckpt + " --out " + out);
+  // an older socnav's checkpoint does not say which robot it learned for: no guess
+  EXPECT_TRUE(failed_as_bad_input(socnav("export --policy " + ckpt + " --out " + out),
+                                  "does not record the platform it was trained for (an older socnav made it): name "
+                                  "it with --platform"));
+  EXPECT_FALSE(fs::exists(out));
+  const auto r = socnav("export --policy " + ckpt + " --out " + out + " --platform sim_agent");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const socnav::deploy::PolicyInfo sim_agent = socnav::deploy::DeployedPolicy::load(out).info();
-  EXPECT_EQ(sim_agent.platform.name, "sim_agent");  // the training config names none
+  EXPECT_EQ(sim_agent.platform.name, "sim_agent");
   EXPECT_EQ(sim_agent.software.rfind(std::string("socnav ") + SOCNAV_EXPECTED_VERSION + " (git ", 0), 0u);
   EXPECT_EQ(sim_agent.preprocessing.crop.width_px, 400);
 
@@ -42,7 +47,7 @@ TEST(ExportCli, RecordsThePlatformAndKeepsAnExistingFileUnlessForced) {
   EXPECT_EQ(waffle.preprocessing.crop.height_px, 300);
 
   const std::string other = (dir / "other.socnav").string();
-  EXPECT_TRUE(failed_as_bad_input(socnav("export --policy " + ckpt + " --out " + other + " --crop 400"),
+  EXPECT_TRUE(failed_as_bad_input(socnav("export --policy " + ckpt + " --out " + other + " --platform sim_agent --crop 400"),
                                   "--crop 400 is not WIDTHxHEIGHT in pixels (e.g. 400x250)"));
   EXPECT_TRUE(failed_as_bad_input(socnav("export --policy " + (dir / "none.pt").string() + " --out " + other),
                                   "none.pt: no such file (checkpoint)"));

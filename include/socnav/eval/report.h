@@ -11,6 +11,7 @@
 ///   eval::write_report(out_folder, ev);        // episodes.csv, summary.json
 ///   logger->info("\n{}", eval::summary_table(ev));
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +54,8 @@ struct Evaluation {
   std::vector<std::string> policies;
   /// In the order first given.
   std::vector<std::string> scenarios;
+  /// Per scenario, the robot platforms its episodes ran on (one, unless the sets differ).
+  std::map<std::string, std::vector<std::string>> platforms;
   /// Every episode, in the order given.
   std::vector<EpisodeMetrics> episodes;
   /// One per (scenario, policy) that has episodes, scenario-major in the orders above.

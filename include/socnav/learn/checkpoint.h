@@ -21,6 +21,10 @@ struct CheckpointMeta {
   std::int64_t epoch = 0;
   std::string config;  ///< the training config's YAML text
   std::string data_fingerprint;
+  /// What the data set the policy learned from was recorded with: the robot platform
+  /// (YAML, the layout of configs/platforms) and the sensor config (YAML). Empty when
+  /// unknown: a checkpoint of an older socnav, or a data set of several platforms.
+  std::string platform, sensor_config;
   GeneratorConfig model;
   /// Rows of numbers the trainer keeps (its loss history).
   std::vector<std::vector<double>> history;
