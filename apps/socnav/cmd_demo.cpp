@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "front_end.h"
 #include "socnav/core/error.h"
 #include "socnav/core/output.h"
 #include "socnav/eval/trajectory_figure.h"
@@ -130,8 +131,7 @@ void run_demo(const GlobalOptions& global, const DemoOptions& o) {
 
 void add_demo_command(CLI::App& app, const GlobalOptions& global) {
   auto opts = std::make_shared<DemoOptions>();
-  auto* cmd = app.add_subcommand(
-      "demo", "the main job: the expert on every scenario, the expert data set, behavior cloning, its evaluation");
+  auto* cmd = app.add_subcommand("demo", learning_command_description("demo"));
   cmd->add_option("--out", opts->out, "output folder")->capture_default_str();
   cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
   cmd->add_option("--collect", opts->collect, "collection preset (configs/collect/) or YAML file")

@@ -177,7 +177,7 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
 
 void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
   auto o = std::make_shared<EvaluateRequest>();
-  auto* cmd = app.add_subcommand("evaluate", "drive the robot with policies on the test seeds and measure them");
+  auto* cmd = app.add_subcommand("evaluate", learning_command_description("evaluate"));
   cmd->add_option("--policy", o->policies,
                   "a checkpoint (e.g. runs/bc/best.pt), expert, straight or untrained; repeat for more; the first "
                   "is the reference of the ratios")

@@ -36,7 +36,7 @@ void add_export_command(CLI::App& app, const GlobalOptions& global) {
     bool force = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("export", "write a policy file for a robot (policy.socnav) from a checkpoint");
+  auto* cmd = app.add_subcommand("export", learning_command_description("export"));
   cmd->add_option("--policy", opts->policy, "generator checkpoint (e.g. runs/bc/best.pt)")->required();
   cmd->add_option("--out", opts->out, "policy file to write (e.g. policy.socnav)")->required();
   cmd->add_option("--platform", opts->platform,

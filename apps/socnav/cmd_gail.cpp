@@ -130,7 +130,7 @@ void add_train_gail_command(CLI::App& app, const GlobalOptions& global) {
     int threads = 0;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("train-gail", "GAIL from a behavior-cloning start: Wasserstein critic and TRPO");
+  auto* cmd = app.add_subcommand("train-gail", learning_command_description("train-gail"));
   cmd->add_option("--config", opts->request.config_path, "training preset name (configs/train/) or YAML file")
       ->required();
   cmd->add_option("--bc", opts->request.bc, "behavior-cloning checkpoint to start from (e.g. runs/bc/best.pt)")

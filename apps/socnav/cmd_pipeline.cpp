@@ -343,13 +343,13 @@ void add_pipeline_command(CLI::App& app, const GlobalOptions& global) {
     std::string preset = "quick", out;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("pipeline", "the paper in one command: data set, BC, GAIL, evaluation, report page");
+  auto* cmd = app.add_subcommand("pipeline", learning_command_description("pipeline"));
   cmd->add_option("--preset", o->preset, "quick, paper (configs/pipeline/) or a YAML file")->capture_default_str();
   cmd->add_option("--out", o->out, "run folder (stages whose output is there and up to date are skipped)")->required();
   cmd->callback([o, &global] { run_pipeline(global, o->preset, o->out); });
 
   auto dir = std::make_shared<std::string>();
-  auto* report = app.add_subcommand("report", "rebuild a pipeline run's report.html from its folder");
+  auto* report = app.add_subcommand("report", learning_command_description("report"));
   report->add_option("run_dir", *dir, "the run folder (with stages.json)")->required();
   report->callback([dir] {
     build_report(*dir);

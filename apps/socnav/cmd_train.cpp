@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "front_end.h"
 #include "interrupt.h"
 #include "socnav/core/error.h"
 #include "socnav/eval/line_plot.h"
@@ -123,7 +124,7 @@ void add_train_bc_command(CLI::App& app, const GlobalOptions& global) {
     int threads = 0;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("train-bc", "behavior cloning of the generator from the expert data set");
+  auto* cmd = app.add_subcommand("train-bc", learning_command_description("train-bc"));
   cmd->add_option("--config", opts->request.config_path, "training preset name (configs/train/) or YAML file")
       ->required();
   cmd->add_option("--data", opts->request.data, "expert data set (.h5)")->required();
@@ -140,7 +141,7 @@ void add_train_bc_command(CLI::App& app, const GlobalOptions& global) {
 }
 
 void add_model_command(CLI::App& app, const GlobalOptions& global) {
-  auto* cmd = app.add_subcommand("model", "the generator network");
+  auto* cmd = app.add_subcommand("model", learning_command_description("model"));
   cmd->require_subcommand(1);
   struct Options {
     std::string config, checkpoint;

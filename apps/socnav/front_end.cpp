@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <spdlog/spdlog.h>
 
 #include "socnav/core/error.h"
@@ -89,18 +90,26 @@ bool report_command_word(const CLI::App& root, const std::vector<std::string>& a
 }  // namespace
 
 const std::vector<CommandSummary>& learning_commands() {
-  // the descriptions that cmd_demo.cpp and cmd_train.cpp give; app_test checks they agree
+  // the one list: socnav's help and hand-off, and each command's own definition, read it
   static const std::vector<CommandSummary> commands{
-      {"demo", "the main job: the expert on every scenario, the expert data set, behavior cloning, its evaluation"},
+      {"demo", "a one-minute tour without GAIL: the expert on every scenario, a data set, behavior cloning, its "
+               "evaluation"},
       {"train-bc", "behavior cloning of the generator from the expert data set"},
       {"train-gail", "GAIL from a behavior-cloning start: Wasserstein critic and TRPO"},
-      {"pipeline", "the paper in one command: data set, BC, GAIL, evaluation, report page"},
+      {"pipeline", "the main job (make demo runs it): data set, BC, GAIL, evaluation and report page in one command"},
       {"report", "rebuild a pipeline run's report.html from its folder"},
       {"model", "the generator network"},
       {"evaluate", "drive the robot with policies on the test seeds and measure them"},
       {"export", "write a policy file for a robot (policy.socnav) from a checkpoint"},
   };
   return commands;
+}
+
+const char* learning_command_description(const std::string& name) {
+  for (const CommandSummary& c : learning_commands()) {
+    if (c.name == name) return c.description;
+  }
+  throw std::logic_error("no learning command '" + name + "' in learning_commands()");
 }
 
 bool is_learning_command(const std::string& name) {

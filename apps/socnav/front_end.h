@@ -23,6 +23,9 @@ struct CommandSummary {
 const std::vector<CommandSummary>& learning_commands();
 bool is_learning_command(const std::string& name);
 
+/// A learning command's description from that list (a name not in it is a logic error).
+const char* learning_command_description(const std::string& name);
+
 
 /// The root of either executable: its description, `--configs` (accepted before or after
 /// the command) and `--version`. Call before adding the commands, which inherit the

@@ -25,12 +25,6 @@ int run_socnav_learn(const std::string& command, char** argv) {
   return 3;
 }
 
-// an entry in the help and in the command checks for a command that socnav-learn runs
-void add_learning_command_entry(CLI::App& app, const std::string& name) {
-  for (const socnav::app::CommandSummary& c : socnav::app::learning_commands()) {
-    if (c.name == name) app.add_subcommand(c.name, c.description);
-  }
-}
 
 }  // namespace
 
@@ -43,13 +37,10 @@ int main(int argc, char** argv) {
   add_global_options(app, global);
   add_scenarios_command(app, global);
   add_simulate_command(app, global);
-  add_learning_command_entry(app, "demo");
   add_render_command(app, global);
   add_collect_command(app, global);
   add_dataset_command(app, global);
-  add_learning_command_entry(app, "train-bc");
-  add_learning_command_entry(app, "model");
-  add_learning_command_entry(app, "evaluate");
-  add_learning_command_entry(app, "export");
+  // entries in the help and in the command checks for what socnav-learn runs
+  for (const CommandSummary& c : learning_commands()) app.add_subcommand(c.name, c.description);
   return run_on_ranks(&argc, &argv, global, [&] { return parse_and_run(app, argc, argv); });
 }

@@ -155,19 +155,24 @@ std::string listed_description(const std::string& help, const std::string& comma
   return "";
 }
 
-const char* const kAllCommands[] = {"scenarios", "simulate", "demo",     "render", "collect",
-                                    "dataset",   "train-bc", "model",    "evaluate", "export"};
+// written out here, apart from front_end's list, so that a command dropped from it shows
+const char* const kAllCommands[] = {"scenarios", "simulate", "demo",     "render",   "collect", "dataset", "train-bc",
+                                    "train-gail", "pipeline", "report", "model",    "evaluate", "export"};
 
 TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
   const CommandRun r = socnav("--help");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* name : kAllCommands) EXPECT_NE(listed_description(r.output, name), "") << name;
+  for (const char* name : kAllCommands) EXPECT_NE(listed_description(r.output, name), "") << name << "\n" << r.output;
   // socnav lists the learning commands for socnav-learn, which defines them
   const CommandRun learn = socnav_learn("--help");
   ASSERT_EQ(learn.exit_code, 0) << learn.output;
-  for (const char* name : {"demo", "train-bc", "model", "evaluate", "export"}) {
-    EXPECT_EQ(listed_description(r.output, name), listed_description(learn.output, name)) << name;
+  for (const socnav::app::CommandSummary& c : socnav::app::learning_commands()) {
+    EXPECT_EQ(listed_description(r.output, c.name), listed_description(learn.output, c.name)) << c.name;
+    EXPECT_NE(listed_description(learn.output, c.name), "") << c.name;
   }
+  // the main job is the pipeline (README): the help says so, not of demo
+  EXPECT_NE(listed_description(r.output, "pipeline").find("the main job"), std::string::npos);
+  EXPECT_EQ(listed_description(r.output, "demo").find("the main job"), std::string::npos);
 }
 
 TEST(Cli, LearningCommandShowsItsOwnHelp) {
@@ -220,6 +225,8 @@ TEST(Cli, MistypedCommandSuggestsTheNearestAndListsTheCommands) {
   expect_unknown_command("--configs " SOCNAV_CONFIGS_DIR " simualte",
                          "socnav: error: unknown command 'simualte' (did you mean 'simulate'?)", all);
   expect_unknown_command("trian-bc", "socnav: error: unknown command 'trian-bc' (did you mean 'train-bc'?)", all);
+  expect_unknown_command("train-gal", "socnav: error: unknown command 'train-gal' (did you mean 'train-gail'?)", all);
+  expect_unknown_command("pipelin", "socnav: error: unknown command 'pipelin' (did you mean 'pipeline'?)", all);
   // nothing is near enough to suggest
   expect_unknown_command("fly", "socnav: error: unknown command 'fly'", all);
   expect_unknown_command("", "socnav: error: missing command", all);
