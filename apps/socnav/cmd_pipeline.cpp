@@ -116,6 +116,8 @@ class StageLog {
   }
   const json& data() const { return log_; }
   json& root() { return log_; }
+  /// The command that continues this run, for the message of a stop.
+  std::string again;
 
  private:
   std::string path_;
@@ -152,7 +154,13 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
   s = {{"fingerprint", fp}, {"state", "started"}, {"config", config_text}, {"software", software_version()}};
   log.save();
   const auto t0 = Clock::now();
-  body(resume);
+  try {
+    body(resume);
+  } catch (const Interrupted&) {
+    // the stage's own advice (its --resume) is not the pipeline's
+    throw Interrupted("pipeline: stopped in stage " + name + "; `" + log.again +
+                      "` continues it from its last checkpoint and keeps the finished stages");
+  }
   json& done = log.stage(name);
   done["state"] = "done";
   done["ran"] = true;
@@ -282,6 +290,7 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   check_output_folder(out);
   fs::create_directories(out);
   StageLog log(out + "/stages.json");
+  log.again = "socnav pipeline --preset " + preset_name + " --out " + out;
   const std::string version = software_version(), world = world_text(global.configs_dir);
   log.root()["preset"] = preset_name;
   log.root()["preset_text"] = p.source;

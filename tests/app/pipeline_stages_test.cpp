@@ -139,6 +139,34 @@ TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "report.html"));
 }
 
+TEST_F(PipelineStages, ACtrlCNamesTheCommandThatContinuesThePipeline) {
+  gail_iterations_ = 10;
+  write_presets();
+  const std::string out = path("stopped");
+  FILE* p = popen(("sh -c '" + std::string(SOCNAV_BINARY) + " pipeline --preset " + path("tiny.yaml") + " --out " +
+                   out + " > " + path("stopped.log") + " 2>&1 & echo $!'")
+                      .c_str(),
+                  "r");
+  int pid = 0;
+  ASSERT_EQ(fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  while (!fs::exists(fs::path(out) / "gail" / "last.pt") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(fs::exists(fs::path(out) / "gail" / "last.pt")) << socnav::read_file(path("stopped.log"));
+  kill(pid, SIGINT);
+  while (kill(pid, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const std::string log = socnav::read_file(path("stopped.log"));
+  EXPECT_NE(log.find("pipeline: stopped in stage gail; `socnav pipeline --preset " + path("tiny.yaml") + " --out " +
+                     out + "` continues it"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("add --resume"), std::string::npos) << "pipeline takes no --resume:\n" << log;
+}
+
 TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible) {
   if (system("command -v chromium > /dev/null 2>&1") != 0) {
     GTEST_SKIP() << "chromium is not installed (scripts/bootstrap installs it)";
