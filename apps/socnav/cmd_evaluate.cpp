@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <regex>
 
 #include "commands.h"
 #include "front_end.h"
@@ -50,18 +51,50 @@ std::vector<rollout::EpisodeRequest> test_episodes(const std::vector<sim::WorldS
   return requests;
 }
 
+/// A --policy: `NAME=SOURCE` names it, else its name comes from the source.
+struct PolicySpec {
+  std::string name, source;
+};
+
+std::vector<PolicySpec> parse_policy_specs(const std::vector<std::string>& given) {
+  static const std::regex named("([A-Za-z0-9_.-]+)=(.+)");
+  std::vector<PolicySpec> specs;
+  for (const std::string& g : given) {
+    std::smatch m;
+    // an existing file whose name holds '=' is a path, not a name
+    if (!fs::is_regular_file(g) && std::regex_match(g, m, named)) {
+      specs.push_back({m[1], m[2]});
+    } else {
+      specs.push_back({"", g});
+    }
+  }
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (!specs[i].name.empty() && specs[i].name == specs[j].name) {
+        throw Error("--policy " + specs[i].name + "=...: the name is given twice; give each policy its own");
+      }
+    }
+  }
+  return specs;
+}
+
 /// The policies, with names made unique for tables and folders.
-std::vector<std::unique_ptr<rollout::Policy>> load_policies(const EvaluateRequest& o,
+std::vector<std::unique_ptr<rollout::Policy>> load_policies(const std::vector<PolicySpec>& specs, bool stochastic,
                                                             const sensors::SensorConfig& sensors,
                                                             std::vector<std::string>& names) {
   rollout::PolicyOptions po;
-  po.stochastic = o.stochastic;
+  po.stochastic = stochastic;
   po.width_px = sensors.camera.width_px;
   po.height_px = sensors.camera.height_px;
   std::vector<std::unique_ptr<rollout::Policy>> policies;
   std::map<std::string, int> seen;
-  for (const std::string& spec : o.policies) {
-    policies.push_back(rollout::make_policy(spec, po));
+  for (const PolicySpec& s : specs) seen[s.name] = 1;
+  for (const PolicySpec& s : specs) {
+    policies.push_back(rollout::make_policy(s.source, po));
+    if (!s.name.empty()) {
+      names.push_back(s.name);
+      continue;
+    }
     const std::string base = policies.back()->name();
     const int n = ++seen[base];
     names.push_back(n == 1 ? base : fmt::format("{}_{}", base, n));
@@ -72,7 +105,8 @@ std::vector<std::unique_ptr<rollout::Policy>> load_policies(const EvaluateReques
 /// Runs every policy on `requests` and writes the report, figures and trajectories to `folder`.
 void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>& worlds,
                    const sensors::SensorConfig& sensors, const std::vector<std::unique_ptr<rollout::Policy>>& policies,
-                   const std::vector<std::string>& names, const std::vector<rollout::EpisodeRequest>& requests,
+                   const std::vector<std::string>& names, const std::vector<std::string>& sources,
+                   const std::vector<rollout::EpisodeRequest>& requests,
                    const EvaluateRequest& o, const InterruptGuard& interrupt, const dist::Communicator& ranks) {
   // grid[w][p]: policy p's episodes on world w
   std::vector<std::vector<eval::EpisodeSet>> grid(worlds.size(), std::vector<eval::EpisodeSet>(policies.size()));
@@ -104,7 +138,8 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
       if (!set.trajectories.empty()) sets.push_back(std::move(set));
     }
   }
-  const eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim));
+  eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim));
+  for (std::size_t p = 0; p < names.size(); ++p) ev.sources[names[p]] = sources.at(p);
   eval::write_report(folder, ev);
   for (const char* ext : {".png", ".svg"}) {
     eval::write_ratio_boxplot(folder + "/fig7_min_dist" + ext, ev, eval::RatioMetric::MinDist);
@@ -140,9 +175,11 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
     }
   }
   std::vector<std::string> scenarios = o.scenarios.empty() ? paths.scenario_names() : o.scenarios;
-  std::vector<std::string> checkpoints;
-  for (const std::string& p : o.policies) {
-    if (fs::is_regular_file(p)) checkpoints.push_back(p);
+  const std::vector<PolicySpec> specs = parse_policy_specs(o.policies);
+  std::vector<std::string> checkpoints, sources;
+  for (const PolicySpec& p : specs) {
+    sources.push_back(p.source);
+    if (fs::is_regular_file(p.source)) checkpoints.push_back(p.source);
   }
   // every policy drives the platform the checkpoints were trained for, the baselines too
   const std::optional<sim::PlatformSpec> platform = platform_for(checkpoints, o.platform, paths);
@@ -153,7 +190,7 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   }
   const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", o.sensor_config));
   std::vector<std::string> names;
-  const auto policies = load_policies(o, sensors, names);
+  const auto policies = load_policies(specs, o.stochastic, sensors, names);
   warn_if_bound(ranks, o.threads, "evaluate");
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
   const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
@@ -164,11 +201,11 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
                tests.size(),
                o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "",
                ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
-  evaluate_into(o.out, worlds, sensors, policies, names, tests, o, interrupt, ranks);
+  evaluate_into(o.out, worlds, sensors, policies, names, sources, tests, o, interrupt, ranks);
   if (o.seeds > 0) {
     if (ranks.is_root()) std::cout << "\nrandomized seeds:\n";
-    evaluate_into(o.out + "/random", worlds, sensors, policies, names, randomized(worlds, o.seeds), o, interrupt,
-                  ranks);
+    evaluate_into(o.out + "/random", worlds, sensors, policies, names, sources, randomized(worlds, o.seeds), o,
+                  interrupt, ranks);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("evaluate: done in {:.1f} s -> {}/summary.json, episodes.csv, fig7_*.png, fig8_trajectories.png",
@@ -179,8 +216,8 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
   auto o = std::make_shared<EvaluateRequest>();
   auto* cmd = app.add_subcommand("evaluate", learning_command_description("evaluate"));
   cmd->add_option("--policy", o->policies,
-                  "a checkpoint (e.g. runs/bc/best.pt), expert, straight or untrained; repeat for more; the first "
-                  "is the reference of the ratios")
+                  "a checkpoint (e.g. runs/bc/best.pt), expert, straight or untrained, or NAME=one of them to name it "
+                  "in the tables; repeat for more; the first is the reference of the ratios")
       ->required();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_option("--scenario", o->scenarios, "scenario name or YAML file; repeat for more (default: all six)");

@@ -322,8 +322,8 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   }
 
   EvaluateRequest e;
-  e.policies = {out + "/bc/best.pt"};
-  for (const std::string& g : gail_names) e.policies.push_back(out + "/" + g + "/best.pt");
+  e.policies = {"bc=" + out + "/bc/best.pt"};
+  for (const std::string& g : gail_names) e.policies.push_back(g + "=" + out + "/" + g + "/best.pt");
   e.policies.insert(e.policies.end(), p.baselines.begin(), p.baselines.end());
   e.scenarios = p.scenarios;
   e.out = out + "/eval";

@@ -221,6 +221,7 @@ std::string summary_json(const Evaluation& ev) {
   j["policies"] = ev.policies;
   j["scenarios"] = ev.scenarios;
   j["platforms"] = ev.platforms;
+  j["sources"] = ev.sources;
   j["config"] = {{"intimate_m", ev.config.intimate_m},
                  {"personal_m", ev.config.personal_m},
                  {"k_soc", ev.config.k_soc},

@@ -81,6 +81,21 @@ TEST_F(PlatformCli, EvaluateRunsEveryPolicyOnTheCheckpointsPlatformAndRefusesAno
   EXPECT_EQ(same.exit_code, 0) << same.output;
 }
 
+TEST_F(PlatformCli, EvaluateNamesPoliciesAsToldAndRecordsWhatEachWasMadeFrom) {
+  const CommandRun r = socnav("evaluate --policy start=" + path("bc/best.pt") +
+                              " --policy walker=expert --policy straight --scenario passing --out " + path("named"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json summary = nlohmann::json::parse(socnav::read_file(path("named/summary.json")));
+  EXPECT_EQ(summary.at("policies"), nlohmann::json::array({"start", "walker", "straight"}));
+  EXPECT_EQ(summary.at("sources").at("start"), path("bc/best.pt"));
+  EXPECT_EQ(summary.at("sources").at("walker"), "expert");
+  EXPECT_EQ(summary.at("sources").at("straight"), "straight");
+  EXPECT_TRUE(fs::exists(path("named/trajectories/start/passing_1001.json")));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy a=expert --policy a=straight --scenario passing --out " +
+                                         path("twice")),
+                                  "--policy a=...: the name is given twice"));
+}
+
 TEST_F(PlatformCli, DatasetInfoAndModelInfoShowThePlatform) {
   const CommandRun data = socnav("dataset info " + path("data.h5"));
   ASSERT_EQ(data.exit_code, 0) << data.output;

@@ -54,6 +54,9 @@ struct Evaluation {
   std::vector<std::string> policies;
   /// In the order first given.
   std::vector<std::string> scenarios;
+  /// Per policy name, what it was made from (a checkpoint's path as given, or a baseline's
+  /// name); empty when the caller does not say.
+  std::map<std::string, std::string> sources;
   /// Per scenario, the robot platforms its episodes ran on (one, unless the sets differ).
   std::map<std::string, std::vector<std::string>> platforms;
   /// Every episode, in the order given.
