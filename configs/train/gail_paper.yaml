@@ -12,7 +12,7 @@ world:
   scenarios: []        # all six
   sim: paper
   sensors: paper       # must match the data set and the BC checkpoint
-  platform: ""         # each scenario's own
+  platform: ""         # the BC start's (recorded from its data set); another is refused
 sampling:
   draws: 6
   episodes_per_draw: 3

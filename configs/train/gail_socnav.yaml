@@ -9,7 +9,7 @@ world:
   scenarios: []        # all six
   sim: paper
   sensors: paper       # must match the data set and the BC checkpoint
-  platform: ""         # each scenario's own
+  platform: ""         # the BC start's (recorded from its data set); another is refused
 sampling:
   draws: 6
   # twice the paper's 3: with 18 episodes an iteration's gradient was mostly noise
