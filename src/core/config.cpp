@@ -124,11 +124,15 @@ YAML::Node required(const ConfigNode& self, const YAML::Node& node, const std::s
                     const std::set<std::string>& known) {
   YAML::Node value = node[key];
   if (value) return value;
-  // a missing key is most often a mistyped one: name the typo rather than the absence
+  // a missing key is most often a mistyped one, or one without its unit (max_speed for
+  // max_speed_mps): name that rather than the absence
   for (const auto& entry : node) {
     const std::string present = entry.first.as<std::string>();
     if (known.count(present)) continue;
-    if (nearest(present, {key}) == key) self.fail(present, "is not a known key here (did you mean " + key + "?)");
+    const bool unit_left_out = key.rfind(present + "_", 0) == 0 && key.find('_', present.size() + 1) == std::string::npos;
+    if (unit_left_out || nearest(present, {key}) == key) {
+      self.fail(present, "is not a known key here (did you mean " + key + "?)");
+    }
   }
   self.fail(key, "is missing");
 }

@@ -43,6 +43,15 @@ TEST(Config, ATypoIsNamedRatherThanTheKeyItHides) {
   EXPECT_EQ(error_of([&] { far.reject_unknown_keys(); }), "x.yaml: banana is not a known key here (a typo?)");
 }
 
+TEST(Config, AKeyWithoutItsUnitIsNamedWithTheUnit) {
+  const ConfigNode platform = ConfigNode::parse("name: mybot\nmax_speed: 0.5\n", "mybot.yaml");
+  EXPECT_EQ(error_of([&] { platform.number("max_speed_mps", 0.01, 10.0); }),
+            "mybot.yaml: max_speed is not a known key here (did you mean max_speed_mps?)");
+  // only the unit: a shorter stem of another key is not taken for it
+  const ConfigNode stem = ConfigNode::parse("max: 0.5\n", "x.yaml");
+  EXPECT_EQ(error_of([&] { stem.number("max_speed_mps", 0.01, 10.0); }), "x.yaml: max_speed_mps is missing");
+}
+
 TEST(Config, ADuplicatedKeyIsRejectedWithBothLines) {
   EXPECT_EQ(error_of([] { ConfigNode::parse("a: 1\nb: 2\na: 3\n", "x.yaml"); }),
             "x.yaml: a appears twice (lines 1 and 3)");
