@@ -64,6 +64,23 @@ class PipelineStages : public ::testing::Test {
     return std::regex_search(r.output, std::regex("pipeline: " + stage + " +skipped"));
   }
 
+  /// Starts the pipeline in the background (its output to `log`) and returns its pid once
+  /// GAIL has written its first checkpoint, or after 4 minutes.
+  int pipeline_until_gail_checkpoint(const std::string& out, const std::string& log) {
+    FILE* p = popen(("sh -c '" + std::string(SOCNAV_BINARY) + " pipeline --preset " + path("tiny.yaml") + " --out " +
+                     out + " > " + path(log) + " 2>&1 & echo $!'")
+                        .c_str(),
+                    "r");
+    int pid = 0;
+    const bool started = fscanf(p, "%d", &pid) == 1;
+    pclose(p);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+    while (started && !fs::exists(fs::path(out) / "gail" / "last.pt") && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return pid;
+  }
+
   fs::path dir_;
   int gail_iterations_ = 2;
 };
@@ -111,19 +128,9 @@ TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
   gail_iterations_ = 10;  // long enough to be caught in the middle
   write_presets();
   const std::string out = path("killed");
-  // start the pipeline in the background and kill it hard once GAIL has written its
-  // first checkpoint
-  FILE* p = popen(("sh -c '" + std::string(SOCNAV_BINARY) + " pipeline --preset " + path("tiny.yaml") + " --out " +
-                   out + " > " + path("killed.log") + " 2>&1 & echo $!'")
-                      .c_str(),
-                  "r");
-  int pid = 0;
-  ASSERT_EQ(fscanf(p, "%d", &pid), 1);
-  pclose(p);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
-  while (!fs::exists(fs::path(out) / "gail" / "last.pt") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  // kill it hard once GAIL has written its first checkpoint
+  const int pid = pipeline_until_gail_checkpoint(out, "killed.log");
+  ASSERT_GT(pid, 0);
   ASSERT_TRUE(fs::exists(fs::path(out) / "gail" / "last.pt")) << socnav::read_file(path("killed.log"));
   kill(pid, SIGKILL);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -143,19 +150,11 @@ TEST_F(PipelineStages, ACtrlCNamesTheCommandThatContinuesThePipeline) {
   gail_iterations_ = 10;
   write_presets();
   const std::string out = path("stopped");
-  FILE* p = popen(("sh -c '" + std::string(SOCNAV_BINARY) + " pipeline --preset " + path("tiny.yaml") + " --out " +
-                   out + " > " + path("stopped.log") + " 2>&1 & echo $!'")
-                      .c_str(),
-                  "r");
-  int pid = 0;
-  ASSERT_EQ(fscanf(p, "%d", &pid), 1);
-  pclose(p);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
-  while (!fs::exists(fs::path(out) / "gail" / "last.pt") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  const int pid = pipeline_until_gail_checkpoint(out, "stopped.log");
+  ASSERT_GT(pid, 0);
   ASSERT_TRUE(fs::exists(fs::path(out) / "gail" / "last.pt")) << socnav::read_file(path("stopped.log"));
   kill(pid, SIGINT);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
   while (kill(pid, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
