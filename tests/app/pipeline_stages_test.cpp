@@ -96,6 +96,9 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
                         "eval/random/summary.json", "report.html", "stages.json"}) {
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   }
+  // the report says which robot the evaluation drove (summary.json's platforms)
+  EXPECT_NE(socnav::read_file(out + "/report.html").find("<tr><td>platform</td><td>sim_agent</td></tr>"),
+            std::string::npos);
   const CommandRun second = pipeline(out);
   ASSERT_EQ(second.exit_code, 0) << second.output;
   for (const std::string& s : kStages) EXPECT_TRUE(skipped(second, s)) << s << "\n" << second.output;
