@@ -15,3 +15,4 @@ set_target_properties(ros_navigator PROPERTIES OUTPUT_NAME socnav_navigator RUNT
 set_target_properties(ros_sim PROPERTIES OUTPUT_NAME socnav_sim RUNTIME_OUTPUT_DIRECTORY ${SOCNAV_ROS_PACKAGE_DIR})
 configure_file(package.xml ${SOCNAV_ROS_PACKAGE_DIR}/package.xml COPYONLY)
 configure_file(launch/socnav_sim.launch ${SOCNAV_ROS_PACKAGE_DIR}/launch/socnav_sim.launch COPYONLY)
+configure_file(launch/socnav_turtlebot3.launch ${SOCNAV_ROS_PACKAGE_DIR}/launch/socnav_turtlebot3.launch COPYONLY)

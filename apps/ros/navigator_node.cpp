@@ -4,7 +4,7 @@
 // ~publish_on_frame is false) and at least at ~rate_hz, zero when the frame or the pose
 // is stale (by its stamp, or by the wall clock when no message arrives at all: a frozen
 // /clock must not keep the robot driving).
-// Parameters (private, ~): see README "Running on ROS 1".
+// Parameters (private, ~): see docs/deployment.md, "Running on ROS 1".
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -19,6 +19,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <iostream>
 #include <mutex>
 
 #include "socnav/core/error.h"
@@ -64,72 +65,141 @@ diagnostic_msgs::KeyValue key_value(const std::string& key, const std::string& v
   return kv;
 }
 
-int run() {
-  ros::NodeHandle nh, pnh("~");
-  std::string policy_path;
-  if (!pnh.getParam("policy", policy_path)) throw Error("~policy is not set (the policy.socnav file to run)");
+/// The policy file ~policy names, refused when it was trained for another camera height.
+deploy::DeployedPolicy load_policy(const ros::NodeHandle& pnh, std::string& path) {
+  if (!pnh.getParam("policy", path)) throw Error("~policy is not set (the policy.socnav file to run)");
   double camera_height_m = 0.0;
   if (!pnh.getParam("camera_height_m", camera_height_m)) {
-    throw Error("~camera_height_m is not set (this robot's camera height above the floor, metres; 0.104 on the Waffle)");
+    throw Error(
+        "~camera_height_m is not set (this robot's camera height above the floor, metres; 0.104 on the Waffle)");
   }
   deploy::PolicyExpectations expect;
   expect.camera_height_m = camera_height_m;
-  deploy::DeployedPolicy policy = deploy::DeployedPolicy::load(policy_path, expect);
+  return deploy::DeployedPolicy::load(path, expect);
+}
 
+/// The stop rules and the crop, from the parameters (the policy file's crop by default).
+deploy::NavigatorConfig navigator_config(const ros::NodeHandle& pnh, const deploy::PolicyInfo& info) {
   deploy::NavigatorConfig config;
   config.depth_timeout_s = param(pnh, "depth_timeout_s", config.depth_timeout_s);
   config.pose_timeout_s = param(pnh, "pose_timeout_s", config.pose_timeout_s);
   config.goal_radius_m = param(pnh, "goal_radius_m", config.goal_radius_m);
   config.max_speed_mps = param(pnh, "max_speed_mps", config.max_speed_mps);
   config.max_turn_rate_rps = param(pnh, "max_turn_rate_rps", config.max_turn_rate_rps);
-  deploy::DepthPreprocessorConfig pre = policy.info().preprocessing;
+  deploy::DepthPreprocessorConfig pre = info.preprocessing;
   pre.crop.width_px = param(pnh, "crop_width_px", pre.crop.width_px);
   pre.crop.height_px = param(pnh, "crop_height_px", pre.crop.height_px);
   pre.crop.x_px = param(pnh, "crop_x_px", pre.crop.x_px);
   pre.crop.y_px = param(pnh, "crop_y_px", pre.crop.y_px);
   config.preprocessing = pre;
   config.on_error = [](const std::string& e) { ROS_ERROR_THROTTLE(1.0, "socnav_navigator: %s", e.c_str()); };
-  const double rate_hz = param(pnh, "rate_hz", 15.0);
-  if (!(rate_hz > 0.0)) throw Error("~rate_hz must be above 0");
-  // false: publish at rate_hz only (a frame then waits up to one period for its decision)
-  const bool publish_on_frame = param(pnh, "publish_on_frame", true);
-  const deploy::PolicyInfo info = policy.info();
-  deploy::Navigator navigator(std::move(policy), config);
-  ROS_INFO("socnav_navigator: %s (%s, epoch %lld) for %s: %d x %d crop -> %d x %d, at most %.2f m/s, %.2f rad/s",
-           policy_path.c_str(), info.software.c_str(), static_cast<long long>(info.epoch), info.platform.name.c_str(),
-           pre.crop.width_px, pre.crop.height_px, info.model.width_px, info.model.height_px,
-           config.max_speed_mps > 0 ? std::min(config.max_speed_mps, info.platform.max_speed_mps)
-                                    : info.platform.max_speed_mps,
-           config.max_turn_rate_rps > 0 ? std::min(config.max_turn_rate_rps, info.platform.max_turn_rate_rps)
-                                        : info.platform.max_turn_rate_rps);
+  return config;
+}
 
-  // the producer: ROS callbacks on one spinner thread
-  std::mutex wake_mutex;
-  std::condition_variable wake;
-  bool fresh_frame = false;
-  std::atomic<WallClock::rep> last_frame_wall{0};
-  std::atomic<std::uint64_t> unreadable{0};
-  const auto on_depth = [&](const sensor_msgs::ImageConstPtr& m) {
-    last_frame_wall = WallClock::now().time_since_epoch().count();
+void log_start(const std::string& path, const deploy::PolicyInfo& info, const deploy::NavigatorConfig& config) {
+  const auto limit = [](double tighter, double platform) {
+    return tighter > 0 ? std::min(tighter, platform) : platform;
+  };
+  ROS_INFO("socnav_navigator: %s (%s, epoch %lld) for %s: %d x %d crop -> %d x %d, at most %.2f m/s, %.2f rad/s",
+           path.c_str(), info.software.c_str(), static_cast<long long>(info.epoch), info.platform.name.c_str(),
+           config.preprocessing->crop.width_px, config.preprocessing->crop.height_px, info.model.width_px,
+           info.model.height_px, limit(config.max_speed_mps, info.platform.max_speed_mps),
+           limit(config.max_turn_rate_rps, info.platform.max_turn_rate_rps));
+}
+
+/// The producer side, run by ROS's callbacks on one spinner thread: depth frames go to the
+/// navigator and wake the decision loop.
+class FrameInbox {
+ public:
+  explicit FrameInbox(deploy::Navigator& navigator) : navigator_(navigator) {}
+
+  void on_depth(const sensor_msgs::ImageConstPtr& m) {
+    last_frame_wall_ = WallClock::now().time_since_epoch().count();
     try {
       const deploy::DepthEncoding encoding = deploy::parse_depth_encoding(m->encoding);
       if (std::size_t(m->step) * m->height > m->data.size()) {
         throw Error("depth image holds " + std::to_string(m->data.size()) + " bytes, less than step * height");
       }
-      const deploy::DepthFrameView view{m->data.data(), int(m->width), int(m->height), m->step, encoding,
-                                        m->is_bigendian != 0};
-      navigator.submit_depth(view, m->header.stamp.toSec());
+      const deploy::DepthFrameView view{m->data.data(), int(m->width), int(m->height),
+                                        m->step,        encoding,      m->is_bigendian != 0};
+      navigator_.submit_depth(view, m->header.stamp.toSec());
     } catch (const Error& e) {
       // not a frame at all: it is not handed over, so the last good one goes stale
-      ++unreadable;
+      ++unreadable_;
       ROS_ERROR_THROTTLE(1.0, "socnav_navigator: %s", e.what());
     }
     {
-      const std::lock_guard<std::mutex> lock(wake_mutex);
-      fresh_frame = true;
+      const std::lock_guard<std::mutex> lock(mutex_);
+      fresh_ = true;
     }
-    wake.notify_one();
+    wake_.notify_one();
+  }
+
+  /// Waits up to `period` (or, when `on_frame`, until a new frame comes).
+  void wait(std::chrono::duration<double> period, bool on_frame) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    wake_.wait_for(lock, period, [&] { return on_frame && fresh_; });
+    fresh_ = false;
+  }
+
+  /// Wall seconds since the last message on the depth topic.
+  double since_frame_s() const {
+    return std::chrono::duration<double>(WallClock::now().time_since_epoch() -
+                                         WallClock::duration(last_frame_wall_.load()))
+        .count();
+  }
+  std::uint64_t unreadable() const { return unreadable_.load(); }
+
+ private:
+  deploy::Navigator& navigator_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool fresh_ = false;
+  std::atomic<WallClock::rep> last_frame_wall_{0};
+  std::atomic<std::uint64_t> unreadable_{0};
+};
+
+diagnostic_msgs::DiagnosticArray diagnostics(const deploy::NavigatorStats& s, std::uint64_t unreadable,
+                                             const LatencyWindow& latency, deploy::StopReason stop,
+                                             const std::string& hardware) {
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  diagnostic_msgs::DiagnosticStatus status;
+  status.name = "socnav_navigator";
+  status.hardware_id = hardware;
+  const bool ok =
+      stop == deploy::StopReason::None || stop == deploy::StopReason::GoalReached || stop == deploy::StopReason::NoGoal;
+  status.level = ok ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
+  status.message = deploy::to_string(stop);
+  const auto ms = [](double seconds) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%.3f", seconds * 1e3);
+    return std::string(number);
   };
+  status.values = {key_value("frames", std::to_string(s.frames)),
+                   key_value("dropped_frames", std::to_string(s.dropped)),
+                   key_value("refused_frames", std::to_string(s.refused + unreadable)),
+                   key_value("decisions", std::to_string(s.decisions)),
+                   key_value("latency_median_ms", ms(latency.quantile(0.5))),
+                   key_value("latency_p99_ms", ms(latency.quantile(0.99)))};
+  array.status.push_back(status);
+  return array;
+}
+
+int run() {
+  ros::NodeHandle nh, pnh("~");
+  std::string policy_path;
+  deploy::DeployedPolicy policy = load_policy(pnh, policy_path);
+  const deploy::PolicyInfo info = policy.info();
+  const deploy::NavigatorConfig config = navigator_config(pnh, info);
+  const double rate_hz = param(pnh, "rate_hz", 15.0);
+  if (!(rate_hz > 0.0)) throw Error("~rate_hz must be above 0");
+  // false: publish at rate_hz only (a frame then waits up to one period for its decision)
+  const bool publish_on_frame = param(pnh, "publish_on_frame", true);
+  deploy::Navigator navigator(std::move(policy), config);
+  log_start(policy_path, info, config);
+
+  FrameInbox inbox(navigator);
   const auto on_odom = [&](const nav_msgs::OdometryConstPtr& m) {
     const auto& p = m->pose.pose;
     navigator.set_pose({p.position.x, p.position.y}, yaw_of(p.orientation), m->header.stamp.toSec());
@@ -140,33 +210,27 @@ int run() {
              m->header.frame_id.c_str());
   };
   const ros::Subscriber depth_sub = nh.subscribe<sensor_msgs::Image>(
-      param<std::string>(pnh, "depth_topic", "/camera/depth/image_raw"), 1, on_depth, ros::VoidConstPtr(),
+      param<std::string>(pnh, "depth_topic", "/camera/depth/image_raw"), 1,
+      [&](const sensor_msgs::ImageConstPtr& m) { inbox.on_depth(m); }, ros::VoidConstPtr(),
       ros::TransportHints().tcpNoDelay());
   const ros::Subscriber odom_sub =
       nh.subscribe<nav_msgs::Odometry>(param<std::string>(pnh, "odom_topic", "/odom"), 10, on_odom);
   const ros::Subscriber goal_sub = nh.subscribe<geometry_msgs::PoseStamped>(
       param<std::string>(pnh, "goal_topic", "/move_base_simple/goal"), 1, on_goal);
-  const ros::Publisher cmd_pub = nh.advertise<geometry_msgs::Twist>(param<std::string>(pnh, "cmd_vel_topic", "/cmd_vel"), 1);
+  const ros::Publisher cmd_pub =
+      nh.advertise<geometry_msgs::Twist>(param<std::string>(pnh, "cmd_vel_topic", "/cmd_vel"), 1);
   const ros::Publisher diag_pub = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
-  // the consumer: this thread
-  const auto period = std::chrono::duration<double>(1.0 / rate_hz);
+  // the consumer: this thread decides and publishes
   LatencyWindow latency;
   deploy::StopReason last_stop = deploy::StopReason::NoDepth;
   auto next_diagnostics = WallClock::now();
   while (ros::ok()) {
-    {
-      std::unique_lock<std::mutex> lock(wake_mutex);
-      wake.wait_for(lock, period, [&] { return publish_on_frame && fresh_frame; });
-      fresh_frame = false;
-    }
+    inbox.wait(std::chrono::duration<double>(1.0 / rate_hz), publish_on_frame);
     deploy::NavigatorCommand c = navigator.decide(ros::Time::now().toSec());
-    const double since_frame_s =
-        std::chrono::duration<double>(WallClock::now().time_since_epoch() - WallClock::duration(last_frame_wall.load()))
-            .count();
-    if (c.stop == deploy::StopReason::None && since_frame_s > config.depth_timeout_s) {
+    if (c.stop == deploy::StopReason::None && inbox.since_frame_s() > config.depth_timeout_s) {
       c.drive = {};
       c.stop = deploy::StopReason::StaleDepth;
     }
@@ -181,29 +245,7 @@ int run() {
     }
     if (WallClock::now() >= next_diagnostics) {
       next_diagnostics += std::chrono::seconds(1);
-      const deploy::NavigatorStats s = navigator.stats();
-      diagnostic_msgs::DiagnosticArray array;
-      array.header.stamp = ros::Time::now();
-      diagnostic_msgs::DiagnosticStatus status;
-      status.name = "socnav_navigator";
-      status.hardware_id = info.platform.name;
-      const bool ok = c.stop == deploy::StopReason::None || c.stop == deploy::StopReason::GoalReached ||
-                      c.stop == deploy::StopReason::NoGoal;
-      status.level = ok ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
-      status.message = deploy::to_string(c.stop);
-      char number[32];
-      const auto ms = [&](double s) {
-        std::snprintf(number, sizeof number, "%.3f", s * 1e3);
-        return std::string(number);
-      };
-      status.values = {key_value("frames", std::to_string(s.frames)),
-                       key_value("dropped_frames", std::to_string(s.dropped)),
-                       key_value("refused_frames", std::to_string(s.refused + unreadable.load())),
-                       key_value("decisions", std::to_string(s.decisions)),
-                       key_value("latency_median_ms", ms(latency.quantile(0.5))),
-                       key_value("latency_p99_ms", ms(latency.quantile(0.99)))};
-      array.status.push_back(status);
-      diag_pub.publish(array);
+      diag_pub.publish(diagnostics(navigator.stats(), inbox.unreadable(), latency, c.stop, info.platform.name));
     }
   }
   // leave the robot standing
@@ -218,6 +260,8 @@ int main(int argc, char** argv) {
   try {
     return run();
   } catch (const std::exception& e) {
+    // on stderr too: a node that stops before ROS's logging is set up says nothing otherwise
+    std::cerr << "socnav_navigator: error: " << e.what() << std::endl;
     ROS_FATAL("socnav_navigator: %s", e.what());
     return 2;
   }

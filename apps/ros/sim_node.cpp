@@ -4,7 +4,7 @@
 // real camera's resolution (a 640 x 480 image whose centred 400 x 250 crop covers the
 // simulated 70 degrees: deploy::full_frame_camera) as 16UC1 millimetres, and publishes it
 // with camera_info, /odom, /tf, the pedestrians and walls as markers and, once, the
-// scenario's goal on /move_base_simple/goal. Parameters (private, ~): README "Running on ROS 1".
+// scenario's goal on /move_base_simple/goal. Parameters (private, ~): docs/deployment.md, "Running on ROS 1".
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iostream>
 #include <mutex>
 #include <thread>
 
@@ -61,8 +62,8 @@ geometry_msgs::TransformStamped transform(const ros::Time& t, const std::string&
   return tf;
 }
 
-visualization_msgs::Marker marker(const ros::Time& t, const std::string& frame, const std::string& ns, int id,
-                                  int type, float r, float g, float b) {
+visualization_msgs::Marker marker(const ros::Time& t, const std::string& frame, const std::string& ns, int id, int type,
+                                  float r, float g, float b) {
   visualization_msgs::Marker m;
   m.header.stamp = t;
   m.header.frame_id = frame;
@@ -75,6 +76,145 @@ visualization_msgs::Marker marker(const ros::Time& t, const std::string& frame, 
   return m;
 }
 
+/// The frames the simulator publishes in.
+struct Frames {
+  std::string odom, base, camera;
+};
+
+sensor_msgs::CameraInfo camera_info(const sensors::DepthCamera& camera, const std::string& frame) {
+  sensor_msgs::CameraInfo info;
+  info.header.frame_id = frame;
+  info.width = std::uint32_t(camera.width());
+  info.height = std::uint32_t(camera.height());
+  info.distortion_model = "plumb_bob";
+  info.D.assign(5, 0.0);
+  const double f = camera.focal_px(), cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
+  info.K = {f, 0, cx, 0, f, cy, 0, 0, 1};
+  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info.P = {f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0};
+  return info;
+}
+
+/// The camera on the robot, as the sensors module mounts it; optical frame: z forward, x
+/// right, y down.
+tf2_msgs::TFMessage camera_mount(const ros::Time& t, const sim::PlatformSpec& platform, const Frames& frames) {
+  geometry_msgs::Quaternion optical;
+  optical.x = -0.5, optical.y = 0.5, optical.z = -0.5, optical.w = 0.5;
+  tf2_msgs::TFMessage s;
+  s.transforms.push_back(transform(t, frames.base, frames.camera, platform.camera.forward_offset_m, 0.0,
+                                   platform.camera.height_m, optical));
+  return s;
+}
+
+nav_msgs::Odometry odometry(const ros::Time& t, const sim::WorldState& state, const Frames& frames) {
+  const sim::AgentState& robot = state.robot();
+  nav_msgs::Odometry odom;
+  odom.header.stamp = t;
+  odom.header.frame_id = frames.odom;
+  odom.child_frame_id = frames.base;
+  odom.pose.pose.position.x = robot.position.x();
+  odom.pose.pose.position.y = robot.position.y();
+  odom.pose.pose.orientation = yaw_quaternion(robot.heading);
+  odom.twist.twist.linear.x = state.robot_speed_mps;
+  odom.twist.twist.angular.z = state.robot_turn_rate_rps;
+  return odom;
+}
+
+/// Pedestrians (cylinders), walls (lines) and the goal (a sphere).
+visualization_msgs::MarkerArray scene_markers(const ros::Time& t, const sim::World& world, const std::string& frame) {
+  visualization_msgs::MarkerArray markers;
+  const auto& agents = world.state().agents;
+  for (std::size_t i = 1; i < agents.size(); ++i) {
+    visualization_msgs::Marker m =
+        marker(t, frame, "pedestrians", int(i), visualization_msgs::Marker::CYLINDER, 0.2f, 0.4f, 0.9f);
+    m.pose.position.x = agents[i].position.x();
+    m.pose.position.y = agents[i].position.y();
+    m.pose.position.z = 0.85;
+    m.scale.x = m.scale.y = 2 * agents[i].radius_m;
+    m.scale.z = 1.7;
+    markers.markers.push_back(m);
+  }
+  visualization_msgs::Marker walls =
+      marker(t, frame, "walls", 0, visualization_msgs::Marker::LINE_LIST, 0.8f, 0.76f, 0.69f);
+  walls.scale.x = 0.05;
+  for (const Segment& w : world.spec().scenario.walls) {
+    for (const Vec2& p : {w.a, w.b}) {
+      geometry_msgs::Point point;
+      point.x = p.x(), point.y = p.y();
+      walls.points.push_back(point);
+    }
+  }
+  markers.markers.push_back(walls);
+  const sim::AgentState& robot = world.state().robot();
+  visualization_msgs::Marker goal = marker(t, frame, "goal", 0, visualization_msgs::Marker::SPHERE, 0.9f, 0.2f, 0.2f);
+  goal.pose.position.x = robot.goal.x(), goal.pose.position.y = robot.goal.y();
+  goal.scale.x = goal.scale.y = goal.scale.z = 2 * world.spec().sim.episode.goal_radius_m;
+  markers.markers.push_back(goal);
+  return markers;
+}
+
+geometry_msgs::PoseStamped goal_pose(const ros::Time& t, const sim::AgentState& robot, const std::string& frame) {
+  geometry_msgs::PoseStamped goal;
+  goal.header.stamp = t;
+  goal.header.frame_id = frame;
+  goal.pose.position.x = robot.goal.x();
+  goal.pose.position.y = robot.goal.y();
+  goal.pose.orientation.w = 1.0;
+  return goal;
+}
+
+/// The robot's depth frame as a 16UC1 image in millimetres, as a RealSense driver sends it.
+class DepthImage {
+ public:
+  // the noise stream draws the sensor config's depth noise, when it is on
+  DepthImage(sensors::DepthCamera& camera, const std::string& frame, std::uint64_t seed)
+      : camera_(camera), noise_(Rng::derive(seed, 0xca3e7a)) {
+    image_.header.frame_id = frame;
+    image_.width = std::uint32_t(camera.width());
+    image_.height = std::uint32_t(camera.height());
+    image_.encoding = "16UC1";
+    image_.step = 2 * image_.width;
+    image_.data.resize(std::size_t(image_.step) * image_.height);
+  }
+
+  const sensor_msgs::Image& render(const ros::Time& t, const sim::World& world, const sensors::SensorConfig& sensor) {
+    sensors::build_scene(world.spec(), world.state(), sensor.style, scene_);
+    camera_.render(scene_, sensors::mounted_pose(world.state().robot(), world.spec().platform.camera), depth_, nullptr,
+                   &noise_);
+    auto* mm = reinterpret_cast<std::uint16_t*>(image_.data.data());
+    for (std::size_t i = 0; i < depth_.size(); ++i) mm[i] = std::uint16_t(std::lround(depth_[i] * 1000.0f));
+    image_.header.stamp = t;
+    return image_;
+  }
+
+ private:
+  sensors::DepthCamera& camera_;
+  sensors::Scene scene_;
+  std::vector<float> depth_;
+  Rng noise_;
+  sensor_msgs::Image image_;
+};
+
+/// The last /cmd_vel, taken on the spinner thread; a stale one reads as zero.
+class CommandInbox {
+ public:
+  void take(const geometry_msgs::TwistConstPtr& m) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    cmd_ = {m->linear.x, m->angular.z};
+    wall_ = WallClock::now();
+  }
+  sim::DriveCommand current(double timeout_s, double speedup) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const bool fresh = std::chrono::duration<double>(WallClock::now() - wall_).count() * speedup <= timeout_s;
+    return fresh ? cmd_ : sim::DriveCommand{};
+  }
+
+ private:
+  std::mutex mutex_;
+  sim::DriveCommand cmd_;
+  WallClock::time_point wall_{};
+};
+
 int run() {
   ros::NodeHandle nh, pnh("~");
   const sim::ConfigPaths paths{param<std::string>(pnh, "configs", SOCNAV_DEFAULT_CONFIGS)};
@@ -84,8 +224,7 @@ int run() {
   const sensors::SensorConfig sensor =
       sensors::load_sensor_config(paths.resolve("sensors", param<std::string>(pnh, "sensor_config", "paper")));
   const int seed_param = param(pnh, "seed", -1);
-  const std::uint64_t seed =
-      seed_param >= 0 ? std::uint64_t(seed_param) : world.spec().scenario.test_seeds.at(0);
+  const std::uint64_t seed = seed_param >= 0 ? std::uint64_t(seed_param) : world.spec().scenario.test_seeds.at(0);
   world.reset(seed);
   const sim::PlatformSpec& platform = world.spec().platform;
   deploy::CropRegion crop;
@@ -97,9 +236,9 @@ int run() {
   if (!(speedup > 0.0)) throw Error("~speedup must be above 0");
   const bool publish_clock = param(pnh, "publish_clock", speedup != 1.0);
   const double cmd_timeout_s = param(pnh, "cmd_timeout_s", 0.5);
-  const std::string odom_frame = param<std::string>(pnh, "odom_frame", "odom");
-  const std::string base_frame = param<std::string>(pnh, "base_frame", "base_footprint");
-  const std::string camera_frame = param<std::string>(pnh, "camera_frame", "camera_depth_optical_frame");
+  const Frames frames{param<std::string>(pnh, "odom_frame", "odom"),
+                      param<std::string>(pnh, "base_frame", "base_footprint"),
+                      param<std::string>(pnh, "camera_frame", "camera_depth_optical_frame")};
 
   const ros::Publisher clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 1);
   const ros::Publisher depth_pub = nh.advertise<sensor_msgs::Image>("/camera/depth/image_raw", 1);
@@ -109,60 +248,24 @@ int run() {
   const ros::Publisher tf_static_pub = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
   const ros::Publisher markers_pub = nh.advertise<visualization_msgs::MarkerArray>("/pedestrians", 1);
   const ros::Publisher goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
-
-  // /cmd_vel on the spinner thread
-  std::mutex cmd_mutex;
-  sim::DriveCommand cmd;
-  auto cmd_wall = WallClock::time_point{};
+  CommandInbox commands;
   const ros::Subscriber cmd_sub = nh.subscribe<geometry_msgs::Twist>(
-      "/cmd_vel", 1,
-      [&](const geometry_msgs::TwistConstPtr& m) {
-        const std::lock_guard<std::mutex> lock(cmd_mutex);
-        cmd = {m->linear.x, m->angular.z};
-        cmd_wall = WallClock::now();
-      },
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+      "/cmd_vel", 1, [&](const geometry_msgs::TwistConstPtr& m) { commands.take(m); }, ros::VoidConstPtr(),
+      ros::TransportHints().tcpNoDelay());
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
   const double dt_s = world.spec().sim.control_dt_s;
   const ros::Time t0 = publish_clock ? ros::Time(1.0) : ros::Time::now();
   const auto clock_at = [&] { return t0 + ros::Duration(world.state().t_s); };
-  // the camera on the robot, as the sensors module mounts it; optical frame: z forward,
-  // x right, y down
-  {
-    geometry_msgs::Quaternion optical;
-    optical.x = -0.5, optical.y = 0.5, optical.z = -0.5, optical.w = 0.5;
-    tf2_msgs::TFMessage s;
-    s.transforms.push_back(transform(clock_at(), base_frame, camera_frame, platform.camera.forward_offset_m, 0.0,
-                                     platform.camera.height_m, optical));
-    tf_static_pub.publish(s);
-  }
-  sensor_msgs::CameraInfo info;
-  info.header.frame_id = camera_frame;
-  info.width = std::uint32_t(camera.width());
-  info.height = std::uint32_t(camera.height());
-  info.distortion_model = "plumb_bob";
-  info.D.assign(5, 0.0);
-  const double f = camera.focal_px(), cx = 0.5 * camera.width(), cy = 0.5 * camera.height();
-  info.K = {f, 0, cx, 0, f, cy, 0, 0, 1};
-  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  info.P = {f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0};
-
-  sensors::Scene scene;
-  std::vector<float> depth;
-  Rng noise_rng(Rng::derive(seed, 0xca3e7a));  // draws the sensor config's depth noise, when it is on
-  sensor_msgs::Image image;
-  image.header.frame_id = camera_frame;
-  image.width = info.width;
-  image.height = info.height;
-  image.encoding = "16UC1";
-  image.step = 2 * image.width;
-  image.data.resize(std::size_t(image.step) * image.height);
+  tf_static_pub.publish(camera_mount(clock_at(), platform, frames));
+  sensor_msgs::CameraInfo info = camera_info(camera, frames.camera);
+  DepthImage image(camera, frames.camera, seed);
+  goal_pub.publish(goal_pose(clock_at(), world.state().robot(), frames.odom));
   ROS_INFO("socnav_sim: %s seed %llu on %s, %dx%d depth at %.0f Hz sim time, speedup %.1f%s", scenario.c_str(),
            static_cast<unsigned long long>(seed), platform.name.c_str(), camera.width(), camera.height(), 1.0 / dt_s,
            speedup, publish_clock ? ", /clock" : "");
-  bool goal_sent = false, end_reported = false;
+  bool end_reported = false;
   auto next_wall = WallClock::now();
   while (ros::ok()) {
     const ros::Time now = clock_at();
@@ -171,80 +274,21 @@ int run() {
       c.clock = now;
       clock_pub.publish(c);
     }
-    const sim::AgentState& robot = world.state().robot();
-    if (!goal_sent) {
-      geometry_msgs::PoseStamped goal;
-      goal.header.stamp = now;
-      goal.header.frame_id = odom_frame;
-      goal.pose.position.x = robot.goal.x();
-      goal.pose.position.y = robot.goal.y();
-      goal.pose.orientation.w = 1.0;
-      goal_pub.publish(goal);
-      goal_sent = true;
-    }
-    // the robot's camera
-    sensors::build_scene(world.spec(), world.state(), sensor.style, scene);
-    camera.render(scene, sensors::mounted_pose(robot, platform.camera), depth, nullptr, &noise_rng);
-    auto* mm = reinterpret_cast<std::uint16_t*>(image.data.data());
-    for (std::size_t i = 0; i < depth.size(); ++i) mm[i] = std::uint16_t(std::lround(depth[i] * 1000.0f));
-    image.header.stamp = info.header.stamp = now;
-    depth_pub.publish(image);
+    depth_pub.publish(image.render(now, world, sensor));
+    info.header.stamp = now;
     info_pub.publish(info);
-    // odometry and its transform
-    nav_msgs::Odometry odom;
-    odom.header.stamp = now;
-    odom.header.frame_id = odom_frame;
-    odom.child_frame_id = base_frame;
-    odom.pose.pose.position.x = robot.position.x();
-    odom.pose.pose.position.y = robot.position.y();
-    odom.pose.pose.orientation = yaw_quaternion(robot.heading);
-    odom.twist.twist.linear.x = world.state().robot_speed_mps;
-    odom.twist.twist.angular.z = world.state().robot_turn_rate_rps;
+    const nav_msgs::Odometry odom = odometry(now, world.state(), frames);
     odom_pub.publish(odom);
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(transform(now, odom_frame, base_frame, robot.position.x(), robot.position.y(), 0.0,
-                                      odom.pose.pose.orientation));
+    tf.transforms.push_back(transform(now, frames.odom, frames.base, odom.pose.pose.position.x,
+                                      odom.pose.pose.position.y, 0.0, odom.pose.pose.orientation));
     tf_pub.publish(tf);
-    // pedestrians (cylinders), walls (lines), the goal (a sphere)
-    visualization_msgs::MarkerArray markers;
-    const auto& agents = world.state().agents;
-    for (std::size_t i = 1; i < agents.size(); ++i) {
-      visualization_msgs::Marker m =
-          marker(now, odom_frame, "pedestrians", int(i), visualization_msgs::Marker::CYLINDER, 0.2f, 0.4f, 0.9f);
-      m.pose.position.x = agents[i].position.x();
-      m.pose.position.y = agents[i].position.y();
-      m.pose.position.z = 0.85;
-      m.scale.x = m.scale.y = 2 * agents[i].radius_m;
-      m.scale.z = 1.7;
-      markers.markers.push_back(m);
-    }
-    visualization_msgs::Marker walls =
-        marker(now, odom_frame, "walls", 0, visualization_msgs::Marker::LINE_LIST, 0.8f, 0.76f, 0.69f);
-    walls.scale.x = 0.05;
-    for (const Segment& w : world.spec().scenario.walls) {
-      for (const Vec2& p : {w.a, w.b}) {
-        geometry_msgs::Point point;
-        point.x = p.x(), point.y = p.y();
-        walls.points.push_back(point);
-      }
-    }
-    markers.markers.push_back(walls);
-    visualization_msgs::Marker goal =
-        marker(now, odom_frame, "goal", 0, visualization_msgs::Marker::SPHERE, 0.9f, 0.2f, 0.2f);
-    goal.pose.position.x = robot.goal.x(), goal.pose.position.y = robot.goal.y();
-    goal.scale.x = goal.scale.y = goal.scale.z = 2 * world.spec().sim.episode.goal_radius_m;
-    markers.markers.push_back(goal);
-    markers_pub.publish(markers);
+    markers_pub.publish(scene_markers(now, world, frames.odom));
 
     // the next step, with the last command unless it is stale
     next_wall += std::chrono::duration_cast<WallClock::duration>(std::chrono::duration<double>(dt_s / speedup));
     std::this_thread::sleep_until(next_wall);
-    sim::DriveCommand drive;
-    {
-      const std::lock_guard<std::mutex> lock(cmd_mutex);
-      if (std::chrono::duration<double>(WallClock::now() - cmd_wall).count() * speedup <= cmd_timeout_s) drive = cmd;
-    }
-    world.step_drive(drive);
+    world.step_drive(commands.current(cmd_timeout_s, speedup));
     if (world.state().done() && !end_reported) {
       ROS_INFO("socnav_sim: %s after %.1f s, %d collisions, min-dist %.2f m", sim::to_string(world.state().outcome),
                world.state().travel_time_s, world.state().collisions, world.state().min_dist_m);
@@ -261,6 +305,8 @@ int main(int argc, char** argv) {
   try {
     return run();
   } catch (const std::exception& e) {
+    // on stderr too: a node that stops before ROS's logging is set up says nothing otherwise
+    std::cerr << "socnav_sim: error: " << e.what() << std::endl;
     ROS_FATAL("socnav_sim: %s", e.what());
     return 2;
   }

@@ -31,6 +31,7 @@
 #include <thread>
 #include <vector>
 
+#include "socnav/core/io.h"
 #include "socnav/deploy/policy_file.h"
 #include "socnav/learn/checkpoint.h"
 #include "socnav/sim/config.h"
@@ -73,6 +74,19 @@ class Process {
     }
   }
   ~Process() { stop(); }
+  /// The exit code once the process ends within `timeout_s`, or -1.
+  int exit_code(double timeout_s) {
+    const auto start = WallClock::now();
+    while (pid_ > 0 && seconds_since(start) < timeout_s) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return -1;
+  }
   void stop() {
     if (pid_ <= 0) return;
     kill(pid_, SIGINT);
@@ -173,11 +187,11 @@ TEST_F(Ros, PolicyDrivesToThePassingGoalAndCmdVelFallsToZeroWhenDepthStops) {
     w.has_pose = true;
     w.x = m->pose.pose.position.x, w.y = m->pose.pose.position.y;
   });
-  const auto depth_sub = nh.subscribe<sensor_msgs::Image>("/camera/depth/image_raw", 1,
-                                                          [&](const sensor_msgs::ImageConstPtr&) {
-                                                            const std::lock_guard<std::mutex> lock(w.mutex);
-                                                            w.last_depth = WallClock::now();
-                                                          });
+  const auto depth_sub =
+      nh.subscribe<sensor_msgs::Image>("/camera/depth/image_raw", 1, [&](const sensor_msgs::ImageConstPtr&) {
+        const std::lock_guard<std::mutex> lock(w.mutex);
+        w.last_depth = WallClock::now();
+      });
   const auto cmd_sub = nh.subscribe<geometry_msgs::Twist>("/cmd_vel", 100, [&](const geometry_msgs::TwistConstPtr& m) {
     const std::lock_guard<std::mutex> lock(w.mutex);
     w.commands.emplace_back(WallClock::now(), *m);
@@ -233,9 +247,54 @@ TEST_F(Ros, PolicyDrivesToThePassingGoalAndCmdVelFallsToZeroWhenDepthStops) {
   EXPECT_LT(zero_after_s, 0.5) << "logs in " << dir;
   EXPECT_TRUE(stayed_zero);
   std::printf("cmd_vel zero %.3f s after the last depth message\n", zero_after_s);
+
+  // a node that cannot start says why, on stderr, and exits 2 (names of their own, so that
+  // the running navigator keeps its name)
+  const std::vector<std::pair<std::vector<std::string>, std::string>> refusals{
+      {{SOCNAV_ROS_NAVIGATOR, "__name:=bad_policy", "_policy:=" + dir + "/missing.socnav", "_camera_height_m:=0.104"},
+       "socnav_navigator: error: " + dir + "/missing.socnav"},
+      {{SOCNAV_ROS_NAVIGATOR, "__name:=no_policy"}, "socnav_navigator: error: ~policy is not set"},
+      {{SOCNAV_ROS_SIM, "__name:=bad_scenario", "_scenario:=no_such_scenario"},
+       "socnav_sim: error: unknown scenario 'no_such_scenario'"},
+  };
+  for (std::size_t i = 0; i < refusals.size(); ++i) {
+    const std::string log = dir + "/refused_" + std::to_string(i) + ".log";
+    Process node(refusals[i].first, log);
+    EXPECT_EQ(node.exit_code(30.0), 2) << log;
+    EXPECT_NE(read_file(log).find(refusals[i].second), std::string::npos) << read_file(log);
+  }
   navigator.stop();
   master.stop();
   if (!HasFailure()) fs::remove_all(dir);  // the logs stay when something failed
+}
+
+// The navigator-only launch file of a real TurtleBot3: each camera gets its depth topic and
+// the crop that covers 70 degrees (2 fx tan 35 deg: 400 x 250 for the paper's R200 at
+// fx = 285.6 px, 539 x 337 for a D435 at fx = 385 px), centred.
+TEST(RosLaunch, TheTurtleBot3FileGivesEachCameraItsTopicAndCrop) {
+  const std::string launch =
+      (fs::path(SOCNAV_ROS_NAVIGATOR).parent_path() / "launch" / "socnav_turtlebot3.launch").string();
+  const auto params = [&](const std::string& args) {
+    FILE* pipe =
+        popen(("roslaunch --dump-params " + launch + " policy:=/robot/waffle.socnav " + args + " 2>&1").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+    EXPECT_EQ(pclose(pipe), 0) << out;
+    return out;
+  };
+  const std::string r200 = params("");
+  for (const char* line :
+       {"/socnav_navigator/depth_topic: /camera/depth/image_raw", "/socnav_navigator/crop_width_px: 400",
+        "/socnav_navigator/crop_height_px: 250", "/socnav_navigator/crop_x_px: -1",
+        "/socnav_navigator/camera_height_m: 0.104", "/socnav_navigator/policy: /robot/waffle.socnav"}) {
+    EXPECT_NE(r200.find(line), std::string::npos) << line << "\n" << r200;
+  }
+  const std::string d435 = params("camera:=d435");
+  for (const char* line : {"/socnav_navigator/depth_topic: /camera/depth/image_rect_raw",
+                           "/socnav_navigator/crop_width_px: 539", "/socnav_navigator/crop_height_px: 337"}) {
+    EXPECT_NE(d435.find(line), std::string::npos) << line << "\n" << d435;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 <!-- A socnav scenario as a robot, driven by a policy file:
        ROS_PACKAGE_PATH=build/ros roslaunch socnav socnav_sim.launch policy:=$PWD/policy.socnav
-     then `rviz -f odom` (README "Running on ROS 1"). -->
+     then `rviz -f odom` (docs/deployment.md, "Running on ROS 1"). -->
 <launch>
   <arg name="policy"/>
   <arg name="scenario" default="passing"/>
