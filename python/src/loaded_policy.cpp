@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/deploy/policy_file.h"
 #include "socnav/learn/checkpoint.h"
@@ -23,6 +24,7 @@ struct LoadedPolicy::Impl {
   std::optional<learn::Generator> generator;
   std::optional<deploy::DeployedPolicy> file;
   int width_px = 0, height_px = 0;
+  std::optional<sim::PlatformSpec> platform;
 };
 
 LoadedPolicy LoadedPolicy::load(const std::string& spec, int untrained_width_px, int untrained_height_px,
@@ -38,9 +40,14 @@ LoadedPolicy LoadedPolicy::load(const std::string& spec, int untrained_width_px,
   } else if (ends_with(spec, ".socnav")) {
     impl->file.emplace(deploy::DeployedPolicy::load(spec));
     impl->kind = "policy_file";
+    impl->platform = impl->file->info().platform;
   } else if (ends_with(spec, ".pt")) {
     impl->generator.emplace(learn::load_generator(spec));
     impl->kind = "checkpoint";
+    const std::string recorded = learn::read_checkpoint_meta(spec).platform;
+    if (!recorded.empty()) {
+      impl->platform = sim::parse_platform(ConfigNode::parse(recorded, spec + " (the platform it was trained for)"));
+    }
   } else {
     throw Error("load_policy " + spec + ": neither 'untrained', a checkpoint (.pt) nor a policy file (.socnav)");
   }
@@ -63,6 +70,7 @@ LoadedPolicy& LoadedPolicy::operator=(LoadedPolicy&&) noexcept = default;
 const std::string& LoadedPolicy::kind() const { return impl_->kind; }
 int LoadedPolicy::width_px() const { return impl_->width_px; }
 int LoadedPolicy::height_px() const { return impl_->height_px; }
+const std::optional<sim::PlatformSpec>& LoadedPolicy::platform() const { return impl_->platform; }
 
 void LoadedPolicy::act(const float* depth, const float* desired_force, std::size_t rows, float* actions) {
   const std::size_t pixels = std::size_t(impl_->width_px) * std::size_t(impl_->height_px);

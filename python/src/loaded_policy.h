@@ -8,7 +8,10 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
+
+#include "socnav/sim/config.h"
 
 namespace socnav::python {
 
@@ -26,6 +29,9 @@ class LoadedPolicy {
   const std::string& kind() const;
   int width_px() const;
   int height_px() const;
+  /// The robot it was trained for, as its checkpoint or policy file records it (none for
+  /// `untrained` and for checkpoints from before platforms were recorded).
+  const std::optional<sim::PlatformSpec>& platform() const;
 
   /// Actions (rows x 2) for `rows` depth frames (height x width metres each, row-major)
   /// and desired forces (rows x 2).

@@ -1,12 +1,16 @@
 // The Python module `socnav`: VectorEnv (vector_env.h) with the Gymnasium API and
 // load_policy (loaded_policy.h). Observations, rewards, flags and labels are numpy views of
-// the environment's own buffers (no copy; the next reset or step overwrites them).
+// the environment's own buffers (no copy; the next reset or step overwrites them). Spaces
+// are gymnasium.spaces objects when gymnasium is installed, else socnav.Box (the same
+// attributes: shape, dtype, low, high, sample, contains).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <random>
 
 #include "loaded_policy.h"
 #include "socnav/core/error.h"
@@ -80,18 +84,87 @@ py::dict infos(const py::object& self) {
   return info;
 }
 
+/// A box of float32 values within [low, high] everywhere, for when gymnasium is missing.
+struct Box {
+  std::vector<py::ssize_t> shape;
+  float low = 0, high = 0;
+
+  py::array_t<float> filled(float v) const {
+    py::array_t<float> a(shape);
+    std::fill(a.mutable_data(), a.mutable_data() + a.size(), v);
+    return a;
+  }
+  bool contains(const py::object& x) const {
+    const auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(x);
+    if (!a || a.ndim() != py::ssize_t(shape.size())) return false;
+    for (std::size_t d = 0; d < shape.size(); ++d) {
+      if (a.shape(py::ssize_t(d)) != shape[d]) return false;
+    }
+    return std::all_of(a.data(), a.data() + a.size(), [&](float v) { return v >= low && v <= high; });
+  }
+  py::array_t<float> sample(std::uint64_t seed) const {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<float> u(low, high);
+    py::array_t<float> a(shape);
+    std::generate(a.mutable_data(), a.mutable_data() + a.size(), [&] { return u(rng); });
+    return a;
+  }
+};
+
+py::object box(std::vector<py::ssize_t> shape, float low, float high) {
+  try {
+    const py::module_ spaces = py::module_::import("gymnasium.spaces");
+    return spaces.attr("Box")(low, high, py::tuple(py::cast(shape)), py::module_::import("numpy").attr("float32"));
+  } catch (const py::error_already_set& e) {
+    if (!e.matches(PyExc_ImportError)) throw;
+    return py::cast(Box{std::move(shape), low, high});
+  }
+}
+
+py::object space_dict(py::dict boxes) {
+  try {
+    return py::module_::import("gymnasium.spaces").attr("Dict")(boxes);
+  } catch (const py::error_already_set& e) {
+    if (!e.matches(PyExc_ImportError)) throw;
+    return std::move(boxes);
+  }
+}
+
+/// Observations (depth metres, 0 = no return; the unit vector to the goal in the robot
+/// frame), `rows` leading dimension when batched.
+py::object observation_space(const VectorEnv& env, std::optional<py::ssize_t> rows) {
+  std::vector<py::ssize_t> depth{env.height_px(), env.width_px()}, force{2};
+  if (rows) depth.insert(depth.begin(), *rows), force.insert(force.begin(), *rows);
+  return space_dict(
+      py::dict("depth"_a = box(depth, 0.0f, float(env.depth_far_m())), "desired_force"_a = box(force, -1.0f, 1.0f)));
+}
+
+/// Actions: velocity in the robot frame over the platform's top speed; one beyond the unit
+/// circle is scaled back onto it before the robot executes it.
+py::object action_space(std::optional<py::ssize_t> rows) {
+  std::vector<py::ssize_t> shape{2};
+  if (rows) shape.insert(shape.begin(), *rows);
+  return box(shape, -1.0f, 1.0f);
+}
+
+/// Seeds are unsigned 64-bit: a negative one is refused by name, not as a type mismatch.
+std::uint64_t seed_value(std::int64_t seed, const char* where) {
+  if (seed < 0) throw py::value_error(std::string(where) + ": seed must be 0 or more, got " + std::to_string(seed));
+  return std::uint64_t(seed);
+}
+
 std::vector<std::string> as_names(const py::object& scenarios) {
   if (py::isinstance<py::str>(scenarios)) return {scenarios.cast<std::string>()};
   return scenarios.cast<std::vector<std::string>>();
 }
 
-VectorEnv make_env(const py::object& scenarios, int num_envs, std::uint64_t seed, const std::string& sim_config,
+VectorEnv make_env(const py::object& scenarios, int num_envs, std::int64_t seed, const std::string& sim_config,
                    const std::string& sensor_config, const std::string& platform, const std::string& configs_dir,
                    double progress_per_m, double goal_bonus, double collision_penalty) {
   VectorEnvConfig c;
   c.scenarios = as_names(scenarios);
   c.num_envs = num_envs;
-  c.seed = seed;
+  c.seed = seed_value(seed, "VectorEnv");
   c.configs_dir = configs_dir;
   c.sim_config = sim_config;
   c.sensor_config = sensor_config;
@@ -107,8 +180,8 @@ py::tuple step(const py::object& self, const py::object& actions) {
   if (a.ndim() != 2 || a.shape(0) != env.num_envs() || a.shape(1) != 2) {
     std::string shape;
     for (py::ssize_t d = 0; d < a.ndim(); ++d) shape += (d ? ", " : "") + std::to_string(a.shape(d));
-    throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(env.num_envs()) +
-                          ", 2), got (" + shape + ")");
+    throw py::value_error("VectorEnv.step: actions must have shape (" + std::to_string(env.num_envs()) + ", 2), got (" +
+                          shape + ")");
   }
   {
     const py::gil_scoped_release unlocked;
@@ -126,12 +199,48 @@ py::array_t<float> act(LoadedPolicy& policy, const py::array_t<float, py::array:
                           std::to_string(policy.width_px()) + ")");
   if (desired_force.ndim() != 2 || desired_force.shape(0) != depth.shape(0) || desired_force.shape(1) != 2)
     throw py::value_error("Policy.act: desired_force must have shape (" + std::to_string(depth.shape(0)) + ", 2)");
+  const float* first = depth.data();
+  if (const float* bad = std::find_if(first, first + depth.size(), [](float v) { return !std::isfinite(v); });
+      bad != first + depth.size()) {
+    const py::ssize_t pixels = depth.shape(1) * depth.shape(2), at = bad - first;
+    throw py::value_error("Policy.act: depth[" + std::to_string(at / pixels) + "] holds " + std::to_string(*bad) +
+                          " at pixel " + std::to_string(at % pixels) +
+                          ": depth must be finite metres (0 where the camera has no return)");
+  }
   py::array_t<float> actions({depth.shape(0), py::ssize_t(2)});
   {
     const py::gil_scoped_release unlocked;
     policy.act(depth.data(), desired_force.data(), std::size_t(depth.shape(0)), actions.mutable_data());
   }
   return actions;
+}
+
+std::string described(const sim::PlatformSpec& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, " (%g m/s, camera %g m)", p.max_speed_mps, p.camera.height_m);
+  return p.name + text;
+}
+
+/// A policy to act in `env` must see its frames and be trained for its robot.
+LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, std::int64_t seed,
+                         const VectorEnv* env) {
+  if (env) width_px = env->width_px(), height_px = env->height_px();
+  LoadedPolicy policy = LoadedPolicy::load(spec, width_px, height_px, unsigned(seed_value(seed, "load_policy")));
+  if (!env) return policy;
+  if (policy.width_px() != env->width_px() || policy.height_px() != env->height_px()) {
+    throw Error("load_policy " + spec + ": sees " + std::to_string(policy.width_px()) + " x " +
+                std::to_string(policy.height_px()) + " depth frames, the environment renders " +
+                std::to_string(env->width_px()) + " x " + std::to_string(env->height_px()));
+  }
+  if (!policy.platform()) return policy;
+  for (int i = 0; i < env->num_envs(); ++i) {
+    const sim::PlatformSpec& drives = env->platform(std::size_t(i));
+    if (sim::platform_yaml(drives) == sim::platform_yaml(*policy.platform())) continue;
+    throw Error("load_policy " + spec + ": trained for platform " + described(*policy.platform()) +
+                ", but environment " + std::to_string(i) + " drives " + described(drives) +
+                ": make the VectorEnv with platform='" + policy.platform()->name + "'");
+  }
+  return policy;
 }
 
 }  // namespace
@@ -142,22 +251,46 @@ PYBIND11_MODULE(socnav, m) {
   m.doc() = "socnav: the social navigation simulator, its depth camera, expert labels and policies";
   py::register_exception<socnav::Error>(m, "Error", PyExc_ValueError);
 
+  py::class_<Box>(m, "Box", "float32 values within [low, high], in gymnasium.spaces.Box's terms")
+      .def_property_readonly("shape", [](const Box& b) { return py::tuple(py::cast(b.shape)); })
+      .def_property_readonly("dtype", [](const Box&) { return py::dtype("float32"); })
+      .def_property_readonly("low", [](const Box& b) { return b.filled(b.low); })
+      .def_property_readonly("high", [](const Box& b) { return b.filled(b.high); })
+      .def("contains", &Box::contains, "x"_a)
+      .def("__contains__", &Box::contains, "x"_a)
+      .def("sample", &Box::sample, "seed"_a = 0u)
+      .def("__repr__", [](const Box& b) {
+        std::string shape;
+        for (const py::ssize_t d : b.shape) shape += std::to_string(d) + ",";
+        return "Box(" + std::to_string(b.low) + ", " + std::to_string(b.high) + ", (" + shape + "), float32)";
+      });
+
   py::class_<VectorEnv>(m, "VectorEnv")
-      .def(py::init(&make_env), "scenarios"_a, "num_envs"_a = 1, "seed"_a = 0, py::kw_only(),
-           "sim_config"_a = "paper", "sensor_config"_a = "paper", "platform"_a = "",
-           "configs_dir"_a = SOCNAV_CONFIGS_DIR, "progress_per_m"_a = 1.0, "goal_bonus"_a = 1.0,
-           "collision_penalty"_a = 1.0)
+      .def(py::init(&make_env), "scenarios"_a, "num_envs"_a = 1, "seed"_a = 0, py::kw_only(), "sim_config"_a = "paper",
+           "sensor_config"_a = "paper", "platform"_a = "", "configs_dir"_a = SOCNAV_CONFIGS_DIR,
+           "progress_per_m"_a = 1.0, "goal_bonus"_a = 1.0, "collision_penalty"_a = 1.0)
       .def(
           "reset",
-          [](const py::object& self, std::optional<std::uint64_t> seed, const std::optional<py::dict>& options) {
+          [](const py::object& self, std::optional<std::int64_t> seed, const std::optional<py::dict>& options) {
             std::vector<std::uint64_t> episode_seeds;
             if (options && options->contains("episode_seeds"))
               episode_seeds = (*options)["episode_seeds"].cast<std::vector<std::uint64_t>>();
-            self.cast<VectorEnv&>().reset(seed, episode_seeds);
+            std::optional<std::uint64_t> start;
+            if (seed) start = seed_value(*seed, "VectorEnv.reset");
+            self.cast<VectorEnv&>().reset(start, episode_seeds);
             return py::make_tuple(observations(self), infos(self));
           },
           py::kw_only(), "seed"_a = py::none(), "options"_a = py::none())
       .def("step", &step, "actions"_a)
+      .def("close", &VectorEnv::close, "ends the environment: reset and step raise socnav.Error after it")
+      .def_property_readonly("closed", &VectorEnv::closed)
+      .def("__enter__", [](const py::object& self) { return self; })
+      .def("__exit__", [](VectorEnv& e, const py::args&) { e.close(); })
+      .def_property_readonly("single_observation_space",
+                             [](const VectorEnv& e) { return observation_space(e, std::nullopt); })
+      .def_property_readonly("observation_space", [](const VectorEnv& e) { return observation_space(e, e.num_envs()); })
+      .def_property_readonly("single_action_space", [](const VectorEnv&) { return action_space(std::nullopt); })
+      .def_property_readonly("action_space", [](const VectorEnv& e) { return action_space(e.num_envs()); })
       .def_property_readonly("num_envs", &VectorEnv::num_envs)
       .def_property_readonly("depth_shape",
                              [](const VectorEnv& e) { return py::make_tuple(e.height_px(), e.width_px()); })
@@ -167,7 +300,14 @@ PYBIND11_MODULE(socnav, m) {
   py::class_<LoadedPolicy>(m, "Policy")
       .def("act", &act, "depth"_a, "desired_force"_a)
       .def_property_readonly("kind", &LoadedPolicy::kind)
+      .def_property_readonly("platform",
+                             [](const LoadedPolicy& p) {
+                               return p.platform() ? py::object(py::str(p.platform()->name)) : py::object(py::none());
+                             })
       .def_property_readonly("depth_shape",
                              [](const LoadedPolicy& p) { return py::make_tuple(p.height_px(), p.width_px()); });
-  m.def("load_policy", &LoadedPolicy::load, "spec"_a, "width_px"_a = 80, "height_px"_a = 50, "seed"_a = 1u);
+  m.def("load_policy", &load_policy, "spec"_a, "width_px"_a = 80, "height_px"_a = 50, "seed"_a = 1, py::kw_only(),
+        "env"_a = nullptr,
+        "a checkpoint (.pt), a policy file (.socnav) or 'untrained'; with env=, one that cannot act in it "
+        "(other frames, another robot) is refused");
 }

@@ -73,6 +73,7 @@ VectorEnv::VectorEnv(const VectorEnvConfig& config) : config_(config), observer_
 }
 
 void VectorEnv::reset(std::optional<std::uint64_t> seed, const std::vector<std::uint64_t>& episode_seeds) {
+  if (closed_) throw Error("VectorEnv.reset: the environment is closed");
   if (!episode_seeds.empty() && episode_seeds.size() != envs_.size())
     throw Error("VectorEnv.reset: " + std::to_string(episode_seeds.size()) + " episode seeds for " +
                 std::to_string(envs_.size()) + " environments");
@@ -91,6 +92,7 @@ void VectorEnv::reset(std::optional<std::uint64_t> seed, const std::vector<std::
 }
 
 void VectorEnv::step(const double* actions) {
+  if (closed_) throw Error("VectorEnv.step: the environment is closed");
   for (std::size_t i = 0; i < envs_.size(); ++i) {
     const double* a = actions + 2 * i;
     if (!std::isfinite(a[0]) || !std::isfinite(a[1]))
@@ -117,8 +119,9 @@ void VectorEnv::begin_episode(std::size_t i, std::optional<std::uint64_t> given_
   const sim::WorldState& s = e.world.reset(seed);
   sim::require_valid_start(e.world, seed);
   const sim::WorldSpec& spec = e.world.spec();
-  e.trajectory = sim::Trajectory{spec.scenario.name, seed, spec.sim.control_dt_s, spec.platform.name,
-                                 spec.scenario.walls, {s.t_s}, {s.agents}, {}};
+  e.trajectory =
+      sim::Trajectory{spec.scenario.name, seed, spec.sim.control_dt_s, spec.platform.name, spec.scenario.walls, {s.t_s},
+                      {s.agents},         {}};
   e.needs_reset = false;
   episode_seed_[i] = seed;
   scenario_index_[i] = std::int64_t(e.scenario);

@@ -75,7 +75,15 @@ class VectorEnv {
   /// Throws socnav::Error naming the first row that is not finite.
   void step(const double* actions);
 
+  /// After close(), reset and step throw socnav::Error; the buffers stay readable.
+  void close() { closed_ = true; }
+  bool closed() const { return closed_; }
+
   int num_envs() const { return int(envs_.size()); }
+  /// The robot environment `i` drives (each scenario's own unless the config names one).
+  const sim::PlatformSpec& platform(std::size_t i) const { return envs_.at(i).world.spec().platform; }
+  /// Depth readings lie in [0, depth_far_m]; 0 is no return.
+  double depth_far_m() const { return observer_.config().camera.far_m; }
   int width_px() const { return observer_.width(); }
   int height_px() const { return observer_.height(); }
   const std::vector<std::string>& scenario_names() const { return scenario_names_; }
@@ -86,11 +94,11 @@ class VectorEnv {
   float* depth() { return depth_.data(); }                  ///< height x width metres per env, 0 = no return
   float* desired_force() { return desired_force_.data(); }  ///< 2 per env, robot frame
   double* rewards() { return rewards_.data(); }
-  std::uint8_t* terminated() { return terminated_.data(); }  ///< goal, collision or numerical error
-  std::uint8_t* truncated() { return truncated_.data(); }    ///< the scenario's time limit
-  float* expert_action() { return expert_action_.data(); }   ///< the expert's command / top speed
-  float* social_force() { return social_force_.data(); }     ///< the expert's label (visible neighbours)
-  float* velocity_mps() { return velocity_mps_.data(); }     ///< robot frame
+  std::uint8_t* terminated() { return terminated_.data(); }      ///< goal, collision or numerical error
+  std::uint8_t* truncated() { return truncated_.data(); }        ///< the scenario's time limit
+  float* expert_action() { return expert_action_.data(); }       ///< the expert's command / top speed
+  float* social_force() { return social_force_.data(); }         ///< the expert's label (visible neighbours)
+  float* velocity_mps() { return velocity_mps_.data(); }         ///< robot frame
   double* goal_distance_m() { return goal_distance_m_.data(); }  ///< robot centre to its goal
   std::uint64_t* episode_seed() { return episode_seed_.data(); }
   std::int64_t* scenario_index() { return scenario_index_.data(); }
@@ -127,6 +135,7 @@ class VectorEnv {
   std::vector<std::uint64_t> episode_seed_;
   std::vector<std::int64_t> scenario_index_;
   std::vector<std::optional<eval::EpisodeMetrics>> finished_;
+  bool closed_ = false;
 };
 
 }  // namespace socnav::python

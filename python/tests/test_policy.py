@@ -76,6 +76,14 @@ def test_inputs_of_the_wrong_shape_are_refused():
         policy.act(np.zeros((2, 50, 80), np.float32), np.zeros((3, 2), np.float32))
 
 
+def test_a_depth_frame_that_is_not_finite_is_an_error_not_a_nan_action():
+    policy = socnav.load_policy("untrained")
+    depth = np.ones((2, 50, 80), np.float32)
+    depth[1, 3, 7] = np.nan
+    with pytest.raises(ValueError, match=r"depth\[1\] holds nan at pixel 247: depth must be finite metres"):
+        policy.act(depth, np.zeros((2, 2), np.float32))
+
+
 def test_what_cannot_be_loaded_is_named(tmp_path):
     with pytest.raises(socnav.Error, match="greedy"):
         socnav.load_policy("greedy")
@@ -98,6 +106,14 @@ def test_a_checkpoint_and_its_exported_policy_file_act_alike(trained):
     assert actions.shape == (3, 2) and np.isfinite(actions).all()
     # the same weights: the batched forward pass and the robot's row-by-row one agree
     np.testing.assert_allclose(exported.act(obs["depth"], obs["desired_force"]), actions, rtol=1e-5, atol=1e-6)
+    # both know the robot they were trained for, and refuse an environment that drives another
+    assert checkpoint.platform == exported.platform == "sim_agent"
+    assert socnav.load_policy(str(trained / "bc" / "best.pt"), env=env).kind == "checkpoint"
+    waffle = socnav.VectorEnv("passing", num_envs=1, platform="turtlebot3_waffle")
+    for spec in (trained / "bc" / "best.pt", trained / "policy.socnav"):
+        with pytest.raises(socnav.Error, match=r"trained for platform sim_agent \(1.2 m/s, camera 1 m\), but "
+                                               r"environment 0 drives turtlebot3_waffle .*platform='sim_agent'"):
+            socnav.load_policy(str(spec), env=waffle)
     # another generator (untrained, the same size) acts otherwise
     other = socnav.load_policy("untrained").act(obs["depth"], obs["desired_force"])
     assert not np.allclose(other, actions)

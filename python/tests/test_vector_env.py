@@ -75,6 +75,44 @@ def test_shapes_and_dtypes():
     assert (obs2["depth"] >= 0).all() and (obs2["depth"] <= 3.5).all() and (obs2["depth"] > 0).any()
 
 
+def test_spaces_describe_what_reset_and_step_exchange():
+    env = socnav.VectorEnv(["passing", "crossing"], num_envs=3, seed=5)
+    obs, info = env.reset(seed=5)
+    single, batched = env.single_observation_space, env.observation_space
+    # the camera's 50 x 80 frame in metres up to its 3.5 m range (configs/sensors/paper.yaml)
+    assert single["depth"].shape == (50, 80) and batched["depth"].shape == (3, 50, 80)
+    assert single["depth"].dtype == np.float32
+    assert float(single["depth"].low.min()) == 0.0 and float(single["depth"].high.max()) == pytest.approx(3.5)
+    assert batched["desired_force"].shape == (3, 2)
+    for key in ("depth", "desired_force"):
+        assert batched[key].contains(obs[key]), key
+    assert env.single_action_space.shape == (2,) and env.action_space.shape == (3, 2)
+    assert env.action_space.contains(info["expert_action"])
+    assert not env.action_space.contains(np.full((3, 2), 2.0, np.float32))
+    sample = env.action_space.sample()
+    assert sample.shape == (3, 2) and env.action_space.contains(sample)
+    env.step(sample)
+
+
+def test_close_ends_the_environment():
+    with socnav.VectorEnv("passing", num_envs=1) as env:
+        env.reset(seed=1)
+        assert not env.closed
+    assert env.closed
+    with pytest.raises(socnav.Error, match="closed"):
+        env.step(np.zeros((1, 2)))
+    with pytest.raises(socnav.Error, match="closed"):
+        env.reset(seed=1)
+
+
+def test_a_negative_seed_is_named():
+    env = socnav.VectorEnv("passing", num_envs=1)
+    with pytest.raises(ValueError, match=r"VectorEnv.reset: seed must be 0 or more, got -1"):
+        env.reset(seed=-1)
+    with pytest.raises(ValueError, match=r"VectorEnv: seed must be 0 or more, got -3"):
+        socnav.VectorEnv("passing", seed=-3)
+
+
 def test_same_seed_same_episodes_whatever_the_number_of_environments():
     def record(num_envs, seed):
         env = socnav.VectorEnv("passing", num_envs=num_envs, seed=seed)
