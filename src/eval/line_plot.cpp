@@ -53,7 +53,7 @@ void draw_axes(cairo_t* cr, const PlotPanel& p, const Axes& a) {
   // y ticks: decades on a log axis, five steps on a linear one
   std::vector<double> ticks;
   if (a.log_y) {
-    for (double d = std::ceil(a.y0); d <= a.y1; d += 1) ticks.push_back(std::pow(10.0, d));
+    ticks = log_axis_ticks(std::pow(10.0, a.y0), std::pow(10.0, a.y1));
   } else {
     ticks = nice_ticks(a.y0, a.y1);
   }
@@ -105,6 +105,23 @@ void draw_series(cairo_t* cr, const Series& s, const Axes& a) {
 
 }  // namespace
 
+std::vector<double> log_axis_ticks(double lo, double hi) {
+  std::vector<double> ticks;
+  if (!(lo > 0) || !(hi >= lo)) return ticks;
+  for (const std::vector<double>& mantissas :
+       {std::vector<double>{1, 2, 5}, std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}}) {
+    ticks.clear();
+    for (double decade = std::pow(10.0, std::floor(std::log10(lo))); decade <= hi; decade *= 10) {
+      for (const double m : mantissas) {
+        const double t = m * decade;
+        if (t >= lo * (1 - 1e-9) && t <= hi * (1 + 1e-9)) ticks.push_back(t);
+      }
+    }
+    if (ticks.size() >= 3) break;
+  }
+  return ticks;
+}
+
 void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels, int columns) {
   if (panels.empty()) throw Error(path + ": a plot needs at least one panel");
   const std::size_t per_row = columns > 0 ? std::size_t(columns) : panels.size();
@@ -116,23 +133,23 @@ void write_line_plot(const std::string& path, const std::vector<PlotPanel>& pane
   const double height = kPanelH + 8 + kRow * double(rows);
   write_canvas(path, int(kPanelW * double(std::min(per_row, panels.size()))), int(height * double(panel_rows)),
                [&](cairo_t* cr) {
-    for (std::size_t i = 0; i < panels.size(); ++i) {
-      const Axes a = fit(panels[i], double(i % per_row) * kPanelW, double(i / per_row) * height);
-      draw_axes(cr, panels[i], a);
-      for (const Series& s : panels[i].series) draw_series(cr, s, a);
-      const double column_w = (kPanelW - kLeft - kRight) / kColumns;
-      for (std::size_t k = 0; k < panels[i].series.size(); ++k) {
-        const Series& s = panels[i].series[k];
-        const double x = a.ox + kLeft + column_w * double(k % std::size_t(kColumns));
-        const double y = a.oy + kPanelH + 4 + kRow * double(k / std::size_t(kColumns));
-        cairo_set_source_rgb(cr, s.r, s.g, s.b);
-        cairo_rectangle(cr, x, y - 9, 18, 10);
-        cairo_fill(cr);
-        cairo_set_source_rgb(cr, 0, 0, 0);
-        draw_text(cr, x + 24, y, s.name, 12);
-      }
-    }
-  });
+                 for (std::size_t i = 0; i < panels.size(); ++i) {
+                   const Axes a = fit(panels[i], double(i % per_row) * kPanelW, double(i / per_row) * height);
+                   draw_axes(cr, panels[i], a);
+                   for (const Series& s : panels[i].series) draw_series(cr, s, a);
+                   const double column_w = (kPanelW - kLeft - kRight) / kColumns;
+                   for (std::size_t k = 0; k < panels[i].series.size(); ++k) {
+                     const Series& s = panels[i].series[k];
+                     const double x = a.ox + kLeft + column_w * double(k % std::size_t(kColumns));
+                     const double y = a.oy + kPanelH + 4 + kRow * double(k / std::size_t(kColumns));
+                     cairo_set_source_rgb(cr, s.r, s.g, s.b);
+                     cairo_rectangle(cr, x, y - 9, 18, 10);
+                     cairo_fill(cr);
+                     cairo_set_source_rgb(cr, 0, 0, 0);
+                     draw_text(cr, x + 24, y, s.name, 12);
+                   }
+                 }
+               });
 }
 
 }  // namespace socnav::eval

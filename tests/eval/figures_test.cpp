@@ -7,6 +7,7 @@
 
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/eval/line_plot.h"
 #include "socnav/eval/trajectory_figure.h"
 #include "test_trajectories.h"
 
@@ -121,6 +122,20 @@ TEST(RatioBoxplot, BoxesInThePolicyColoursAndSvg) {
   EXPECT_GT(png.count([](const Rgb& c) { return c.b > c.r + 40 && c.b > c.g + 20; }), 100);
   write_ratio_boxplot(dir.file("fig7_travel_time.svg"), ev, RatioMetric::TravelTime);
   expect_svg(dir.file("fig7_travel_time.svg"));
+}
+
+// BC's action loss spans 0.03-0.09, inside one decade: the decades alone gave it no tick
+// at all, 1-2-5 gives one (0.05), so every mantissa: 0.03, 0.04, ..., 0.09.
+TEST(LogAxisTicks, AnAxisWithinOneDecadeStillGetsSeveralTicks) {
+  const std::vector<double> within = log_axis_ticks(0.03, 0.09);
+  ASSERT_EQ(within.size(), 7u);
+  for (std::size_t i = 0; i < within.size(); ++i) EXPECT_NEAR(within[i], 0.03 + 0.01 * double(i), 1e-12);
+  // across decades, 1, 2 and 5 of each
+  const std::vector<double> wide = log_axis_ticks(0.15, 30);
+  const std::vector<double> expected{0.2, 0.5, 1, 2, 5, 10, 20};
+  ASSERT_EQ(wide.size(), expected.size());
+  for (std::size_t i = 0; i < wide.size(); ++i) EXPECT_NEAR(wide[i], expected[i], 1e-9);
+  EXPECT_TRUE(log_axis_ticks(0, 1).empty());
 }
 
 }  // namespace

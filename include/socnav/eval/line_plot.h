@@ -26,4 +26,9 @@ struct PlotPanel {
 /// `path`'s extension), atomically. Each panel's legend sits below it.
 void write_line_plot(const std::string& path, const std::vector<PlotPanel>& panels, int columns = 0);
 
+/// The tick values of a log axis from `lo` to `hi` (both > 0): the decades, and 2 and 5
+/// times them, or every mantissa 1-9 where that gives fewer than three, so that an axis
+/// within one decade still reads (the BC losses span 0.03-0.09).
+std::vector<double> log_axis_ticks(double lo, double hi);
+
 }  // namespace socnav::eval
