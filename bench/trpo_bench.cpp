@@ -25,15 +25,13 @@ struct Setup {
     use_single_threaded_kernels();
     torch::manual_seed(1);
   }
-  GaussianPolicy view() {
-    return {g.ptr(),
-            [this](torch::nn::Module& m, const torch::Tensor& rows) {
+  GaussianPolicy view() { return {g.ptr(), "log_std", {"force_hidden.", "force_out."}}; }
+  TrpoBatch batch() {
+    return {actions, advantages, [this](torch::nn::Module& m, const torch::Tensor& rows) {
               return dynamic_cast<GeneratorImpl&>(m)
                   .forward(depth.index_select(0, rows), desired.index_select(0, rows))
                   .action_mean;
-            },
-            "log_std",
-            {"force_hidden.", "force_out."}};
+            }};
   }
   TrpoConfig config() const {
     TrpoConfig c;
@@ -55,14 +53,14 @@ void BM_ForwardBackward(benchmark::State& state) {
 void BM_FvpGraphs(benchmark::State& state) {
   Setup s;
   Trpo trpo(s.view(), s.config(), 1);
-  for (auto _ : state) trpo.prepare({s.actions, s.advantages});
+  for (auto _ : state) trpo.prepare(s.batch());
   state.SetItemsProcessed(state.iterations() * kSamples);
 }
 
 void BM_FvpGaussNewton(benchmark::State& state) {
   Setup s;
   Trpo trpo(s.view(), s.config(), 1);
-  trpo.prepare({s.actions, s.advantages});
+  trpo.prepare(s.batch());
   const torch::Tensor v = torch::randn({trpo.flat_parameters().numel()});
   for (auto _ : state) benchmark::DoNotOptimize(trpo.fisher_vector_product(v).data_ptr<float>());
   state.SetItemsProcessed(state.iterations() * kSamples);

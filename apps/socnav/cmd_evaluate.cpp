@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "front_end.h"
 #include "interrupt.h"
+#include "socnav/core/clock.h"
 #include "socnav/core/error.h"
 #include "socnav/core/output.h"
 #include "socnav/core/rng.h"
@@ -106,8 +107,8 @@ std::vector<std::unique_ptr<rollout::Policy>> load_policies(const std::vector<Po
 void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>& worlds,
                    const sensors::SensorConfig& sensors, const std::vector<std::unique_ptr<rollout::Policy>>& policies,
                    const std::vector<std::string>& names, const std::vector<std::string>& sources,
-                   const std::vector<rollout::EpisodeRequest>& requests,
-                   const EvaluateRequest& o, const InterruptGuard& interrupt, const dist::Communicator& ranks) {
+                   const std::vector<rollout::EpisodeRequest>& requests, const EvaluateRequest& o,
+                   const InterruptGuard& interrupt, const dist::Communicator& ranks) {
   // grid[w][p]: policy p's episodes on world w
   std::vector<std::vector<eval::EpisodeSet>> grid(worlds.size(), std::vector<eval::EpisodeSet>(policies.size()));
   for (std::size_t p = 0; p < policies.size(); ++p) {
@@ -154,6 +155,18 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
   std::cout << eval::summary_table(ev) << std::flush;
 }
 
+/// Tables, figures and trajectory files are keyed by scenario name: two scenarios of one
+/// name are refused before any episode runs, not after.
+void require_distinct_names(const std::vector<std::string>& given, const std::vector<sim::WorldSpec>& worlds) {
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (worlds[i].scenario.name != worlds[j].scenario.name) continue;
+      throw Error("--scenario " + given[j] + " and --scenario " + given[i] + " are both named '" +
+                  worlds[i].scenario.name + "': give each scenario a name of its own (its name: key)");
+    }
+  }
+}
+
 }  // namespace
 
 void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
@@ -188,26 +201,26 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
     worlds.push_back(sim::load_world_spec(paths, s, o.sim_config));
     if (platform) worlds.back().platform = *platform;
   }
+  require_distinct_names(scenarios, worlds);
   const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", o.sensor_config));
   std::vector<std::string> names;
   const auto policies = load_policies(specs, o.stochastic, sensors, names);
   warn_if_bound(ranks, o.threads, "evaluate");
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
   const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
-  spdlog::info("evaluate: {} policies on {} scenarios ({}), {} test episodes per policy{}{}", policies.size(),
-               worlds.size(),
-               platform ? "platform " + platform->name + (o.platform.empty() ? ", the checkpoints'" : "")
-                        : "each scenario's platform",
-               tests.size(),
-               o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "",
-               ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
+  spdlog::info(
+      "evaluate: {} policies on {} scenarios ({}), {} test episodes per policy{}{}", policies.size(), worlds.size(),
+      platform ? "platform " + platform->name + (o.platform.empty() ? ", the checkpoints'" : "")
+               : "each scenario's platform",
+      tests.size(), o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "",
+      ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
   evaluate_into(o.out, worlds, sensors, policies, names, sources, tests, o, interrupt, ranks);
   if (o.seeds > 0) {
     if (ranks.is_root()) std::cout << "\nrandomized seeds:\n";
     evaluate_into(o.out + "/random", worlds, sensors, policies, names, sources, randomized(worlds, o.seeds), o,
                   interrupt, ranks);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = seconds_since(start);
   spdlog::info("evaluate: done in {:.1f} s -> {}/summary.json, episodes.csv, fig7_*.png, fig8_trajectories.png",
                seconds, o.out);
 }

@@ -33,26 +33,45 @@ eval::Series series(const std::string& name, double r, double g, double b, const
 /// the episodes, the held-out ratios over the BC start, the step.
 void write_curves(const std::string& path, const std::vector<IterationMetrics>& h) {
   using M = IterationMetrics;
-  eval::PlotPanel critic{"critic", "iteration", "Wasserstein estimate", false,
+  eval::PlotPanel critic{"critic",
+                         "iteration",
+                         "Wasserstein estimate",
+                         false,
                          {series("E_policy D - E_expert D", 0.1, 0.45, 0.8, h, &M::wasserstein)}};
-  eval::PlotPanel apart{"what the critic tells apart", "iteration", "ROC AUC", false,
+  eval::PlotPanel apart{"what the critic tells apart",
+                        "iteration",
+                        "ROC AUC",
+                        false,
                         {series("policy vs held-out expert pairs", 0.1, 0.45, 0.8, h, &M::critic_auc)}};
-  eval::PlotPanel sees{"what the critic sees (probe)", "iteration", "mean score change", false,
+  eval::PlotPanel sees{"what the critic sees (probe)",
+                       "iteration",
+                       "mean score change",
+                       false,
                        {series("|a pedestrian added to the frame|", 0.9, 0.4, 0.1, h, &M::depth_sensitivity),
                         series("the action from full to half speed", 0.1, 0.45, 0.8, h, &M::action_sensitivity)}};
-  eval::PlotPanel episodes{"sampled episodes", "iteration", "rate", false,
+  eval::PlotPanel episodes{"sampled episodes",
+                           "iteration",
+                           "rate",
+                           false,
                            {series("success", 0.1, 0.6, 0.2, h, &M::success_rate),
                             series("collision", 0.85, 0.15, 0.1, h, &M::collision_rate),
                             series("timeout", 0.6, 0.6, 0.6, h, &M::timeout_rate),
                             series("held-out success", 0.1, 0.3, 0.1, h, &M::eval_success_rate)}};
-  eval::PlotPanel held_out{"held out, over the BC start (iteration 0)", "iteration", "mean ratio", false,
+  eval::PlotPanel held_out{"held out, over the BC start (iteration 0)",
+                           "iteration",
+                           "mean ratio",
+                           false,
                            {series("min-dist", 0.9, 0.4, 0.1, h, &M::eval_min_dist_ratio),
                             series("travel time", 0.1, 0.45, 0.8, h, &M::eval_travel_time_ratio)}};
-  eval::PlotPanel step{"TRPO step", "iteration", "KL / entropy", false,
-                       {series("KL(old || new)", 0.1, 0.45, 0.8, h, &M::kl),
-                        series("entropy / 100", 0.9, 0.4, 0.1, h, &M::entropy)}};
+  eval::PlotPanel step{
+      "TRPO step",
+      "iteration",
+      "KL / entropy",
+      false,
+      {series("KL(old || new)", 0.1, 0.45, 0.8, h, &M::kl), series("entropy / 100", 0.9, 0.4, 0.1, h, &M::entropy)}};
   for (double& v : step.series[1].mean) v /= 100.0;
-  eval::write_line_plot(path, {critic, apart, sees, episodes, held_out, step}, 3);
+  // two a row: 1,120 px, the report page's width, where three were shrunk to unreadable text
+  eval::write_line_plot(path, {critic, apart, sees, episodes, held_out, step}, 2);
 }
 
 std::string rate(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : "n/a"; }
@@ -60,20 +79,22 @@ std::string rate(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) 
 void report(const IterationMetrics& m, int iterations, double seconds_left) {
   std::string eval;
   if (std::isfinite(m.eval_score)) {
-    eval = fmt::format("  held out: success {} collision {} min-dist {:.2f} m (x{:.2f} BC's), travel time x{:.2f} "
-                       "BC's, score {:.3f}",
-                       rate(m.eval_success_rate), rate(m.eval_collision_rate), m.eval_min_dist_m,
-                       m.eval_min_dist_ratio, m.eval_travel_time_ratio, m.eval_score);
+    eval = fmt::format(
+        "  held out: success {} collision {} min-dist {:.2f} m (x{:.2f} BC's), travel time x{:.2f} "
+        "BC's, score {:.3f}",
+        rate(m.eval_success_rate), rate(m.eval_collision_rate), m.eval_min_dist_m, m.eval_min_dist_ratio,
+        m.eval_travel_time_ratio, m.eval_score);
   }
   const double mpi_s = m.sampling_communication_s + m.update_communication_s;
   const std::string communication = mpi_s > 0 ? fmt::format("; of all, MPI {:.1f}", mpi_s) : "";
   spdlog::info(
-      "train-gail: iter {:>3}/{}  W {:+.5f}  AUC {}  cost {:+.3f}  KL {:.4f}{}  entropy {:+.2f}  success {} collision {} "
+      "train-gail: iter {:>3}/{}  W {:+.5f}  AUC {}  cost {:+.3f}  KL {:.4f}{}  entropy {:+.2f}  success {} collision "
+      "{} "
       "timeout {}  min-dist {:.2f} m  {:.1f} s (sampling {:.1f}, critic {:.1f}, TRPO {:.1f}, value {:.1f}{})  {:.0f} "
       "s left{}",
-      m.iteration, iterations, m.wasserstein, rate(m.critic_auc), m.mean_cost, m.kl, m.accepted ? "" : " (rejected)", m.entropy,
-      rate(m.success_rate), rate(m.collision_rate), rate(m.timeout_rate), m.mean_min_dist_m, m.total_s, m.sampling_s,
-      m.critic_s, m.trpo_s, m.value_s, communication, seconds_left, eval);
+      m.iteration, iterations, m.wasserstein, rate(m.critic_auc), m.mean_cost, m.kl, m.accepted ? "" : " (rejected)",
+      m.entropy, rate(m.success_rate), rate(m.collision_rate), rate(m.timeout_rate), m.mean_min_dist_m, m.total_s,
+      m.sampling_s, m.critic_s, m.trpo_s, m.value_s, communication, seconds_left, eval);
 }
 
 }  // namespace
@@ -119,31 +140,21 @@ void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
     throw Interrupted(fmt::format("train-gail: stopped after iteration {} ({}/last.pt); add --resume to continue",
                                   s.iterations_done, r.out));
   }
-  spdlog::info("train-gail: done; best held-out iteration {} (score {:.3f}{}) -> {}/best.pt, {}/metrics.csv, "
-               "{}/curves.png",
-               s.best_iteration, s.best_score, s.best_iteration == 0 ? ", the BC start" : "", r.out, r.out, r.out);
+  spdlog::info(
+      "train-gail: done; best held-out iteration {} (score {:.3f}{}) -> {}/best.pt, {}/metrics.csv, "
+      "{}/curves.png",
+      s.best_iteration, s.best_score, s.best_iteration == 0 ? ", the BC start" : "", r.out, r.out, r.out);
 }
 
 void add_train_gail_command(CLI::App& app, const GlobalOptions& global) {
-  struct Options {
-    TrainGailRequest request;
-    int threads = 0;
-  };
-  auto opts = std::make_shared<Options>();
+  auto request = std::make_shared<TrainGailRequest>();
   auto* cmd = app.add_subcommand("train-gail", learning_command_description("train-gail"));
-  cmd->add_option("--config", opts->request.config_path, "training preset name (configs/train/) or YAML file")
-      ->required();
-  cmd->add_option("--bc", opts->request.bc, "behavior-cloning checkpoint to start from (e.g. runs/bc/best.pt)")
-      ->required();
-  cmd->add_option("--data", opts->request.data, "expert data set (.h5) the critic learns from")->required();
-  cmd->add_option("--out", opts->request.out, "run folder: metrics.csv, curves.png, best.pt, last.pt")->required();
-  auto* threads = cmd->add_option("--threads", opts->threads, "worker threads, 1 to 256 (default: the config's)");
-  cmd->add_flag("--resume", opts->request.resume, "continue the run in --out (it may be given more iterations)");
-  cmd->add_flag("--force", opts->request.force, "remove the run files in --out and start over");
-  cmd->callback([opts, threads, &global] {
-    TrainGailRequest r = opts->request;
+  add_training_options(*cmd, *request, "expert data set (.h5) the critic learns from",
+                       "run folder: metrics.csv, curves.png, best.pt, last.pt", "iterations");
+  cmd->add_option("--bc", request->bc, "behavior-cloning checkpoint to start from (e.g. runs/bc/best.pt)")->required();
+  cmd->callback([request, &global] {
+    TrainGailRequest r = *request;
     r.config_path = sim::ConfigPaths{global.configs_dir}.resolve("train", r.config_path);
-    if (threads->count() > 0) r.threads = opts->threads;
     train_gail(global, r);
   });
 }

@@ -10,11 +10,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <utility>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <utility>
 
 #include "commands.h"
 #include "front_end.h"
+#include "socnav/core/clock.h"
 #include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
@@ -47,12 +49,12 @@ PipelinePreset load_preset(const std::string& path) {
   PipelinePreset p;
   p.source = read_file(path);
   const ConfigNode n = ConfigNode::parse(p.source, path);
-  p.collect = n.text("collect");
-  p.bc = n.text("bc");
-  p.gail = n.one_or_more_texts("gail");
+  p.collect = n.reference("collect");
+  p.bc = n.reference("bc");
+  p.gail = n.one_or_more_references("gail");
   const ConfigNode e = n.child("evaluate");
   p.seeds = int(e.integer("seeds", 0, 100000));
-  p.scenarios = e.texts("scenarios");
+  p.scenarios = e.references("scenarios");
   if (e.has("baselines")) p.baselines = e.texts("baselines");
   for (const std::string& b : p.baselines) {
     if (b != "expert" && b != "straight" && b != "untrained") {
@@ -95,6 +97,17 @@ std::string world_text(const std::string& configs_dir) {
   return all;
 }
 
+/// The text of every file a config names by path (a scenario of your own, the platform
+/// file that scenario names): an edit to any of them reruns the stage.
+std::string referenced_text(const std::string& config_path) {
+  std::string all;
+  for (const std::string& f : referenced_files(config_path)) all += "\n" + f + "\n" + read_file(f);
+  return all;
+}
+
+/// A config's text and that of every file it names.
+std::string config_inputs_text(const std::string& path) { return read_file(path) + referenced_text(path); }
+
 /// stages.json: per stage, the fingerprint of its inputs, whether it finished, its seconds
 /// and its config text. Rewritten atomically at each stage's start and end, so a stage
 /// killed mid-way is never recorded as done.
@@ -124,7 +137,7 @@ class StageLog {
   json log_ = json::object();
 };
 
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 
 /// Runs a stage unless it already finished with the same fingerprint and its output is
 /// there; a stage that started with the same fingerprint but did not finish is resumed
@@ -146,17 +159,25 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
     return s.value("made", fp);  // a log from before the tokens: the fingerprint stood for the output
   }
   const bool resume = same && s.value("state", "") == "started" && !resume_from.empty() && fs::exists(resume_from);
-  const std::string why = resume ? "resuming where it was interrupted"
+  const std::string why = resume                       ? "resuming where it was interrupted"
                           : !s.contains("fingerprint") ? "no earlier output"
-                          : !same ? "its inputs changed"
-                                  : "its output is missing";
+                          : !same                      ? "its inputs changed"
+                                                       : "its output is missing";
   spdlog::info("pipeline: {:<8} runs: {}", name, why);
-  s = {{"fingerprint", fp}, {"state", "started"}, {"config", config_text}, {"software", software_version()}};
+  // a resumed stage's time includes the runs before its interruptions (a killed run's is lost)
+  const double earlier_s = resume ? s.value("seconds", 0.0) : 0.0;
+  s = {{"fingerprint", fp},
+       {"state", "started"},
+       {"config", config_text},
+       {"software", software_version()},
+       {"seconds", earlier_s}};
   log.save();
   const auto t0 = Clock::now();
   try {
     body(resume);
   } catch (const Interrupted&) {
+    log.stage(name)["seconds"] = earlier_s + seconds_since(t0);
+    log.save();
     // the stage's own advice (its --resume) is not the pipeline's
     throw Interrupted("pipeline: stopped in stage " + name + "; `" + log.again +
                       "` continues it from its last checkpoint and keeps the finished stages");
@@ -164,7 +185,7 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
   json& done = log.stage(name);
   done["state"] = "done";
   done["ran"] = true;
-  done["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  done["seconds"] = earlier_s + seconds_since(t0);
   const auto made_ns = std::chrono::system_clock::now().time_since_epoch().count();
   done["made"] = fingerprint({fp, std::to_string(made_ns)});
   log.save();
@@ -172,7 +193,8 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
 }
 
 std::string seconds_text(double s) {
-  return s < 120 ? fmt::format("{:.0f} s", s) : fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
+  return s < 120 ? fmt::format("{:.0f} s", s)
+                 : fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
 }
 
 /// The GAIL stages a run's log names (a run from before there could be several has "gail").
@@ -204,10 +226,59 @@ std::vector<std::string> gail_stage_names(const std::vector<std::string>& paths,
 
 }  // namespace
 
-void build_report(const std::string& run_dir) {
-  const std::string log_path = run_dir + "/stages.json";
-  check_input_file(log_path, "the pipeline log of a run folder");
-  const StageLog log(log_path);
+namespace {
+
+json read_summary(const std::string& path) {
+  try {
+    return json::parse(read_file(path));
+  } catch (const json::exception& e) {
+    throw Error(path + ": not a readable evaluation summary (" + e.what() + ")");
+  }
+}
+
+/// The robots an evaluation drove, from its summary.json's `platforms`.
+std::vector<std::string> evaluated_platforms(const std::string& summary_path) {
+  const json per_scenario = read_summary(summary_path).value("platforms", json::object());
+  std::vector<std::string> platforms;
+  for (const auto& [scenario, names] : per_scenario.items()) {
+    for (const std::string& p : names.get<std::vector<std::string>>()) {
+      if (std::find(platforms.begin(), platforms.end(), p) == platforms.end()) platforms.push_back(p);
+    }
+  }
+  return platforms;
+}
+
+/// What an evaluation folder adds to a page: the platform, the outcome of `stated`
+/// policies in words, the tables and the figures of the test and the randomized seeds.
+void add_evaluation(eval::RunReport& r, const std::string& eval, const std::vector<std::string>& stated) {
+  if (!fs::exists(eval + "/summary.json")) return;
+  const std::vector<std::string> platforms = evaluated_platforms(eval + "/summary.json");
+  const std::string reference = read_summary(eval + "/summary.json").value("reference_policy", "");
+  if (!platforms.empty()) r.facts.push_back({"platform", fmt::format("{}", fmt::join(platforms, ", "))});
+  for (const auto& [summary, where] : {std::pair{eval + "/summary.json", "On the test seeds, "},
+                                       {eval + "/random/summary.json", "On the randomized seeds, "}}) {
+    if (!fs::exists(summary)) continue;
+    for (const std::string& sentence : eval::outcome_sentences(summary, stated, where)) r.outcome.push_back(sentence);
+  }
+  r.evaluations.push_back({"Test seeds", eval + "/summary.json"});
+  if (fs::exists(eval + "/random/summary.json")) {
+    r.evaluations.push_back({"Randomized seeds", eval + "/random/summary.json"});
+  }
+  const std::vector<eval::ReportFigure> figures{
+      {"Min-dist ratio over " + reference + " (the paper's Fig. 7)", "test seeds", eval + "/fig7_min_dist.png"},
+      {"Travel-time ratio over " + reference + " (the paper's Fig. 7)", "test seeds", eval + "/fig7_travel_time.png"},
+      {"Trajectories (the paper's Fig. 8)", "robot red, pedestrians blue, lines thickening with time",
+       eval + "/fig8_trajectories.png"},
+      {"Min-dist ratio over " + reference + ", randomized seeds", "", eval + "/random/fig7_min_dist.png"},
+      {"Travel-time ratio over " + reference + ", randomized seeds", "", eval + "/random/fig7_travel_time.png"},
+  };
+  for (const eval::ReportFigure& f : figures) {
+    if (fs::exists(f.png_path) || f.png_path.find("/random/") == std::string::npos) r.figures.push_back(f);
+  }
+}
+
+void build_pipeline_report(const std::string& run_dir) {
+  const StageLog log(run_dir + "/stages.json");
   const json& stages = log.data().at("stages");
   eval::RunReport r;
   r.title = "socnav run " + fs::path(run_dir).filename().string();
@@ -223,33 +294,7 @@ void build_report(const std::string& run_dir) {
     r.facts.push_back({"stage " + name, s.value("state", "") == "done" ? seconds_text(sec) : "not finished"});
   }
   r.facts.push_back({"stages in all", seconds_text(total)});
-  const std::string eval = run_dir + "/eval";
-  if (fs::exists(eval + "/summary.json")) {
-    const json per_scenario = json::parse(read_file(eval + "/summary.json")).value("platforms", json::object());
-    std::vector<std::string> platforms;
-    for (const auto& [scenario, names] : per_scenario.items()) {
-      for (const std::string& p : names.get<std::vector<std::string>>()) {
-        if (std::find(platforms.begin(), platforms.end(), p) == platforms.end()) platforms.push_back(p);
-      }
-    }
-    if (!platforms.empty()) r.facts.push_back({"platform", fmt::format("{}", fmt::join(platforms, ", "))});
-  }
   const std::vector<std::string> gails = gail_stages(log.data());
-  for (const auto& [summary, where] : {std::pair{eval + "/summary.json", "On the test seeds, "},
-                                       {eval + "/random/summary.json", "On the randomized seeds, "}}) {
-    if (!fs::exists(summary)) continue;
-    for (const std::string& sentence : eval::outcome_sentences(summary, gails, where)) r.outcome.push_back(sentence);
-  }
-  for (const std::string& g : gails) {
-    const std::string best = run_dir + "/" + g + "/best.pt";
-    if (fs::exists(best) && learn::read_checkpoint_meta(best).best_epoch == 0) {
-      r.outcome.push_back(g + "'s best.pt is the BC start: no GAIL iteration beat it on its held-out seeds.");
-    }
-  }
-  if (fs::exists(eval + "/summary.json")) r.evaluations.push_back({"Test seeds (10 per scenario)", eval + "/summary.json"});
-  if (fs::exists(eval + "/random/summary.json")) {
-    r.evaluations.push_back({"Randomized seeds", eval + "/random/summary.json"});
-  }
   r.figures = {{"Behavior cloning losses (the paper's Fig. 6)",
                 "mean +- one standard deviation over batches, per task and split", run_dir + "/bc/losses.png"}};
   for (const std::string& g : gails) {
@@ -258,15 +303,13 @@ void build_report(const std::string& run_dir) {
                          "held-out episodes, the TRPO step",
                          run_dir + "/" + g + "/curves.png"});
   }
-  const std::vector<eval::ReportFigure> evaluation_figures{
-      {"Min-dist ratio over BC (the paper's Fig. 7)", "test seeds", eval + "/fig7_min_dist.png"},
-      {"Travel-time ratio over BC (the paper's Fig. 7)", "test seeds", eval + "/fig7_travel_time.png"},
-      {"Trajectories (the paper's Fig. 8)", "robot red, pedestrians blue, lines thickening with time",
-       eval + "/fig8_trajectories.png"},
-      {"Min-dist ratio over BC, randomized seeds", "", eval + "/random/fig7_min_dist.png"},
-      {"Travel-time ratio over BC, randomized seeds", "", eval + "/random/fig7_travel_time.png"},
-  };
-  r.figures.insert(r.figures.end(), evaluation_figures.begin(), evaluation_figures.end());
+  add_evaluation(r, run_dir + "/eval", gails);
+  for (const std::string& g : gails) {
+    const std::string best = run_dir + "/" + g + "/best.pt";
+    if (fs::exists(best) && learn::read_checkpoint_meta(best).best_epoch == 0) {
+      r.outcome.push_back(g + "'s best.pt is the BC start: no GAIL iteration beat it on its held-out seeds.");
+    }
+  }
   if (log.data().contains("preset_text")) r.texts.push_back({"pipeline preset", log.data().value("preset_text", "")});
   for (const std::string& name : names) {
     if (stages.contains(name)) r.texts.push_back({"stage " + name, stages.at(name).value("config", "")});
@@ -274,77 +317,146 @@ void build_report(const std::string& run_dir) {
   eval::write_report_page(run_dir + "/report.html", r);
 }
 
+/// A folder of `socnav evaluate`: every policy but the reference and the baselines is
+/// stated against the reference, and the file behind each policy name is listed.
+void build_evaluation_report(const std::string& eval_dir) {
+  const json summary = read_summary(eval_dir + "/summary.json");
+  eval::RunReport r;
+  r.title = "socnav evaluation " + fs::path(eval_dir).filename().string();
+  r.software_version = software_version();
+  const std::string reference = summary.value("reference_policy", "");
+  // policy name -> the file behind it (a summary from before sources were recorded has none)
+  const json sources = summary.value("sources", json::object());
+  std::vector<std::string> stated;
+  for (const std::string& p : summary.value("policies", std::vector<std::string>{})) {
+    if (sources.contains(p)) {
+      const std::string source = sources.at(p).get<std::string>();
+      r.facts.push_back({"policy " + p, source == p ? "built in" : source});
+    }
+    if (p != reference && p != "expert" && p != "straight" && p != "untrained") stated.push_back(p);
+  }
+  add_evaluation(r, eval_dir, stated);
+  eval::write_report_page(eval_dir + "/report.html", r);
+}
+
+}  // namespace
+
+void build_report(const std::string& dir) {
+  if (fs::exists(dir + "/stages.json")) return build_pipeline_report(dir);
+  if (fs::exists(dir + "/summary.json")) return build_evaluation_report(dir);
+  throw Error(dir +
+              ": neither a run folder of `socnav pipeline` (no stages.json) nor an evaluation folder of "
+              "`socnav evaluate` (no summary.json)");
+}
+
+namespace {
+
+/// One run of the pipeline: the preset's files, the run folder and its log. Each stage
+/// returns the token the stages after it fingerprint.
+struct PipelineRun {
+  const GlobalOptions& global;
+  std::string preset_path, out, data;
+  PipelinePreset preset;
+  std::string collect_path, bc_path;
+  std::vector<std::string> gail_paths, gail_names;
+  std::string world;            ///< the text of every file of the configs folders the worlds are made of
+  std::optional<StageLog> log;  ///< opened once the presets are checked: a bad one leaves no folder behind
+
+  PipelineRun(const GlobalOptions& g, const std::string& preset_name, const std::string& out_dir)
+      : global(g),
+        preset_path(sim::ConfigPaths{g.configs_dir}.resolve("pipeline", preset_name)),
+        out(out_dir),
+        data(out_dir + "/expert.h5"),
+        preset(load_preset(preset_path)) {
+    const sim::ConfigPaths paths{global.configs_dir};
+    collect_path = paths.resolve("collect", preset.collect);
+    bc_path = paths.resolve("train", preset.bc);
+    for (const std::string& gail : preset.gail) gail_paths.push_back(paths.resolve("train", gail));
+    for (const auto& [what, path] : {std::pair{"collect", collect_path}, {"bc", bc_path}}) {
+      check_input_file(path, std::string("the ") + what + " preset of " + preset_path);
+    }
+    for (const std::string& path : gail_paths) check_input_file(path, "a gail preset of " + preset_path);
+    gail_names = gail_stage_names(gail_paths, preset_path);
+    world = world_text(global.configs_dir);
+    check_output_folder(out);
+    fs::create_directories(out);
+    log.emplace(out + "/stages.json");
+    log->again = "socnav pipeline --preset " + preset_name + " --out " + out;
+    log->root()["preset"] = preset_name;
+    log->root()["preset_text"] = preset.source;
+    log->root()["software"] = software_version();
+    log->root()["gail_stages"] = gail_names;
+  }
+
+  std::string collect() {
+    return run_stage(*log, "collect", fingerprint({"collect", config_inputs_text(collect_path), world}), data,
+                     read_file(collect_path), data + ".partial", [&](bool resume) {
+                       collect_dataset(global, CollectRequest{collect_path, data, resume, !resume, 0});
+                     });
+  }
+
+  std::string bc(const std::string& made_collect) {
+    return run_stage(
+        *log, "bc", fingerprint({"bc", config_inputs_text(bc_path), made_collect}), out + "/bc/best.pt",
+        read_file(bc_path), out + "/bc/last.pt", [&](bool resume) {
+          train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", resume, !resume, std::nullopt});
+        });
+  }
+
+  std::vector<std::string> gail(const std::string& made_collect, const std::string& made_bc) {
+    std::vector<std::string> made;
+    for (std::size_t k = 0; k < gail_paths.size(); ++k) {
+      const std::string dir = out + "/" + gail_names[k];
+      made.push_back(run_stage(
+          *log, gail_names[k], fingerprint({"gail", config_inputs_text(gail_paths[k]), world, made_collect, made_bc}),
+          dir + "/best.pt", read_file(gail_paths[k]), dir + "/last.pt", [&](bool resume) {
+            train_gail(global, TrainGailRequest{{gail_paths[k], data, dir, resume, !resume, std::nullopt},
+                                                out + "/bc/best.pt"});
+          }));
+    }
+    return made;
+  }
+
+  /// BC and every GAIL stage beside the preset's baselines, on the test and randomized seeds.
+  std::string evaluate(const std::string& made_bc, const std::vector<std::string>& made_gail) {
+    EvaluateRequest e;
+    e.policies = {"bc=" + out + "/bc/best.pt"};
+    for (const std::string& g : gail_names) e.policies.push_back(g + "=" + out + "/" + g + "/best.pt");
+    e.policies.insert(e.policies.end(), preset.baselines.begin(), preset.baselines.end());
+    e.scenarios = preset.scenarios;
+    e.out = out + "/eval";
+    e.seeds = preset.seeds;
+    e.threads = preset.threads;
+    e.force = true;
+    std::string scenarios_text;
+    for (const std::string& s : preset.scenarios) scenarios_text += s + " ";
+    const std::string text =
+        fmt::format("policies: bc, {}, {}\nseeds: {}\nscenarios: [{}]\n", fmt::join(gail_names, ", "),
+                    fmt::join(preset.baselines, ", "), preset.seeds, scenarios_text);
+    std::vector<std::string> inputs{"evaluate", text + referenced_text(preset_path), world, made_bc};
+    inputs.insert(inputs.end(), made_gail.begin(), made_gail.end());
+    return run_stage(*log, "evaluate", fingerprint(inputs), e.out + "/summary.json", text, "",
+                     [&](bool) { evaluate_policies(global, e); });
+  }
+
+  void report(const std::string& made_collect, const std::string& made_bc, const std::string& made_eval,
+              const std::vector<std::string>& made_gail) {
+    std::vector<std::string> inputs{"report", made_collect, made_bc, made_eval, preset.source};
+    inputs.insert(inputs.end(), made_gail.begin(), made_gail.end());
+    run_stage(*log, "report", fingerprint(inputs), out + "/report.html", "", "", [&](bool) { build_report(out); });
+  }
+};
+
+}  // namespace
+
 void run_pipeline(const GlobalOptions& global, const std::string& preset_name, const std::string& out) {
   const auto start = Clock::now();
-  const sim::ConfigPaths paths{global.configs_dir};
-  const std::string preset_path = paths.resolve("pipeline", preset_name);
-  const PipelinePreset p = load_preset(preset_path);
-  const std::string collect_path = paths.resolve("collect", p.collect), bc_path = paths.resolve("train", p.bc);
-  std::vector<std::string> gail_paths;
-  for (const std::string& g : p.gail) gail_paths.push_back(paths.resolve("train", g));
-  for (const auto& [what, path] : {std::pair{"collect", collect_path}, {"bc", bc_path}}) {
-    check_input_file(path, std::string("the ") + what + " preset of " + preset_path);
-  }
-  for (const std::string& path : gail_paths) check_input_file(path, "a gail preset of " + preset_path);
-  const std::vector<std::string> gail_names = gail_stage_names(gail_paths, preset_path);
-  check_output_folder(out);
-  fs::create_directories(out);
-  StageLog log(out + "/stages.json");
-  log.again = "socnav pipeline --preset " + preset_name + " --out " + out;
-  const std::string version = software_version(), world = world_text(global.configs_dir);
-  log.root()["preset"] = preset_name;
-  log.root()["preset_text"] = p.source;
-  log.root()["software"] = version;
-  log.root()["gail_stages"] = gail_names;
-
-  const std::string data = out + "/expert.h5";
-  const std::string collect_text = read_file(collect_path);
-  const std::string made_collect =
-      run_stage(log, "collect", fingerprint({"collect", collect_text, world}), data, collect_text, data + ".partial",
-                [&](bool resume) { collect_dataset(global, CollectRequest{collect_path, data, resume, !resume, 0}); });
-
-  const std::string bc_text = read_file(bc_path);
-  const std::string made_bc = run_stage(log, "bc", fingerprint({"bc", bc_text, made_collect}), out + "/bc/best.pt",
-                                        bc_text, out + "/bc/last.pt", [&](bool resume) {
-                                          train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", resume,
-                                                                                !resume, std::nullopt});
-                                        });
-
-  std::vector<std::string> made_gail;
-  for (std::size_t k = 0; k < gail_paths.size(); ++k) {
-    const std::string gail_text = read_file(gail_paths[k]), dir = out + "/" + gail_names[k];
-    made_gail.push_back(run_stage(
-        log, gail_names[k], fingerprint({"gail", gail_text, world, made_collect, made_bc}), dir + "/best.pt",
-        gail_text, dir + "/last.pt", [&](bool resume) {
-          train_gail(global, TrainGailRequest{gail_paths[k], out + "/bc/best.pt", data, dir, resume, !resume,
-                                              std::nullopt});
-        }));
-  }
-
-  EvaluateRequest e;
-  e.policies = {"bc=" + out + "/bc/best.pt"};
-  for (const std::string& g : gail_names) e.policies.push_back(g + "=" + out + "/" + g + "/best.pt");
-  e.policies.insert(e.policies.end(), p.baselines.begin(), p.baselines.end());
-  e.scenarios = p.scenarios;
-  e.out = out + "/eval";
-  e.seeds = p.seeds;
-  e.threads = p.threads;
-  e.force = true;
-  std::string scenarios_text;
-  for (const std::string& s : p.scenarios) scenarios_text += s + " ";
-  const std::string eval_text = fmt::format("policies: bc, {}, {}\nseeds: {}\nscenarios: [{}]\n",
-                                            fmt::join(gail_names, ", "), fmt::join(p.baselines, ", "), p.seeds,
-                                            scenarios_text);
-  std::vector<std::string> eval_inputs{"evaluate", eval_text, world, made_bc};
-  eval_inputs.insert(eval_inputs.end(), made_gail.begin(), made_gail.end());
-  const std::string made_eval = run_stage(log, "evaluate", fingerprint(eval_inputs), e.out + "/summary.json",
-                                          eval_text, "", [&](bool) { evaluate_policies(global, e); });
-
-  std::vector<std::string> report_inputs{"report", made_collect, made_bc, made_eval, p.source};
-  report_inputs.insert(report_inputs.end(), made_gail.begin(), made_gail.end());
-  run_stage(log, "report", fingerprint(report_inputs), out + "/report.html", "", "", [&](bool) { build_report(out); });
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  spdlog::info("pipeline: done in {} -> {}/report.html", seconds_text(seconds), out);
+  PipelineRun run(global, preset_name, out);
+  const std::string made_collect = run.collect();
+  const std::string made_bc = run.bc(made_collect);
+  const std::vector<std::string> made_gail = run.gail(made_collect, made_bc);
+  run.report(made_collect, made_bc, run.evaluate(made_bc, made_gail), made_gail);
+  spdlog::info("pipeline: done in {} -> {}/report.html", seconds_text(seconds_since(start)), out);
 }
 
 void add_pipeline_command(CLI::App& app, const GlobalOptions& global) {
@@ -359,7 +471,11 @@ void add_pipeline_command(CLI::App& app, const GlobalOptions& global) {
 
   auto dir = std::make_shared<std::string>();
   auto* report = app.add_subcommand("report", learning_command_description("report"));
-  report->add_option("run_dir", *dir, "the run folder (with stages.json)")->required();
+  report
+      ->add_option("dir", *dir,
+                   "a run folder of pipeline (with stages.json) or an evaluation folder of evaluate "
+                   "(with summary.json)")
+      ->required();
   report->callback([dir] {
     build_report(*dir);
     spdlog::info("report: {}/report.html", *dir);

@@ -1,3 +1,7 @@
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -36,6 +40,42 @@ void require_valid_starts(sim::World& world, const std::vector<std::uint64_t>& s
   }
 }
 
+Vec2 centre(const sim::PoseSampler& p) { return {0.5 * (p.x.lo + p.x.hi), 0.5 * (p.y.lo + p.y.hi)}; }
+Vec2 centre(const sim::PointSampler& p) { return {0.5 * (p.x.lo + p.x.hi), 0.5 * (p.y.lo + p.y.hi)}; }
+
+/// A walker whose straight way to its goal runs through a wall most likely starts on the
+/// wall's other side, outside the corridor, and never meets the robot: legal, but rarely meant.
+void warn_about_walkers_behind_walls(const sim::ScenarioSpec& spec, const std::string& path) {
+  const auto check = [&](const std::string& who, const Vec2& start, const Vec2& goal) {
+    for (std::size_t w = 0; w < spec.walls.size(); ++w) {
+      if (!segments_cross(spec.walls[w], {start, goal})) continue;
+      const Segment& s = spec.walls[w];
+      spdlog::warn(
+          "{}: {} starts behind a wall: the way from its start ({:g}, {:g}) to its goal ({:g}, {:g}) "
+          "crosses layout.walls[{}] [{:g}, {:g}, {:g}, {:g}]",
+          path, who, start.x(), start.y(), goal.x(), goal.y(), w, s.a.x(), s.a.y(), s.b.x(), s.b.y());
+      return;
+    }
+  };
+  for (std::size_t i = 0; i < spec.pedestrians.size(); ++i) {
+    check(fmt::format("pedestrians[{}]", i), centre(spec.pedestrians[i].start), centre(spec.pedestrians[i].goal));
+  }
+  for (std::size_t i = 0; i < spec.groups.size(); ++i) {
+    check(fmt::format("groups[{}]", i), centre(spec.groups[i].start), centre(spec.groups[i].goal));
+  }
+}
+
+/// Tables, figures and trajectory files are keyed by scenario name: a file of your own
+/// named like a built-in scenario would be mixed with it.
+void require_own_name(const sim::ScenarioSpec& spec, const std::string& path, const sim::ConfigPaths& paths) {
+  const std::vector<std::string> built_in = paths.scenario_names();
+  if (std::find(built_in.begin(), built_in.end(), spec.name) == built_in.end()) return;
+  const std::string theirs = paths.scenario(spec.name);
+  if (std::filesystem::equivalent(path, theirs)) return;
+  throw Error(path + ": name '" + spec.name + "' is the built-in scenario " + theirs +
+              "'s; give yours a name of its own (tables and trajectory files are keyed by it)");
+}
+
 /// Loads the scenario with full validation, checks its starts and runs the expert on the
 /// test seeds; prints one summary line, throws on the first problem.
 void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, const std::string& sim_config,
@@ -43,6 +83,8 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
   const std::string path = paths.scenario(scenario);
   sim::World world(sim::load_world_spec(paths, scenario, sim_config, platform));
   const sim::ScenarioSpec& spec = world.spec().scenario;
+  require_own_name(spec, path, paths);
+  warn_about_walkers_behind_walls(spec, path);
   std::vector<std::uint64_t> random_seeds;
   for (int k = 0; k < kRandomStarts; ++k) random_seeds.push_back(Rng::derive(kRandomBase, std::uint64_t(k)));
   require_valid_starts(world, spec.test_seeds, path);

@@ -119,23 +119,13 @@ void train_behavior_cloning(const TrainBcRequest& r) {
 }
 
 void add_train_bc_command(CLI::App& app, const GlobalOptions& global) {
-  struct Options {
-    TrainBcRequest request;
-    int threads = 0;
-  };
-  auto opts = std::make_shared<Options>();
+  auto request = std::make_shared<TrainBcRequest>();
   auto* cmd = app.add_subcommand("train-bc", learning_command_description("train-bc"));
-  cmd->add_option("--config", opts->request.config_path, "training preset name (configs/train/) or YAML file")
-      ->required();
-  cmd->add_option("--data", opts->request.data, "expert data set (.h5)")->required();
-  cmd->add_option("--out", opts->request.out, "run folder: metrics.csv, losses.png, checkpoints")->required();
-  auto* threads = cmd->add_option("--threads", opts->threads, "worker threads, 1 to 256 (default: the config's)");
-  cmd->add_flag("--resume", opts->request.resume, "continue the run in --out (it may be given more epochs)");
-  cmd->add_flag("--force", opts->request.force, "remove the run files in --out and start over");
-  cmd->callback([opts, threads, &global] {
-    TrainBcRequest r = opts->request;
+  add_training_options(*cmd, *request, "expert data set (.h5)", "run folder: metrics.csv, losses.png, checkpoints",
+                       "epochs");
+  cmd->callback([request, &global] {
+    TrainBcRequest r = *request;
     r.config_path = sim::ConfigPaths{global.configs_dir}.resolve("train", r.config_path);
-    if (threads->count() > 0) r.threads = opts->threads;
     train_behavior_cloning(r);
   });
 }
@@ -178,10 +168,9 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
                              m.latency_ms, m.latency_runs, threads, threads == 1 ? "" : "s");
     if (!opts->checkpoint.empty()) {
       const std::optional<sim::PlatformSpec> p = recorded_platform(opts->checkpoint);
-      std::cout << fmt::format("trained for     {}\n",
-                               p ? fmt::format("platform {} ({} m/s, camera {} m)", p->name, p->max_speed_mps,
-                                               p->camera.height_m)
-                                 : "a platform it does not record (an older socnav made it)");
+      std::cout << fmt::format("trained for     {}\n", p ? fmt::format("platform {} ({} m/s, camera {} m)", p->name,
+                                                                       p->max_speed_mps, p->camera.height_m)
+                                                         : "a platform it does not record (an older socnav made it)");
     }
   });
 }

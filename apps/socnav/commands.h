@@ -54,17 +54,18 @@ struct CollectRequest {
 
 /// The work behind `socnav collect` and `socnav train-bc`, which the demo runs too.
 void collect_dataset(const GlobalOptions& global, const CollectRequest& request);
-struct TrainBcRequest {
+/// What every training command is given: its preset, the expert data set, the run folder
+/// and what to do with a run already there.
+struct TrainingRequest {
   std::string config_path, data, out;
   bool resume = false;         ///< continue the run in `out`
   bool force = false;          ///< remove the run files in `out` and start over
   std::optional<int> threads;  ///< instead of the config's
 };
+using TrainBcRequest = TrainingRequest;
 void train_behavior_cloning(const TrainBcRequest& request);
-struct TrainGailRequest {
-  std::string config_path, bc, data, out;
-  bool resume = false, force = false;
-  std::optional<int> threads;
+struct TrainGailRequest : TrainingRequest {
+  std::string bc;  ///< the behavior-cloning checkpoint GAIL starts from
 };
 void train_gail(const GlobalOptions& global, const TrainGailRequest& request);
 

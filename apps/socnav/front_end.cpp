@@ -1,6 +1,7 @@
 #include "front_end.h"
 
 #include <sched.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -9,7 +10,6 @@
 #include <iostream>
 #include <optional>
 #include <stdexcept>
-#include <spdlog/spdlog.h>
 
 #include "socnav/core/error.h"
 #include "socnav/core/text.h"
@@ -92,8 +92,9 @@ bool report_command_word(const CLI::App& root, const std::vector<std::string>& a
 const std::vector<CommandSummary>& learning_commands() {
   // the one list: socnav's help and hand-off, and each command's own definition, read it
   static const std::vector<CommandSummary> commands{
-      {"demo", "a one-minute tour without GAIL: the expert on every scenario, a data set, behavior cloning, its "
-               "evaluation"},
+      {"demo",
+       "a one-minute tour without GAIL: the expert on every scenario, a data set, behavior cloning, its "
+       "evaluation"},
       {"train-bc", "behavior cloning of the generator from the expert data set"},
       {"train-gail", "GAIL from a behavior-cloning start: Wasserstein critic and TRPO"},
       {"pipeline", "the main job (make demo runs it): data set, BC, GAIL, evaluation and report page in one command"},
@@ -194,9 +195,22 @@ void warn_if_bound(const dist::Communicator& ranks, int threads, const std::stri
   if (sched_getaffinity(0, sizeof cores, &cores) != 0) return;
   const int usable = CPU_COUNT(&cores);
   if (usable >= threads) return;
-  spdlog::warn("{}: rank {} may use {} core{} for its {} threads (mpirun binds ranks to cores): start mpirun with "
-               "--bind-to none, or --map-by slot:PE={} to give each rank {} cores",
-               command, ranks.rank(), usable, usable == 1 ? "" : "s", threads, threads, threads);
+  spdlog::warn(
+      "{}: rank {} may use {} core{} for its {} threads (mpirun binds ranks to cores): start mpirun with "
+      "--bind-to none, or --map-by slot:PE={} to give each rank {} cores",
+      command, ranks.rank(), usable, usable == 1 ? "" : "s", threads, threads, threads);
+}
+
+void add_training_options(CLI::App& cmd, TrainingRequest& request, const std::string& data, const std::string& out,
+                          const std::string& resume_adds) {
+  cmd.add_option("--config", request.config_path, "training preset name (configs/train/) or YAML file")->required();
+  cmd.add_option("--data", request.data, data)->required();
+  cmd.add_option("--out", request.out, out)->required();
+  cmd.add_option_function<int>(
+      "--threads", [&request](int threads) { request.threads = threads; },
+      "worker threads, 1 to 256 (default: the config's)");
+  cmd.add_flag("--resume", request.resume, "continue the run in --out (it may be given more " + resume_adds + ")");
+  cmd.add_flag("--force", request.force, "remove the run files in --out and start over");
 }
 
 int exit_code_of(const std::function<int()>& work) {

@@ -26,7 +26,6 @@ bool is_learning_command(const std::string& name);
 /// A learning command's description from that list (a name not in it is a logic error).
 const char* learning_command_description(const std::string& name);
 
-
 /// The root of either executable: its description, `--configs` (accepted before or after
 /// the command) and `--version`. Call before adding the commands, which inherit the
 /// acceptance of root options after them.
@@ -54,6 +53,13 @@ int run_on_ranks(int* argc, char*** argv, GlobalOptions& global, const std::func
 /// `threads`: mpirun binds each rank to one core by default for 2 ranks (a socket for
 /// more), and a rank's threads then share that core.
 void warn_if_bound(const dist::Communicator& ranks, int threads, const std::string& command);
+
+/// The options train-bc and train-gail share, into `request`: --config (a preset name,
+/// which the command resolves), --data, --out, --threads, --resume, --force. `data` and
+/// `out` describe the data set and the run folder, `resume_adds` what a resumed run may be
+/// given more of ("epochs").
+void add_training_options(CLI::App& cmd, TrainingRequest& request, const std::string& data, const std::string& out,
+                          const std::string& resume_adds);
 
 /// Runs work and returns its exit code; an exception becomes one line on stderr and
 /// exit code 130 (socnav::Interrupted), 2 (socnav::Error) or 3 (anything else).

@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "socnav/core/clock.h"
 #include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
@@ -432,7 +433,7 @@ struct Writing {
       quotas.take(p, d);
       summary.pairs += d.take;
       ++summary.episodes;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double elapsed = seconds_since(start);
       if (options.on_progress) options.on_progress({summary.pairs, config.pairs, summary.episodes, elapsed});
       if (options.should_stop && options.should_stop()) return false;
     }
@@ -507,8 +508,7 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
           const std::int64_t from = (k - first) % size;
           return from == 0 ? queue.take() : get_episode(theirs[std::size_t(from)], k);
         };
-        go_on = Writing{c, setup, options, start, *writer, quotas, summary}.episodes(round, size, next) &&
-                !asked;
+        go_on = Writing{c, setup, options, start, *writer, quotas, summary}.episodes(round, size, next) && !asked;
       }
       if (!broadcast_value(ranks, go_on)) break;
     }
@@ -522,7 +522,7 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
   // sent once the file is finished, so no rank ends before it is
   unpack_summary(ranks.broadcast(ranks.is_root() ? pack_summary(summary) : dist::Bytes{}), summary);
   summary.ranks = ranks.size();
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.seconds = seconds_since(start);
   return summary;
 }
 
@@ -530,11 +530,11 @@ CollectConfig load_collect_config(const std::string& path) {
   const ConfigNode n = ConfigNode::load_file(path);
   CollectConfig c;
   c.source = read_file(path);
-  c.scenarios = n.texts("scenarios");
+  c.scenarios = n.references("scenarios");
   if (c.scenarios.empty()) n.fail("scenarios", "must list at least one scenario");
-  c.sim_config = n.text("sim_config", c.sim_config);
-  c.sensor_config = n.text("sensor_config", c.sensor_config);
-  c.platform = n.text("platform", c.platform);
+  c.sim_config = n.reference("sim_config", c.sim_config);
+  c.sensor_config = n.reference("sensor_config", c.sensor_config);
+  c.platform = n.reference("platform", c.platform);
   c.seed = std::uint64_t(n.integer("seed", 0, std::int64_t(1) << 62));
   c.pairs = n.integer("pairs", 1, 100000000);
   c.eval_pairs = n.integer("eval_pairs", 0, c.pairs - 1);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -129,7 +130,8 @@ YAML::Node required(const ConfigNode& self, const YAML::Node& node, const std::s
   for (const auto& entry : node) {
     const std::string present = entry.first.as<std::string>();
     if (known.count(present)) continue;
-    const bool unit_left_out = key.rfind(present + "_", 0) == 0 && key.find('_', present.size() + 1) == std::string::npos;
+    const bool unit_left_out =
+        key.rfind(present + "_", 0) == 0 && key.find('_', present.size() + 1) == std::string::npos;
     if (unit_left_out || nearest(present, {key}) == key) {
       self.fail(present, "is not a known key here (did you mean " + key + "?)");
     }
@@ -289,6 +291,78 @@ std::vector<std::string> ConfigNode::texts(const std::string& key) const {
   return out;
 }
 
+namespace {
+
+/// `value` taken relative to the folder of `file`, when it is a relative path and the node
+/// came from a file (not from text given in a test or built in).
+std::string relative_to_file(const std::string& value, const std::string& file) {
+  namespace fs = std::filesystem;
+  if (!is_file_reference(value) || fs::path(value).is_absolute() || !fs::is_regular_file(file)) return value;
+  return (fs::path(file).parent_path() / value).lexically_normal().string();
+}
+
+}  // namespace
+
+bool is_file_reference(const std::string& name_or_path) {
+  const std::string ext = std::filesystem::path(name_or_path).extension().string();
+  return name_or_path.find('/') != std::string::npos || ext == ".yaml" || ext == ".yml";
+}
+
+std::string ConfigNode::reference(const std::string& key) const { return relative_to_file(text(key), file()); }
+
+std::string ConfigNode::reference(const std::string& key, const std::string& fallback) const {
+  return has(key) ? reference(key) : fallback;
+}
+
+std::vector<std::string> ConfigNode::references(const std::string& key) const {
+  std::vector<std::string> out = texts(key);
+  for (std::string& v : out) v = relative_to_file(v, file());
+  return out;
+}
+
+std::vector<std::string> ConfigNode::one_or_more_references(const std::string& key) const {
+  std::vector<std::string> out = one_or_more_texts(key);
+  for (std::string& v : out) v = relative_to_file(v, file());
+  return out;
+}
+
+namespace {
+
+void collect_references(const YAML::Node& node, const std::string& file, std::vector<std::string>& found) {
+  if (node.IsMap()) {
+    for (const auto& entry : node) collect_references(entry.second, file, found);
+  } else if (node.IsSequence()) {
+    for (const auto& element : node) collect_references(element, file, found);
+  } else if (node.IsScalar()) {
+    const std::string path = relative_to_file(node.Scalar(), file);
+    if (!is_file_reference(node.Scalar()) || !std::filesystem::is_regular_file(path)) return;
+    if (std::find(found.begin(), found.end(), path) != found.end()) return;
+    found.push_back(path);
+    const std::string ext = std::filesystem::path(path).extension().string();
+    if (ext != ".yaml" && ext != ".yml") return;
+    try {
+      collect_references(YAML::Load(read_file(path)), path, found);
+    } catch (const YAML::Exception&) {
+      // not YAML after all: its bytes are in the fingerprint, there is nothing to follow
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> referenced_files(const std::string& path) {
+  // the file itself counts as seen, so that a file naming it back ends the walk
+  const std::string self = std::filesystem::path(path).lexically_normal().string();
+  std::vector<std::string> found{self};
+  try {
+    collect_references(YAML::Load(read_file(path)), path, found);
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": not readable YAML (" + e.msg + ")");
+  }
+  found.erase(found.begin());
+  return found;
+}
+
 std::vector<std::string> ConfigNode::one_or_more_texts(const std::string& key) const {
   const YAML::Node value = required(*this, impl_->node, key, *impl_->read_keys);
   if (!value.IsSequence()) return {text(key)};
@@ -401,6 +475,18 @@ YamlDifference yaml_difference(const std::string& first, const std::string& seco
     // not YAML after all: only identical texts are the same
     return first == second ? YamlDifference{} : YamlDifference{true, "", first, second};
   }
+}
+
+void require_resumable_config(const std::string& checkpoint, const std::string& stored, const std::string& given,
+                              const std::vector<std::string>& may_change) {
+  const YamlDifference d = yaml_difference(stored, given, may_change);
+  if (!d.differs) return;
+  std::string keys;
+  for (std::size_t i = 0; i < may_change.size(); ++i) {
+    keys += (i == 0 ? "" : i + 1 == may_change.size() ? " and " : ", ") + may_change[i];
+  }
+  throw Error(checkpoint + ": the run was made with another config (" + d.key + ": " + d.first + " there, " + d.second +
+              " now); only " + keys + " may change on --resume");
 }
 
 }  // namespace socnav

@@ -121,6 +121,24 @@ std::string list_folder(const std::string& path) {
   return out;
 }
 
+void prepare_run_folder(const std::string& dir, const std::vector<std::string>& run_files, bool resume, bool force) {
+  const bool checkpoint = fs::exists(fs::path(dir) / "last.pt");
+  if (resume) {
+    if (checkpoint) return;
+    throw Error(dir + (run_files.empty() ? ": has no run to resume (no last.pt)"
+                                         : ": the run there stopped before its first checkpoint (no last.pt): add "
+                                           "--force instead of --resume to start it over"));
+  }
+  if (run_files.empty()) return;
+  if (!force) {
+    throw Error(dir + " already holds a run (" + list_folder(dir) + "): " +
+                (checkpoint ? "add --resume to continue it, --force to start over"
+                            : "it stopped before its first checkpoint; add --force to start over") +
+                ", or choose another --out");
+  }
+  for (const std::string& f : run_files) fs::remove_all(f);
+}
+
 void check_input_file(const std::string& path, const std::string& what) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not " + what);

@@ -16,10 +16,10 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
   c.threads = int(n.integer("threads", 1, 256));
   if (n.has("world")) {
     const ConfigNode w = n.child("world");
-    c.scenarios = w.texts("scenarios");
-    c.sim_config = w.text("sim", c.sim_config);
-    c.sensor_config = w.text("sensors", c.sensor_config);
-    c.platform = w.text("platform", c.platform);
+    c.scenarios = w.references("scenarios");
+    c.sim_config = w.reference("sim", c.sim_config);
+    c.sensor_config = w.reference("sensors", c.sensor_config);
+    c.platform = w.reference("platform", c.platform);
     w.reject_unknown_keys();
   }
   const ConfigNode s = n.child("sampling");

@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include "socnav/core/clock.h"
 #include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
@@ -32,10 +33,8 @@ namespace socnav::gail {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // independent streams of the run's seed
 constexpr std::uint64_t kSamplingStream = 0x6a110001;
@@ -133,8 +132,8 @@ std::vector<rollout::EpisodeRequest> held_out_requests(const std::vector<sim::Wo
 
 /// Algorithm 1's draws for one iteration: scenario simulations at random, episodes from
 /// each; no seed is a test seed or a held-out one.
-std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::WorldSpec>& worlds,
-                                                       const GailConfig& c, int iteration,
+std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::WorldSpec>& worlds, const GailConfig& c,
+                                                       int iteration,
                                                        const std::vector<rollout::EpisodeRequest>& held_out) {
   Rng rng(Rng::derive(Rng::derive(c.seed, kSamplingStream), std::uint64_t(iteration)));
   auto taken = [&](std::size_t w, std::uint64_t s) {
@@ -195,7 +194,8 @@ double finite_mean(const std::vector<double>& v) {
 /// Control steps of the fixed horizon of each world.
 std::vector<int> horizon_steps(const std::vector<sim::WorldSpec>& worlds) {
   std::vector<int> h;
-  for (const sim::WorldSpec& w : worlds) h.push_back(std::max(1, int(std::lround(sim::episode_timeout_s(w) / w.sim.control_dt_s))));
+  for (const sim::WorldSpec& w : worlds)
+    h.push_back(std::max(1, int(std::lround(sim::episode_timeout_s(w) / w.sim.control_dt_s))));
   return h;
 }
 
@@ -214,10 +214,10 @@ torch::Tensor to_tensor(const std::vector<double>& v) {
   return torch::tensor(std::vector<float>(v.begin(), v.end()), torch::kFloat32);
 }
 
-std::vector<fs::path> run_files_in(const std::string& dir) {
-  std::vector<fs::path> found;
+std::vector<std::string> run_files_in(const std::string& dir) {
+  std::vector<std::string> found;
   for (const std::string& f : gail_run_files()) {
-    if (fs::exists(fs::path(dir) / f)) found.push_back(fs::path(dir) / f);
+    if (fs::exists(fs::path(dir) / f)) found.push_back((fs::path(dir) / f).string());
   }
   return found;
 }
@@ -285,11 +285,13 @@ Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::Senso
   }
   const std::int64_t n = std::int64_t(desired.size() / 2);
   const auto image = [&](std::vector<float>& v) {
-    return torch::from_blob(v.data(), {n, 1, sensors.camera.height_px, sensors.camera.width_px}, torch::kFloat32).clone();
+    return torch::from_blob(v.data(), {n, 1, sensors.camera.height_px, sensors.camera.width_px}, torch::kFloat32)
+        .clone();
   };
   const torch::Tensor force = torch::from_blob(desired.data(), {n, 2}, torch::kFloat32).clone();
   const torch::Tensor full = force / force.norm(2, 1, true).clamp_min(1e-6);
-  return {{image(with_depth), force, full}, {image(without_depth), force, full}, {image(without_depth), force, 0.5 * full}};
+  return {
+      {image(with_depth), force, full}, {image(without_depth), force, full}, {image(without_depth), force, 0.5 * full}};
 }
 
 }  // namespace
@@ -362,17 +364,7 @@ class Run {
                                          Rng::derive(c.seed, kValueInitStream))),
         value_optimizer_(value_->parameters(), torch::optim::AdamOptions(c.value.learning_rate)),
         value_gradient_(value_.ptr(), c.threads, c.value.chunk_size, ranks),
-        trpo_(learn::GaussianPolicy{policy_.ptr(),
-                                    [this](torch::nn::Module& m, const torch::Tensor& rows) {
-                                      auto& g = dynamic_cast<learn::GeneratorImpl&>(m);
-                                      const torch::Tensor image = current_->policy_image.index_select(0, rows);
-                                      const torch::Tensor desired =
-                                          current_->steps.pairs.desired_force.index_select(0, rows);
-                                      return config_.train_trunk ? g.forward(image, desired).action_mean
-                                                                 : g.action_mean_of_trunk(image, desired);
-                                    },
-                                    "log_std", frozen_prefixes(c)},
-              c.trpo, c.threads, ranks) {
+        trpo_(learn::GaussianPolicy{policy_.ptr(), "log_std", frozen_prefixes(c)}, c.trpo, c.threads, ranks) {
     if (c.horizon_s > 0) {
       for (sim::WorldSpec& w : worlds_) w.scenario.timeout_s = c.horizon_s;
     }
@@ -420,18 +412,16 @@ class Run {
     EpisodeCounts counts;
     for (const auto& r : *results) counts.add(r.trajectory.summary);
     IterationSamples samples;
-    samples.steps = gather_samples(*results, horizon_, inputs_.sensors.camera.height_px,
-                                   inputs_.sensors.camera.width_px);
+    samples.steps =
+        gather_samples(*results, horizon_, inputs_.sensors.camera.height_px, inputs_.sensors.camera.width_px);
     m.sampling_s = seconds_since(start);
     m.sampling_communication_s = communication_s() - communication_before;
 
     auto t = Clock::now();
     prepare_inputs(samples);
     m.features_s = seconds_since(t);
-    current_ = &samples;
     const std::vector<double> costs = judge(samples, iteration, m);
     update(samples, costs, iteration, m);
-    current_ = nullptr;
     m.update_communication_s = communication_s() - communication_before - m.sampling_communication_s;
 
     m.episodes = counts.episodes;
@@ -461,7 +451,8 @@ class Run {
       per_world[r.request.world].add(r.trajectory.summary);
     }
     std::vector<double> min_dist, travel;
-    for (const EpisodeCounts& w : per_world) min_dist.push_back(w.mean_min_dist()), travel.push_back(w.mean_travel_time());
+    for (const EpisodeCounts& w : per_world)
+      min_dist.push_back(w.mean_min_dist()), travel.push_back(w.mean_travel_time());
     if (reference_min_dist_.empty()) reference_min_dist_ = min_dist, reference_travel_ = travel;
     m.eval_success_rate = all.rate(all.successes);
     m.eval_collision_rate = all.rate(all.collisions);
@@ -561,7 +552,14 @@ class Run {
                                                   config_.cost.gamma, config_.cost.lambda);
     auto t = Clock::now();
     m.anchor_weight = config_.anchor_weight * std::pow(config_.anchor_decay, double(iteration - 1));
-    learn::TrpoBatch batch{samples.steps.drawn_action, to_tensor(standardized(adv.advantages)), {}};
+    learn::TrpoBatch batch{samples.steps.drawn_action, to_tensor(standardized(adv.advantages)),
+                           [&](torch::nn::Module& replica, const torch::Tensor& rows) {
+                             auto& g = dynamic_cast<learn::GeneratorImpl&>(replica);
+                             const torch::Tensor image = samples.policy_image.index_select(0, rows);
+                             const torch::Tensor desired = samples.steps.pairs.desired_force.index_select(0, rows);
+                             return config_.train_trunk ? g.forward(image, desired).action_mean
+                                                        : g.action_mean_of_trunk(image, desired);
+                           }};
     if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(samples, iteration, m.anchor_weight);
     const learn::TrpoStats ts = trpo_.step(batch);
     m.trpo_s = seconds_since(t);
@@ -586,7 +584,8 @@ class Run {
     ro.keep_steps = true;
     ro.should_stop = should_stop;
     ro.ranks = ranks_;
-    std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds_, inputs_.sensors, *sampler, requests, ro);
+    std::vector<rollout::EpisodeResult> results =
+        rollout::run_rollouts(worlds_, inputs_.sensors, *sampler, requests, ro);
     if (results.size() < requests.size()) return std::nullopt;
     return results;
   }
@@ -600,7 +599,6 @@ class Run {
     s.value_image = value_reads_features() ? features : s.steps.pairs.image;
     s.policy_image = config_.train_trunk ? s.steps.pairs.image : features;
   }
-
 
   double train_critic(const learn::PairTensors& policy_pairs, int iteration) {
     const learn::CriticConfig& k = config_.critic;
@@ -633,7 +631,7 @@ class Run {
   /// iteration's states (a restoring force, 0 at the start), or the expert's labels on its
   /// training pairs (DAPG's behavior-cloning term).
   std::function<torch::Tensor(torch::nn::Module&)> anchor_objective(const IterationSamples& s, int iteration,
-                                                                     double weight) {
+                                                                    double weight) {
     const bool to_bc = config_.anchor_to_bc_start;
     const std::int64_t n = to_bc ? s.steps.pairs.size() : expert_.pairs.size();
     Rng rng(Rng::derive(Rng::derive(config_.seed, kAnchorStream), std::uint64_t(iteration)));
@@ -641,9 +639,12 @@ class Run {
     for (auto& i : rows) i = std::int64_t(rng.below(std::uint64_t(n)));
     const torch::Tensor index = torch::tensor(rows);
     const bool whole = config_.train_trunk;
-    const torch::Tensor image =
-        (to_bc ? s.policy_image : whole ? expert_.pairs.image : expert_features_).index_select(0, index);
-    const torch::Tensor desired = (to_bc ? s.steps.pairs.desired_force : expert_.pairs.desired_force).index_select(0, index);
+    const torch::Tensor image = (to_bc   ? s.policy_image
+                                 : whole ? expert_.pairs.image
+                                         : expert_features_)
+                                    .index_select(0, index);
+    const torch::Tensor desired =
+        (to_bc ? s.steps.pairs.desired_force : expert_.pairs.desired_force).index_select(0, index);
     const auto action_mean = [whole](learn::GeneratorImpl& g, const torch::Tensor& x, const torch::Tensor& d) {
       return whole ? g.forward(x, d).action_mean : g.action_mean_of_trunk(x, d);
     };
@@ -689,7 +690,8 @@ class Run {
       for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.below(i)]);
       for (std::int64_t first = 0; first < n; first += v.batch_size) {
         const std::int64_t count = std::min<std::int64_t>(v.batch_size, n - first);
-        const torch::Tensor rows = torch::tensor(std::vector<std::int64_t>(order.begin() + first, order.begin() + first + count));
+        const torch::Tensor rows =
+            torch::tensor(std::vector<std::int64_t>(order.begin() + first, order.begin() + first + count));
         const torch::Tensor image = s.value_image.index_select(0, rows);
         const torch::Tensor desired = s.steps.pairs.desired_force.index_select(0, rows);
         const torch::Tensor extra = s.steps.value_inputs.index_select(0, rows);
@@ -730,7 +732,6 @@ class Run {
   Probe probe_;
   /// The BC start's held-out means per world: the ratios' reference.
   std::vector<double> reference_min_dist_, reference_travel_;
-  const IterationSamples* current_ = nullptr;
 };
 
 /// A file of rank 0 on every rank: the others receive its bytes into a temporary file
@@ -771,7 +772,8 @@ void check_inputs(const GailConfig& c, const GailInputs& in, const learn::Expert
   const auto& cam = in.sensors.camera;
   const learn::CheckpointMeta bc = learn::read_checkpoint_meta(in.bc_checkpoint);
   if (!bc.platform.empty()) {
-    const sim::PlatformSpec trained = sim::parse_platform(ConfigNode::parse(bc.platform, in.bc_checkpoint + " (platform)"));
+    const sim::PlatformSpec trained =
+        sim::parse_platform(ConfigNode::parse(bc.platform, in.bc_checkpoint + " (platform)"));
     for (const sim::WorldSpec& w : in.worlds) {
       if (sim::platform_yaml(w.platform) != sim::platform_yaml(trained)) {
         throw Error("train-gail: " + w.scenario.name + " would run platform " + w.platform.name + " but " +
@@ -791,7 +793,8 @@ void check_inputs(const GailConfig& c, const GailInputs& in, const learn::Expert
                 std::to_string(expert.height_px) + " depth frames but the camera renders " +
                 std::to_string(cam.width_px) + " x " + std::to_string(cam.height_px));
   }
-  if (c.evaluate_every < 1 || c.checkpoint_every < 1) throw Error("train-gail: evaluate_every and checkpoint_every must be positive");
+  if (c.evaluate_every < 1 || c.checkpoint_every < 1)
+    throw Error("train-gail: evaluate_every and checkpoint_every must be positive");
 }
 
 std::string evaluated_checkpoint(const std::string& out_dir, int iteration) {
@@ -829,35 +832,11 @@ void write_gail_metrics_csv(const std::string& path, const std::vector<Iteration
   write_file_atomically(path, out.str());
 }
 
-GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const std::string& out_dir,
-                       const GailOptions& options) {
-  const dist::Communicator* ranks = options.ranks;
-  const bool root = ranks == nullptr || ranks->is_root();
-  const std::string last = out_dir + "/last.pt", best = out_dir + "/best.pt";
-  // the run folder is rank 0's: the other ranks may be on hosts that do not see it
-  std::optional<OutputLock> lock;
-  if (root) {
-    check_output_folder(out_dir);
-    lock.emplace(out_dir, OutputLock::Target::Folder);
-    const std::vector<fs::path> existing = run_files_in(out_dir);
-    if (!existing.empty() && !options.resume) {
-      if (!options.force) {
-        throw Error(out_dir + " holds a GAIL run (" + list_folder(out_dir) +
-                    "): add --resume to continue it or --force to start over");
-      }
-      for (const fs::path& p : existing) fs::remove_all(p);
-    }
-    if (options.resume && !fs::exists(last)) throw Error(last + ": no run to resume (no last.pt)");
-  }
+namespace {
 
-  learn::use_single_threaded_kernels();
-  check_input_file(inputs.bc_checkpoint, "the behavior-cloning checkpoint");
-  learn::ExpertPairs expert = learn::load_expert_pairs(inputs.data);
-  check_inputs(config, inputs, expert);
-  learn::ExpertPairs held_out = load_held_out_pairs(inputs.data);
-  Run run(config, inputs, std::move(expert), std::move(held_out), ranks);
-
-  GailSummary summary;
+/// What every checkpoint of the run records: the config, the data, and the robot and
+/// sensors of the BC start (which GAIL keeps).
+learn::CheckpointMeta run_meta(const GailConfig& config, const GailInputs& inputs, Run& run) {
   learn::CheckpointMeta meta;
   meta.kind = "gail";
   meta.config = config.source;
@@ -866,53 +845,122 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
   meta.platform = start_meta.platform;
   meta.sensor_config = start_meta.sensor_config;
   meta.model = run.policy()->config();
-  // the BC start is the one to beat and the reference of the ratios: iteration 0 of the
-  // held-out evaluation (deterministic, so a resumed run measures it again alike)
+  return meta;
+}
+
+/// Iteration 0: the BC start's held-out evaluation, the one to beat and the reference of
+/// the ratios (deterministic, so a resumed run measures it again alike).
+IterationMetrics bc_start_row(Run& run) {
   IterationMetrics start;
   start.wasserstein = start.critic_score = start.mean_cost = start.kl = start.entropy = start.surrogate_gain = kNaN;
   start.success_rate = start.collision_rate = start.timeout_rate = start.mean_min_dist_m = kNaN;
   start.critic_auc = start.depth_sensitivity = start.action_sensitivity = start.anchor_weight = kNaN;
   run.evaluate(start);
-  int done = 0;
-  if (options.resume) {
-    const SharedFile shared(ranks, last);
-    const learn::CheckpointMeta stored = run.load(shared.path());
-    if (stored.data_fingerprint != meta.data_fingerprint) {
-      throw Error(last + ": was trained on another data set (fingerprint " + stored.data_fingerprint + ", " +
-                  inputs.data + " has " + meta.data_fingerprint + "); cannot resume");
-    }
-    const YamlDifference d = yaml_difference(stored.config, config.source, {"iterations", "threads"});
-    if (d.differs) {
-      throw Error(last + ": the run was made with another config (" + d.key + ": " + d.first + " there, " + d.second +
-                  " now); only iterations and threads may change on --resume");
-    }
-    done = int(stored.epoch);
-    for (const auto& row : stored.history) summary.history.push_back(from_row(row));
-    summary.best_iteration = int(stored.best_epoch);
-    summary.best_score = stored.best_eval;
-  }
-  if (options.on_start) options.on_start({run.expert_pairs(), done});
-  if (root) write_file_atomically(out_dir + "/config.yaml", config.source);
+  return start;
+}
 
-  auto save_last = [&](int iterations_done) {
-    meta.epoch = iterations_done;
-    meta.history.clear();
-    for (const IterationMetrics& m : summary.history) meta.history.push_back(to_row(m));
-    meta.best_eval = summary.best_score;
-    meta.best_epoch = summary.best_iteration;
-    if (root) run.save(last, meta, true);
-  };
-  if (done == 0) {
-    run.set_initial_std();
+/// Loads `last` into the run after checking it is this run's; returns the iterations done.
+int restore(Run& run, const std::string& last, const learn::CheckpointMeta& meta, const GailConfig& config,
+            const GailInputs& inputs, const dist::Communicator* ranks, GailSummary& summary) {
+  const SharedFile shared(ranks, last);
+  const learn::CheckpointMeta stored = run.load(shared.path());
+  if (stored.data_fingerprint != meta.data_fingerprint) {
+    throw Error(last + ": was trained on another data set (fingerprint " + stored.data_fingerprint + ", " +
+                inputs.data + " has " + meta.data_fingerprint + "); cannot resume");
+  }
+  require_resumable_config(last, stored.config, config.source, {"iterations", "threads"});
+  for (const auto& row : stored.history) summary.history.push_back(from_row(row));
+  summary.best_iteration = int(stored.best_epoch);
+  summary.best_score = stored.best_eval;
+  return int(stored.epoch);
+}
+
+/// The files of the run folder, written by rank 0 only.
+class RunFiles {
+ public:
+  RunFiles(const std::string& out_dir, Run& run, learn::CheckpointMeta& meta, bool root)
+      : out_dir_(out_dir), run_(run), meta_(meta), root_(root) {}
+
+  /// last.pt: everything a resume needs.
+  void save_last(int iterations_done, const GailSummary& summary) {
+    meta_.epoch = iterations_done;
+    meta_.history.clear();
+    for (const IterationMetrics& m : summary.history) meta_.history.push_back(to_row(m));
+    meta_.best_eval = summary.best_score;
+    meta_.best_epoch = summary.best_iteration;
+    if (root_) run_.save(out_dir_ + "/last.pt", meta_, true);
+  }
+  /// The BC start as best.pt, until an iteration beats it.
+  void start(GailSummary& summary, const IterationMetrics& start) {
     summary.history.push_back(start);
     summary.best_iteration = 0;
     summary.best_score = start.eval_score;
-    meta.best_eval = start.eval_score;
-    if (root) {
-      run.save(best, meta, false);
-      write_gail_metrics_csv(out_dir + "/metrics.csv", summary.history);
-    }
+    meta_.best_eval = start.eval_score;
+    if (!root_) return;
+    run_.save(out_dir_ + "/best.pt", meta_, false);
+    metrics(summary);
   }
+  /// Keeps every evaluated policy (to choose from by another rule than best.pt's) and a
+  /// new best.
+  void evaluated(int iteration, const IterationMetrics& m, GailSummary& summary) {
+    if (root_) {
+      learn::CheckpointMeta at = meta_;
+      at.epoch = iteration;
+      fs::create_directories(out_dir_ + "/evaluated");
+      run_.save(evaluated_checkpoint(out_dir_, iteration), at, false);
+    }
+    if (!(m.eval_score > summary.best_score)) return;
+    summary.best_score = m.eval_score;
+    summary.best_iteration = iteration;
+    meta_.best_eval = m.eval_score;
+    meta_.best_epoch = iteration;
+    meta_.epoch = iteration;
+    if (root_) run_.save(out_dir_ + "/best.pt", meta_, false);
+  }
+  void metrics(const GailSummary& summary) {
+    if (root_) write_gail_metrics_csv(out_dir_ + "/metrics.csv", summary.history);
+  }
+
+ private:
+  std::string out_dir_;
+  Run& run_;
+  learn::CheckpointMeta& meta_;
+  bool root_;
+};
+
+}  // namespace
+
+GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const std::string& out_dir,
+                       const GailOptions& options) {
+  const dist::Communicator* ranks = options.ranks;
+  const bool root = ranks == nullptr || ranks->is_root();
+  // the run folder is rank 0's: the other ranks may be on hosts that do not see it
+  std::optional<OutputLock> lock;
+  if (root) {
+    check_output_folder(out_dir);
+    lock.emplace(out_dir, OutputLock::Target::Folder);
+    prepare_run_folder(out_dir, run_files_in(out_dir), options.resume, options.force);
+  }
+
+  learn::use_single_threaded_kernels();
+  check_input_file(inputs.bc_checkpoint, "the behavior-cloning checkpoint");
+  learn::ExpertPairs expert = learn::load_expert_pairs(inputs.data);
+  check_inputs(config, inputs, expert);
+  learn::ExpertPairs held_out = load_held_out_pairs(inputs.data);
+  Run run(config, inputs, std::move(expert), std::move(held_out), ranks);
+  learn::CheckpointMeta meta = run_meta(config, inputs, run);
+  RunFiles files(out_dir, run, meta, root);
+
+  GailSummary summary;
+  const IterationMetrics start = bc_start_row(run);
+  int done = options.resume ? restore(run, out_dir + "/last.pt", meta, config, inputs, ranks, summary) : 0;
+  if (options.on_start) options.on_start({run.expert_pairs(), done});
+  if (root) write_file_atomically(out_dir + "/config.yaml", config.source);
+  if (done == 0) {
+    run.set_initial_std();
+    files.start(summary, start);
+  }
+
   const auto started = Clock::now();
   int ran = 0;
   bool stopped = false;
@@ -924,29 +972,15 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
     }
     if (it % config.evaluate_every == 0 || it == config.iterations) {
       run.evaluate(*m);
-      if (root) {
-        // every evaluated policy stays, to choose from by another rule than best.pt's
-        learn::CheckpointMeta at = meta;
-        at.epoch = it;
-        fs::create_directories(out_dir + "/evaluated");
-        run.save(evaluated_checkpoint(out_dir, it), at, false);
-      }
-      if (m->eval_score > summary.best_score) {
-        summary.best_score = m->eval_score;
-        summary.best_iteration = it;
-        meta.best_eval = m->eval_score;
-        meta.best_epoch = it;
-        meta.epoch = it;
-        if (root) run.save(best, meta, false);
-      }
+      files.evaluated(it, *m, summary);
     }
     summary.history.push_back(*m);
     done = it;
     ++ran;
-    if (root) write_gail_metrics_csv(out_dir + "/metrics.csv", summary.history);
+    files.metrics(summary);
     bool stop = options.should_stop && options.should_stop();
     if (ranks != nullptr) stop = ranks->any(stop);
-    if (it % config.checkpoint_every == 0 || it == config.iterations || stop) save_last(it);
+    if (it % config.checkpoint_every == 0 || it == config.iterations || stop) files.save_last(it, summary);
     if (options.on_iteration) {
       options.on_iteration(summary.history, seconds_since(started) / ran * (config.iterations - it));
     }
@@ -955,7 +989,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
       break;
     }
   }
-  if (stopped) save_last(done);
+  if (stopped) files.save_last(done, summary);
   summary.iterations_done = done;
   summary.complete = done >= config.iterations;
   return summary;

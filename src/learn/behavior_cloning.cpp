@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "batch_stream.h"
+#include "socnav/core/clock.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
@@ -21,11 +22,9 @@ namespace socnav::learn {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// Per-batch losses of one pass: rows of (action, social force, total).
 using PassLosses = std::vector<std::vector<double>>;
@@ -106,8 +105,8 @@ std::string number_text(double v) {
   return text;
 }
 
-std::vector<fs::path> run_files_in(const std::string& dir) {
-  std::vector<fs::path> found;
+std::vector<std::string> run_files_in(const std::string& dir) {
+  std::vector<std::string> found;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return found;
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
@@ -115,24 +114,9 @@ std::vector<fs::path> run_files_in(const std::string& dir) {
     const bool epoch_file = name.rfind("epoch_", 0) == 0 && e.path().extension() == ".pt";
     bool run_file = epoch_file;
     for (const std::string& f : bc_run_files()) run_file = run_file || name == f;
-    if (run_file) found.push_back(e.path());
+    if (run_file) found.push_back(e.path().string());
   }
   return found;
-}
-
-/// Refuses a folder that holds another run unless asked to continue it or to start over.
-void prepare_folder(const std::string& dir, const BcOptions& o) {
-  const std::vector<fs::path> files = run_files_in(dir);
-  if (o.resume) {
-    if (!fs::exists(dir + "/last.pt")) throw Error(dir + ": has no run to resume (no last.pt)");
-    return;
-  }
-  if (files.empty()) return;
-  if (!o.force) {
-    throw Error(dir + " already holds a run (" + list_folder(dir) +
-                "): add --resume to continue it, --force to start over, or choose another --out");
-  }
-  for (const fs::path& f : files) fs::remove(f);
 }
 
 /// One training run: the data, the trainer and where things go.
@@ -188,8 +172,7 @@ struct Run {
   /// losses of the batches done in the next.
   int restore(PassLosses& partial) {
     const CheckpointMeta meta = load_checkpoint(last, trainer.model, &trainer.optimizer);
-    check_resumable(parse_bc_config(meta.config, last + " (the run's config)"), config, int(meta.epoch),
-                    meta.batch > 0);
+    check_resumable(last, meta.config, text, config.epochs, int(meta.epoch), meta.batch > 0);
     if (meta.data_fingerprint != fingerprint) {
       throw Error(last + ": was trained on another data set (fingerprint " + meta.data_fingerprint + ", " + data_path +
                   " has " + fingerprint + "); cannot resume");
@@ -344,7 +327,7 @@ BcSummary train_bc(const BcConfig& config, const std::string& data_path, const s
   }
   check_output_folder(out_dir);
   const OutputLock lock(out_dir, OutputLock::Target::Folder);
-  prepare_folder(out_dir, options);
+  prepare_run_folder(out_dir, run_files_in(out_dir), options.resume, options.force);
   Run run(config, data_path, out_dir);
   PassLosses losses;
   const int start = options.resume ? run.restore(losses) : 0;
@@ -417,33 +400,13 @@ std::string bc_config_yaml(const BcConfig& c) {
   return y.str();
 }
 
-void check_resumable(const BcConfig& run, const BcConfig& given, int epochs_done, bool mid_epoch) {
-  // every value that changes the result; threads and checkpoint_every_epochs do not
-  const std::vector<std::tuple<const char*, double, double>> values{
-      {"model.stem_channels", run.model.stem_channels, given.model.stem_channels},
-      {"model.stream_channels", run.model.stream_channels, given.model.stream_channels},
-      {"model.hidden", run.model.hidden, given.model.hidden},
-      {"model.initial_log_std", run.model.initial_log_std, given.model.initial_log_std},
-      {"optimizer.learning_rate", run.learning_rate, given.learning_rate},
-      {"optimizer.rmsprop_alpha", run.rmsprop_alpha, given.rmsprop_alpha},
-      {"optimizer.decay_every_epochs", run.decay_every_epochs, given.decay_every_epochs},
-      {"optimizer.decay_factor", run.decay_factor, given.decay_factor},
-      {"loss.action_weight", run.action_weight, given.action_weight},
-      {"loss.social_force_weight", run.social_force_weight, given.social_force_weight},
-      {"batch_size", run.batch_size, given.batch_size},
-      {"seed", double(run.seed), double(given.seed)},
-      {"chunk_size", run.chunk_size, given.chunk_size},
-      {"shuffle_buffer", run.shuffle_buffer, given.shuffle_buffer},
-  };
-  for (const auto& [key, a, b] : values) {
-    if (a != b) {
-      throw Error(std::string("cannot resume: ") + key + " is " + number_text(a) + " in the run but " + number_text(b) +
-                  " in the given config");
-    }
-  }
+void check_resumable(const std::string& checkpoint, const std::string& run_config, const std::string& given_config,
+                     int given_epochs, int epochs_done, bool mid_epoch) {
+  require_resumable_config(checkpoint, run_config, given_config, {"epochs", "threads", "checkpoint_every_epochs"});
   const int needed = epochs_done + (mid_epoch ? 1 : 0);
-  if (given.epochs < needed) {
-    throw Error("cannot resume: epochs is " + std::to_string(given.epochs) + " in the given config, but the run " +
+  if (given_epochs < needed) {
+    throw Error(checkpoint + ": cannot resume: epochs is " + std::to_string(given_epochs) +
+                " in the given config, but the run " +
                 (mid_epoch ? "is in epoch " + std::to_string(needed) : "has done " + std::to_string(epochs_done)) +
                 " already");
   }

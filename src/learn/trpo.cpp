@@ -4,15 +4,15 @@
 #include <cmath>
 #include <limits>
 
-#include "socnav/core/error.h"
 #include "chunk_ranks.h"
+#include "socnav/core/clock.h"
+#include "socnav/core/error.h"
 #include "socnav/learn/chunked_gradient.h"
 
 namespace socnav::learn {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using Clock = SteadyClock;
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
@@ -184,7 +184,7 @@ struct Trpo::Impl {
       FvpChunk& chunk = fvp_chunks[std::size_t(c)];
       const std::int64_t first = std::int64_t(c) * size;
       const torch::Tensor rows = sub.narrow(0, first, std::min(size, fvp_n - first));
-      chunk.mean = policy.mean(*chunk.replica, rows);
+      chunk.mean = batch.mean(*chunk.replica, rows);
       chunk.u = torch::zeros_like(chunk.mean, torch::requires_grad());
       const std::vector<torch::Tensor> params = optimised(*chunk.replica);
       const auto jtu = torch::autograd::grad({chunk.mean}, params, {chunk.u}, true, true, true);
@@ -222,11 +222,12 @@ void Trpo::prepare(const TrpoBatch& batch) {
   m.batch = batch;
   m.n = batch.actions.size(0);
   if (m.n < 1 || batch.advantages.size(0) != m.n) throw Error("TRPO: a batch needs as many advantages as actions");
+  if (!batch.mean) throw Error("TRPO: a batch needs the policy's mean function of its observations");
   m.sync_replicas();
   std::vector<torch::Tensor> means;
-  for (auto& chunk : m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows) {
+  for (auto& chunk : m.for_chunks(m.n, [&](torch::nn::Module&replica, const torch::Tensor&rows) {
          torch::NoGradGuard no_grad;
-         return std::vector<torch::Tensor>{m.policy.mean(replica, rows)};
+         return std::vector<torch::Tensor>{m.batch.mean(replica, rows)};
        })) {
     means.push_back(chunk.at(0));
   }
@@ -246,8 +247,9 @@ torch::Tensor Trpo::surrogate_gradient() {
   m.sync_replicas();
   const auto flat = m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows) {
     const torch::AutoGradMode grad(true);
-    const torch::Tensor mean = m.policy.mean(replica, rows);
-    const torch::Tensor log_prob = gaussian_log_prob(m.batch.actions.index_select(0, rows), mean, m.log_std_of(replica));
+    const torch::Tensor mean = m.batch.mean(replica, rows);
+    const torch::Tensor log_prob =
+        gaussian_log_prob(m.batch.actions.index_select(0, rows), mean, m.log_std_of(replica));
     const torch::Tensor ratio = torch::exp(log_prob - m.old_log_prob.index_select(0, rows));
     const torch::Tensor gain = (ratio * m.batch.advantages.index_select(0, rows)).sum() / double(m.n);
     return std::vector<torch::Tensor>{
@@ -256,8 +258,8 @@ torch::Tensor Trpo::surrogate_gradient() {
   torch::Tensor g = flat[0].at(0);
   for (std::size_t c = 1; c < flat.size(); ++c) g = g + flat[c].at(0);
   const torch::AutoGradMode grad(true);
-  return g + m.flatten(torch::autograd::grad({m.unbatched_objective()}, m.optimised(*m.policy.module), {}, false,
-                                             false, true),
+  return g + m.flatten(torch::autograd::grad({m.unbatched_objective()}, m.optimised(*m.policy.module), {}, false, false,
+                                             true),
                        {});
 }
 
@@ -293,8 +295,7 @@ torch::Tensor Trpo::fisher_vector_product(const torch::Tensor& v) {
 std::pair<torch::Tensor, double> Trpo::natural_step(const torch::Tensor& gradient) {
   const double damping = impl_->config.damping;
   auto damped = [&](const torch::Tensor& v) { return fisher_vector_product(v) + damping * v; };
-  const torch::Tensor x =
-      conjugate_gradient(damped, gradient, impl_->config.cg_iterations, impl_->config.cg_tolerance);
+  const torch::Tensor x = conjugate_gradient(damped, gradient, impl_->config.cg_iterations, impl_->config.cg_tolerance);
   const double shs = 0.5 * x.dot(damped(x)).item<double>();
   if (!(shs > 0) || !std::isfinite(shs)) return {torch::zeros_like(gradient), 0.0};
   const torch::Tensor step = x * std::sqrt(impl_->config.max_kl / shs);
@@ -306,12 +307,13 @@ std::pair<double, double> Trpo::kl_and_gain() {
   m.sync_replicas();
   const auto parts = m.for_chunks(m.n, [&](torch::nn::Module& replica, const torch::Tensor& rows) {
     torch::NoGradGuard no_grad;
-    const torch::Tensor mean = m.policy.mean(replica, rows);
+    const torch::Tensor mean = m.batch.mean(replica, rows);
     const torch::Tensor log_std = m.log_std_of(replica);
     const torch::Tensor log_prob = gaussian_log_prob(m.batch.actions.index_select(0, rows), mean, log_std);
     const torch::Tensor ratio = torch::exp(log_prob - m.old_log_prob.index_select(0, rows));
     const double gain = (ratio * m.batch.advantages.index_select(0, rows)).sum().item<double>() / double(m.n);
-    const double kl = kl_sum(m.old_mean.index_select(0, rows), m.old_log_std, mean, log_std, double(m.n)).item<double>();
+    const double kl =
+        kl_sum(m.old_mean.index_select(0, rows), m.old_log_std, mean, log_std, double(m.n)).item<double>();
     return std::vector<torch::Tensor>{torch::tensor({kl, gain}, torch::kDouble)};
   });
   double kl = 0, gain = 0;
@@ -360,6 +362,9 @@ TrpoStats Trpo::step(const TrpoBatch& batch) {
   s.fvp_samples = fvp_samples();
   s.fvp_products = impl_->fvp_products;
   s.entropy = (impl_->old_log_std + 0.5 * std::log(2.0 * M_PI * M_E)).sum().item<double>();
+  // the batch's functions hold the caller's observations, which do not outlive this step
+  impl_->batch = TrpoBatch{};
+  impl_->fvp_chunks.clear();
   return s;
 }
 

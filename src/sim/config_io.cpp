@@ -119,17 +119,11 @@ PlatformSpec parse_platform(const ConfigNode& n) {
 
 std::string platform_yaml(const PlatformSpec& p) {
   const auto n = exact_number;
-  return "name: \"" + p.name + "\"\n" +
-         "max_speed_mps: " + n(p.max_speed_mps) + "\n" +
-         "max_turn_rate_rps: " + n(p.max_turn_rate_rps) + "\n" +
-         "max_accel_mps2: " + n(p.max_accel_mps2) + "\n" +
-         "max_angular_accel_rps2: " + n(p.max_angular_accel_rps2) + "\n" +
-         "radius_m: " + n(p.radius_m) + "\n" +
-         "height_m: " + n(p.height_m) + "\n" +
-         "heading_gain_per_s: " + n(p.heading_gain_per_s) + "\n" +
-         "camera:\n" +
-         "  height_m: " + n(p.camera.height_m) + "\n" +
-         "  forward_offset_m: " + n(p.camera.forward_offset_m) + "\n" +
+  return "name: \"" + p.name + "\"\n" + "max_speed_mps: " + n(p.max_speed_mps) + "\n" +
+         "max_turn_rate_rps: " + n(p.max_turn_rate_rps) + "\n" + "max_accel_mps2: " + n(p.max_accel_mps2) + "\n" +
+         "max_angular_accel_rps2: " + n(p.max_angular_accel_rps2) + "\n" + "radius_m: " + n(p.radius_m) + "\n" +
+         "height_m: " + n(p.height_m) + "\n" + "heading_gain_per_s: " + n(p.heading_gain_per_s) + "\n" + "camera:\n" +
+         "  height_m: " + n(p.camera.height_m) + "\n" + "  forward_offset_m: " + n(p.camera.forward_offset_m) + "\n" +
          "  pitch_deg: " + n(p.camera.pitch_deg) + "\n";
 }
 
@@ -156,7 +150,7 @@ ScenarioSpec parse_scenario(const ConfigNode& root) {
   layout.reject_unknown_keys();
 
   const ConfigNode robot = root.child("robot");
-  s.robot.platform = robot.text("platform");
+  s.robot.platform = robot.reference("platform");
   s.robot.start = parse_pose(robot.child("start"));
   s.robot.goal = parse_point(robot.child("goal"));
   robot.reject_unknown_keys();

@@ -46,7 +46,8 @@ std::string tiny_checkpoint(const fs::path& dir) {
 
 TEST(EvaluateCli, WritesTheReportAndIsByteIdenticalForOneAndTwoThreads) {
   const fs::path dir = scratch("threads");
-  const std::string base = "evaluate --policy " + tiny_checkpoint(dir) +
+  const std::string checkpoint = tiny_checkpoint(dir);
+  const std::string base = "evaluate --policy " + checkpoint +
                            " --policy expert --policy straight --policy untrained --scenario passing "
                            "--scenario overtaking --seeds 2 --out ";
   const CommandRun one = socnav(base + (dir / "one").string() + " --threads 1");
@@ -68,6 +69,18 @@ TEST(EvaluateCli, WritesTheReportAndIsByteIdenticalForOneAndTwoThreads) {
   // the table names every policy, the expert reaches the goal in every passing episode
   EXPECT_NE(one.output.find("passing     expert     10     1.00"), std::string::npos) << one.output;
   EXPECT_TRUE(failed_as_bad_input(socnav(base + (dir / "one").string()), "add --force"));
+
+  // `socnav report` makes a page of an evaluation folder made by hand, not only of a pipeline's
+  const CommandRun report = socnav("report " + (dir / "one").string());
+  ASSERT_EQ(report.exit_code, 0) << report.output;
+  const std::string page = socnav::read_file((dir / "one" / "report.html").string());
+  EXPECT_NE(page.find("<tr><td>policy bc</td><td>" + checkpoint + "</td></tr>"), std::string::npos);
+  EXPECT_NE(page.find("<tr><td>policy expert</td><td>built in</td></tr>"), std::string::npos);
+  EXPECT_NE(page.find("Travel-time ratio over bc, randomized seeds"), std::string::npos);
+  EXPECT_TRUE(failed_as_bad_input(socnav("report " + dir.string()), "neither a run folder of `socnav pipeline`"));
+  fs::create_directories(dir / "cut");
+  socnav::write_file_atomically((dir / "cut" / "summary.json").string(), "{\"format\": \"socnav-evalu");
+  EXPECT_TRUE(failed_as_bad_input(socnav("report " + (dir / "cut").string()), "not a readable evaluation summary"));
 }
 
 TEST(EvaluateCli, PoliciesAndScenariosItCannotUseAreOneLineErrors) {
@@ -84,6 +97,12 @@ TEST(EvaluateCli, PoliciesAndScenariosItCannotUseAreOneLineErrors) {
   socnav::write_file_atomically((dir / "typo.yaml").string(), scenario);
   EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --scenario " + (dir / "typo.yaml").string() + out),
                                   "timeout_ss is not a known key here (did you mean timeout_s?)"));
+  // a copy still named passing beside the built-in passing: refused before any episode, and nothing written
+  const std::string copy = (dir / "my_passing.yaml").string();
+  socnav::write_file_atomically(copy, socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/scenarios/passing.yaml"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --scenario passing --scenario " + copy + out),
+                                  "--scenario passing and --scenario " + copy + " are both named 'passing'"));
+  EXPECT_FALSE(fs::exists(dir / "e" / "summary.json"));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
 
@@ -48,14 +49,15 @@ class PipelineStages : public ::testing::Test {
               "critic: {channels: 4, hidden: 16, batch_size: 32, steps: 2, warmup_iterations: 0}\n"
               "value: {channels: 4, hidden: 16, epochs: 1}\nevaluation: {every: 1, episodes_per_scenario: 1}\n"
               "checkpoint_every: 1\n");
-    write("tiny.yaml",
-          "collect: " + path("collect.yaml") + "\nbc: " + path("bc.yaml") + "\ngail: " + path("gail.yaml") +
-              "\nevaluate: {seeds: 1, scenarios: [passing], threads: 2}\n");
+    write("tiny.yaml", "collect: " + path("collect.yaml") + "\nbc: " + path("bc.yaml") + "\ngail: " +
+                           path("gail.yaml") + "\nevaluate: {seeds: 1, scenarios: [passing], threads: 2}\n");
   }
 
   void write(const std::string& name, const std::string& text) { socnav::write_file_atomically(path(name), text); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  CommandRun pipeline(const std::string& out) { return socnav("pipeline --preset " + path("tiny.yaml") + " --out " + out); }
+  CommandRun pipeline(const std::string& out) {
+    return socnav("pipeline --preset " + path("tiny.yaml") + " --out " + out);
+  }
 
   static bool ran(const CommandRun& r, const std::string& stage) {
     return std::regex_search(r.output, std::regex("pipeline: " + stage + " +runs"));
@@ -125,6 +127,22 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
   EXPECT_TRUE(skipped(fifth, "collect") && skipped(fifth, "bc")) << fifth.output;
   EXPECT_NE(fifth.output.find("pipeline: gail     runs: its output is missing"), std::string::npos) << fifth.output;
   for (const char* s : {"evaluate", "report"}) EXPECT_TRUE(ran(fifth, s)) << s << "\n" << fifth.output;
+
+  // a scenario of the user's own, named by a path relative to the preset: an edit to that
+  // file (not the preset) reruns the evaluation and the report, nothing before them
+  std::string scenario = socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/scenarios/passing.yaml");
+  scenario.replace(scenario.find("name: passing"), 13, "name: my_passing");
+  write("my_passing.yaml", scenario);
+  std::string preset = socnav::read_file(path("tiny.yaml"));
+  preset.replace(preset.find("scenarios: [passing]"), 20, "scenarios: [passing, ./my_passing.yaml]");
+  write("tiny.yaml", preset);
+  ASSERT_EQ(pipeline(out).exit_code, 0);
+  scenario.replace(scenario.find("timeout_s: 30"), 13, "timeout_s: 25");
+  write("my_passing.yaml", scenario);
+  const CommandRun sixth = pipeline(out);
+  ASSERT_EQ(sixth.exit_code, 0) << sixth.output;
+  for (const char* s : {"collect", "bc", "gail"}) EXPECT_TRUE(skipped(sixth, s)) << s << "\n" << sixth.output;
+  for (const char* s : {"evaluate", "report"}) EXPECT_TRUE(ran(sixth, s)) << s << "\n" << sixth.output;
 }
 
 TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
@@ -167,6 +185,18 @@ TEST_F(PipelineStages, ACtrlCNamesTheCommandThatContinuesThePipeline) {
             std::string::npos)
       << log;
   EXPECT_EQ(log.find("add --resume"), std::string::npos) << "pipeline takes no --resume:\n" << log;
+
+  // the stage's time counts the run before the stop as well as the resumed one
+  const auto gail_seconds = [&] {
+    return nlohmann::json::parse(socnav::read_file(out + "/stages.json"))["stages"]["gail"].value("seconds", 0.0);
+  };
+  const double before_stop = gail_seconds();
+  EXPECT_GT(before_stop, 0.0);
+  const CommandRun again = pipeline(out);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("pipeline: gail     runs: resuming where it was interrupted"), std::string::npos)
+      << again.output;
+  EXPECT_GT(gail_seconds(), before_stop);
 }
 
 TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible) {
@@ -182,9 +212,10 @@ TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible)
   EXPECT_EQ(html.find("https://"), std::string::npos);
   // the DOM after the page's load handler has measured every figure
   const std::string dom_path = path("dom.html");
-  const std::string cmd = "chromium --headless --no-sandbox --disable-gpu --window-size=1280,2000 "
-                          "--virtual-time-budget=5000 --dump-dom file://" + page + " > " + dom_path + " 2> " +
-                          path("chromium.log");
+  const std::string cmd =
+      "chromium --headless --no-sandbox --disable-gpu --window-size=1280,2000 "
+      "--virtual-time-budget=5000 --dump-dom file://" +
+      page + " > " + dom_path + " 2> " + path("chromium.log");
   ASSERT_EQ(system(cmd.c_str()), 0) << socnav::read_file(path("chromium.log"));
   const std::string dom = socnav::read_file(dom_path);
   const std::regex figure("figure (\\S+) (\\d+)x(\\d+) natural (\\d+)x(\\d+)");

@@ -131,6 +131,54 @@ TEST(ScenariosCheck, StartThatEndsAtStepZeroFailsTheCheck) {
   EXPECT_NE(r.output.find("the episode would end at step 0: the robot starts 0."), std::string::npos) << r.output;
 }
 
+// The test runs in the build folder; the scenario's ../plat/mybot.yaml is beside its own folder.
+TEST(ScenariosCheck, APlatformPathIsTakenFromTheScenarioFile) {
+  const fs::path dir = scratch("relative_platform");
+  fs::create_directories(dir / "scenarios");
+  fs::create_directories(dir / "plat");
+  std::string platform = socnav::read_file(kConfigs + "/platforms/sim_agent.yaml");
+  platform.replace(platform.find("name: sim_agent"), 15, "name: mybot");
+  socnav::write_file_atomically((dir / "plat" / "mybot.yaml").string(), platform);
+  std::string scenario = socnav::read_file(kConfigs + "/scenarios/passing.yaml");
+  scenario.replace(scenario.find("platform: sim_agent"), 19, "platform: ../plat/mybot.yaml");
+  scenario.replace(scenario.find("name: passing"), 13, "name: mine");
+  const std::string path = (dir / "scenarios" / "mine.yaml").string();
+  socnav::write_file_atomically(path, scenario);
+  const CommandRun r = socnav("scenarios --check " + path);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("expert on mybot"), std::string::npos) << r.output;
+}
+
+// The wall at y = -2; the walker starts at y = -3, beyond it, and walks to y = 0.
+TEST(ScenariosCheck, AWalkerBehindAWallIsWarnedAbout) {
+  const fs::path dir = scratch("behind_wall");
+  const std::string scenario = write_scenario(
+      dir, "-5", "5",
+      "pedestrians:\n  - start: {x: 4, y: -3, heading_deg: 180}\n    goal: {x: -8, y: 0}\n    speed_mps: 1.0\n");
+  const CommandRun r = socnav("scenarios --check " + scenario);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(scenario + ": pedestrians[0] starts behind a wall: the way from its start (4, -3) to its "
+                                     "goal (-8, 0) crosses layout.walls[0] [-9, -2, 9, -2]"),
+            std::string::npos)
+      << r.output;
+  // the same walker inside the corridor is no warning
+  const CommandRun inside =
+      socnav("scenarios --check " + write_scenario(dir, "-5", "5",
+                                                   "pedestrians:\n  - start: {x: 4, y: 1, "
+                                                   "heading_deg: 180}\n    goal: {x: -8, y: 0}\n    speed_mps: 1.0\n"));
+  EXPECT_EQ(inside.exit_code, 0) << inside.output;
+  EXPECT_EQ(inside.output.find("behind a wall"), std::string::npos) << inside.output;
+}
+
+TEST(ScenariosCheck, AFileOfYourOwnNamedLikeABuiltInScenarioIsRefused) {
+  const fs::path dir = scratch("same_name");
+  const std::string path = (dir / "my_passing.yaml").string();
+  socnav::write_file_atomically(path, socnav::read_file(kConfigs + "/scenarios/passing.yaml"));
+  expect_one_line_error(socnav("scenarios --check " + path),
+                        path + ": name 'passing' is the built-in scenario " + kConfigs +
+                            "/scenarios/passing.yaml's; give yours a name of its own");
+}
+
 TEST(ScenariosCheck, KeyErrorNamesFileAndKey) {
   const fs::path dir = scratch("check_key");
   const std::string scenario = write_scenario(dir, "0", "5", "colour: red\n");

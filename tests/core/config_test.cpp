@@ -1,9 +1,13 @@
 #include "socnav/core/config.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include "error_of.h"
 #include "socnav/core/error.h"
+#include "socnav/core/io.h"
 
 namespace socnav {
 namespace {
@@ -85,6 +89,32 @@ TEST(Config, MalformedYamlGivesLine) {
 TEST(Config, MissingFileIsNamed) {
   EXPECT_EQ(error_of([] { ConfigNode::load_file("/nonexistent/x.yaml"); }),
             "/nonexistent/x.yaml: cannot open the file");
+}
+
+// A scenario in <dir>/scenarios names its platform as ../plat/mybot.yaml: that is
+// <dir>/plat/mybot.yaml wherever the command runs, and the fingerprint follows the chain.
+TEST(Config, RelativePathsAreTakenFromTheFileThatNamesThem) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("socnav_config_refs_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scenarios");
+  fs::create_directories(dir / "plat");
+  const std::string scenario = (dir / "scenarios" / "mine.yaml").string();
+  const std::string platform = (dir / "plat" / "mybot.yaml").string();
+  const std::string camera = (dir / "plat" / "camera.yaml").string();
+  write_file_atomically(scenario, "robot:\n  platform: ../plat/mybot.yaml\nsim: paper\nnote: walls and/or doors\n");
+  write_file_atomically(platform, "name: mybot\nsensors: [camera.yaml, " + scenario + "]\n");
+  write_file_atomically(camera, "height_m: 0.4\n");
+
+  const ConfigNode n = ConfigNode::load_file(scenario);
+  EXPECT_EQ(n.child("robot").reference("platform"), platform);
+  EXPECT_EQ(n.reference("sim"), "paper");  // a preset name stays a name
+  EXPECT_EQ(n.reference("absent", "sim_agent"), "sim_agent");
+  // text given in a test or built in has no folder: its paths stay as written
+  EXPECT_EQ(ConfigNode::parse("p: ../plat/mybot.yaml\n", "built in").reference("p"), "../plat/mybot.yaml");
+  // every file reached, once each (the platform names the scenario back), texts that name no file left out
+  EXPECT_EQ(referenced_files(scenario), (std::vector<std::string>{platform, camera}));
+  fs::remove_all(dir);
 }
 
 TEST(Config, IntervalTakesScalarOrOrderedPair) {

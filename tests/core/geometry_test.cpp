@@ -29,5 +29,14 @@ TEST(Geometry, DistanceToSegmentInsideAndBeyondEnds) {
   EXPECT_DOUBLE_EQ(distance_to(s, Vec2(-3, 0)), 3.0);
 }
 
+TEST(Geometry, SegmentsCrossOnlyThroughEachOther) {
+  const Segment wall{Vec2(-9, 2), Vec2(9, 2)};
+  EXPECT_TRUE(segments_cross(wall, {Vec2(4, 3), Vec2(-8, 0)}));    // from behind the wall into the corridor
+  EXPECT_FALSE(segments_cross(wall, {Vec2(4, 1), Vec2(-8, 0)}));   // inside the corridor all along
+  EXPECT_FALSE(segments_cross(wall, {Vec2(10, 3), Vec2(10, 0)}));  // past the wall's end
+  EXPECT_FALSE(segments_cross(wall, {Vec2(0, 2), Vec2(0, 0)}));    // starting on the wall touches it only
+  EXPECT_FALSE(segments_cross(wall, {Vec2(-3, 2), Vec2(3, 2)}));   // along it
+}
+
 }  // namespace
 }  // namespace socnav

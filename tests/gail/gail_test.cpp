@@ -1,21 +1,21 @@
 // GAIL: what a step is worth (costs, advantages, the absorbing state), imitation of a
 // known expert from a deliberately weak behavior-cloning start, and exact resumption.
 
+#include "socnav/gail/gail.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
-#include <unistd.h>
-
 #include "error_of.h"
 #include "small_walk.h"
 #include "socnav/collect/collector.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
-#include "socnav/gail/gail.h"
 #include "socnav/gail/returns.h"
 #include "socnav/gail/samples.h"
 #include "socnav/learn/behavior_cloning.h"
@@ -103,8 +103,8 @@ TEST(Returns, ReachingTheGoalOutReturnsCirclingInExpertLikeStatesForTheWholeHori
   end[29] = end[129] = true;
   const std::vector<double> far(130, std::numeric_limits<double>::infinity()), still(130, 0.0);
   CostConfig c;
-  const std::vector<double> r = episode_returns(
-      step_costs(scores, score_reference(scores, expert), collision, far, still, c), end, c.gamma);
+  const std::vector<double> r =
+      episode_returns(step_costs(scores, score_reference(scores, expert), collision, far, still, c), end, c.gamma);
   EXPECT_GT(r[0], r[1]) << "reaching the goal " << r[0] << ", circling " << r[1];
   // what centring the score per batch did with an absorbing state of cost 0: it paid B
   // for every step and A's steps cost, so circling won
@@ -128,7 +128,8 @@ TEST(Returns, BestIsPickedBySafetyThenDistanceAndTimeBeyondTheSlackPerScenario) 
   // (0.05 beyond the slack) and 0.90 (within): 0.9 - 0.05 + 0.5 x 0.2 - 2 x (0.05 + 0) / 2
   EXPECT_NEAR(evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.08, 0.90}, c), 0.90, 1e-12);
   // a faster scenario does not pay for a slower one: the mean ratio 0.99 alone would cost nothing
-  EXPECT_LT(evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.08, 0.90}, c), evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.0, 1.0}, c));
+  EXPECT_LT(evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.08, 0.90}, c),
+            evaluation_score(0.9, 0.05, {1.3, 1.1}, {1.0, 1.0}, c));
   // no ratio to take (no episode reached the goal): as BC's
   EXPECT_NEAR(evaluation_score(0.0, 1.0, {std::nan("")}, {std::nan("")}, c), -1.0, 1e-12);
 }
@@ -156,7 +157,7 @@ TEST(Samples, TheCriticGetsTheExecutedActionAndTrpoTheDraw) {
   EXPECT_FLOAT_EQ(s.pairs.action[1][1].item<float>(), 0.4f);
   // the draws themselves for the likelihood ratios
   EXPECT_FLOAT_EQ(s.drawn_action[0][0].item<float>(), 1.5f);
-  EXPECT_FLOAT_EQ(s.value_inputs[1][0].item<float>(), 0.1f);  // step 1 of a 10-step horizon
+  EXPECT_FLOAT_EQ(s.value_inputs[1][0].item<float>(), 0.1f);   // step 1 of a 10-step horizon
   EXPECT_FLOAT_EQ(s.value_inputs[1][1].item<float>(), 0.35f);  // 3.5 m from the goal
   EXPECT_EQ(s.episode_end, (std::vector<bool>{false, true}));
   EXPECT_EQ(s.min_dist_m, (std::vector<double>{2.5, 2.5}));
@@ -238,9 +239,7 @@ GailOptions forced() {
   return o;
 }
 
-GailInputs small_inputs() {
-  return {{small_world().world()}, small_world().sensors(), fixture().bc, fixture().data};
-}
+GailInputs small_inputs() { return {{small_world().world()}, small_world().sensors(), fixture().bc, fixture().data}; }
 
 /// Mean fraction of the start-to-goal distance a policy covers on fixed held-out seeds.
 double progress(const rollout::Policy& policy) {
@@ -251,7 +250,7 @@ double progress(const rollout::Policy& policy) {
   o.threads = 2;
   double sum = 0;
   for (const auto& r : rollout::run_rollouts({w}, small_world().sensors(), policy, requests, o)) {
-    const auto& first = r.trajectory.frames.front().front(), last = r.trajectory.frames.back().front();
+    const auto &first = r.trajectory.frames.front().front(), last = r.trajectory.frames.back().front();
     const double start = (first.goal - first.position).norm(), left = (last.goal - last.position).norm();
     sum += r.trajectory.summary.outcome == sim::EpisodeOutcome::ReachedGoal ? 1.0 : 1.0 - left / start;
   }
@@ -332,16 +331,36 @@ TEST_P(Recipe, ResumingWithAnotherConfigOrDataIsRefused) {
   EXPECT_NE(e.find("cost.collision"), std::string::npos) << e;
 }
 
+// A run killed before its first checkpoint leaves config.yaml and metrics.csv but no
+// last.pt: --resume cannot continue it, so neither message may offer it.
+TEST_P(Recipe, ARunStoppedBeforeItsFirstCheckpointCanOnlyStartOver) {
+  const std::string dir = folder("no_checkpoint").string();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_file_atomically(dir + "/config.yaml", small(1).source);
+  write_file_atomically(dir + "/metrics.csv", "iteration\n0\n");
+  EXPECT_EQ(error_of([&] { train_gail(small(1), small_inputs(), dir); }),
+            dir +
+                " already holds a run (config.yaml, metrics.csv): it stopped before its first checkpoint; add --force "
+                "to start over, or choose another --out");
+  GailOptions resume;
+  resume.resume = true;
+  EXPECT_EQ(error_of([&] { train_gail(small(1), small_inputs(), dir, resume); }),
+            dir +
+                ": the run there stopped before its first checkpoint (no last.pt): add --force instead of --resume "
+                "to start it over");
+}
+
 TEST(Gail, TheStartingStdIsTheConfigs) {
   // the socnav recipe starts from a standard deviation of 0.3: the entropy TRPO reports
   // for iteration 1 (before its step) is 2 (log 0.3 + log(2 pi e) / 2)
-  const GailSummary s = train_gail(small_gail(1, "socnav"), small_inputs(), (small_world().root / "std").string(),
-                                   forced());
+  const GailSummary s =
+      train_gail(small_gail(1, "socnav"), small_inputs(), (small_world().root / "std").string(), forced());
   ASSERT_EQ(s.history.size(), 2u);
   EXPECT_NEAR(s.history[1].entropy, 2 * (std::log(0.3) + 0.5 * std::log(2 * M_PI * M_E)), 1e-5);
   // the paper recipe keeps the BC checkpoint's e^-1
-  const GailSummary p = train_gail(small_gail(1, "paper"), small_inputs(), (small_world().root / "std_bc").string(),
-                                   forced());
+  const GailSummary p =
+      train_gail(small_gail(1, "paper"), small_inputs(), (small_world().root / "std_bc").string(), forced());
   EXPECT_NEAR(p.history[1].entropy, 2 * (-1.0 + 0.5 * std::log(2 * M_PI * M_E)), 1e-5);
 }
 
@@ -385,7 +404,8 @@ TEST(Gail, StochasticSamplingIsTheSameForAnyThreadCount) {
     o.threads = threads;
     o.keep_steps = true;
     std::vector<float> a;
-    for (const auto& r : rollout::run_rollouts({small_world().world()}, small_world().sensors(), *policy, requests, o)) {
+    for (const auto& r :
+         rollout::run_rollouts({small_world().world()}, small_world().sensors(), *policy, requests, o)) {
       for (const auto& step : r.steps) a.insert(a.end(), step.decision.action.begin(), step.decision.action.end());
     }
     actions.push_back(a);

@@ -143,7 +143,7 @@ TEST(BehaviorCloning, MoreEpochsExtendAFinishedRunAndFewerAreRefused) {
   EXPECT_EQ(s.history.size(), 3u);
   EXPECT_TRUE(same_parameters(whole + "/last.pt", dir + "/last.pt"));
   EXPECT_EQ(error_of([&] { train_bc(tiny_config(2), data, dir, resuming()); }),
-            "cannot resume: epochs is 2 in the given config, but the run has done 3 already");
+            dir + "/last.pt: cannot resume: epochs is 2 in the given config, but the run has done 3 already");
 }
 
 TEST(BehaviorCloning, ResumeNamesTheChangedValueAndIgnoresComments) {
@@ -156,7 +156,9 @@ TEST(BehaviorCloning, ResumeNamesTheChangedValueAndIgnoresComments) {
   other.learning_rate = 5e-4;
   other.source = bc_config_yaml(other);
   EXPECT_EQ(error_of([&] { train_bc(other, data, dir, resuming()); }),
-            "cannot resume: optimizer.learning_rate is 0.001 in the run but 0.0005 in the given config");
+            dir +
+                "/last.pt: the run was made with another config (optimizer.learning_rate: 0.001 there, 0.0005 now); "
+                "only epochs, threads and checkpoint_every_epochs may change on --resume");
   // a comment, other formatting and another thread count change nothing
   BcConfig same = c;
   same.epochs = 2;
@@ -174,7 +176,7 @@ TEST(BehaviorCloning, ConfigRoundTripsThroughYaml) {
   c.seed = 12345;
   c.chunk_size = 24;
   const BcConfig back = parse_bc_config(bc_config_yaml(c), "test");
-  EXPECT_NO_THROW(check_resumable(c, back, 0, false));
+  EXPECT_NO_THROW(check_resumable("last.pt", bc_config_yaml(c), bc_config_yaml(back), back.epochs, 0, false));
   EXPECT_EQ(back.learning_rate, 0.1);
   EXPECT_EQ(back.decay_factor, 0.3);
   EXPECT_EQ(back.seed, 12345u);
@@ -182,7 +184,8 @@ TEST(BehaviorCloning, ConfigRoundTripsThroughYaml) {
   EXPECT_EQ(back.epochs, 7);
 }
 
-// A folder with best.pt and metrics.csv but no last.pt is still another run's folder.
+// A folder with best.pt and metrics.csv but no last.pt is still another run's folder, one
+// that stopped before its first checkpoint: only --force works, and both messages say so.
 TEST(BehaviorCloning, FolderWithRunFilesIsRefusedUnlessForced) {
   const std::string data = testing::write_tiny_dataset("folder", 8, 8);
   const std::string dir = fresh_dir("folder");
@@ -192,10 +195,12 @@ TEST(BehaviorCloning, FolderWithRunFilesIsRefusedUnlessForced) {
   write_file_atomically(dir + "/notes.txt", "the user's");
   EXPECT_EQ(error_of([&] { train_bc(tiny_config(1), data, dir); }),
             dir +
-                " already holds a run (best.pt, metrics.csv, notes.txt): add --resume to continue it, --force to "
-                "start over, or choose another --out");
-  EXPECT_NE(error_of([&] { train_bc(tiny_config(1), data, dir, resuming()); }).find("no run to resume"),
-            std::string::npos);
+                " already holds a run (best.pt, metrics.csv, notes.txt): it stopped before its first checkpoint; add "
+                "--force to start over, or choose another --out");
+  EXPECT_EQ(error_of([&] { train_bc(tiny_config(1), data, dir, resuming()); }),
+            dir +
+                ": the run there stopped before its first checkpoint (no last.pt): add --force instead of --resume "
+                "to start it over");
   BcOptions force;
   force.force = true;
   EXPECT_TRUE(train_bc(tiny_config(1), data, dir, force).complete);

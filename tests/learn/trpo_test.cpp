@@ -1,13 +1,14 @@
 // TRPO: the Fisher-vector product against a finite-difference Hessian of the mean KL,
 // the line search's acceptance rule, and a small control task learnt from scratch.
 
+#include "socnav/learn/trpo.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "socnav/core/rng.h"
 #include "socnav/learn/generator.h"
-#include "socnav/learn/trpo.h"
 
 namespace socnav::learn {
 namespace {
@@ -28,13 +29,13 @@ struct TinyPolicyImpl : torch::nn::Cloneable<TinyPolicyImpl> {
 };
 TORCH_MODULE(TinyPolicy);
 
-GaussianPolicy view_of(TinyPolicy& p, const torch::Tensor& obs) {
-  return {p.ptr(),
-          [obs](torch::nn::Module& m, const torch::Tensor& rows) {
+GaussianPolicy view_of(TinyPolicy& p) { return {p.ptr(), "log_std", {"aux."}}; }
+
+/// A batch of `obs`: the policy's means at its rows.
+TrpoBatch batch_of(const torch::Tensor& obs, const torch::Tensor& actions, const torch::Tensor& advantages) {
+  return {actions, advantages, [obs](torch::nn::Module& m, const torch::Tensor& rows) {
             return dynamic_cast<TinyPolicyImpl&>(m).mean(obs.index_select(0, rows));
-          },
-          "log_std",
-          {"aux."}};
+          }};
 }
 
 /// The mean KL(old || theta) of a double-precision copy, and its gradient by autograd.
@@ -70,11 +71,10 @@ struct ReferenceKl {
     set(theta);
     const torch::Tensor m = model->mean(obs), ls = model->log_std;
     // closed form of KL between diagonal Gaussians, written out independently of trpo.cpp
-    const torch::Tensor kl = (ls - old_log_std + (old_log_std.exp().pow(2) + (old_mean - m).pow(2)) /
-                                                     (2 * ls.exp().pow(2)) -
-                              0.5)
-                                 .sum(1)
-                                 .mean();
+    const torch::Tensor kl =
+        (ls - old_log_std + (old_log_std.exp().pow(2) + (old_mean - m).pow(2)) / (2 * ls.exp().pow(2)) - 0.5)
+            .sum(1)
+            .mean();
     std::vector<torch::Tensor> g = torch::autograd::grad({kl}, params);
     for (auto& x : g) x = x.reshape({-1});
     return torch::cat(g);
@@ -88,8 +88,8 @@ TEST(Trpo, FisherVectorProductEqualsFiniteDifferenceHessianOfTheMeanKl) {
   TrpoConfig config;
   config.fvp_every = 1;
   config.chunk_size = 16;  // three chunks, the last one short
-  Trpo trpo(view_of(policy, obs), config, 2);
-  trpo.prepare({torch::randn({40, 2}), torch::randn({40})});
+  Trpo trpo(view_of(policy), config, 2);
+  trpo.prepare(batch_of(obs, torch::randn({40, 2}), torch::randn({40})));
   // fc1 (3 x 8 + 8) + fc2 (8 x 2 + 2) + log_std (2); the auxiliary head is frozen
   ASSERT_EQ(trpo.flat_parameters().numel(), 52);
 
@@ -114,9 +114,9 @@ TEST(Trpo, TheProductIsTheSameForAnyThreadCount) {
   TrpoConfig config;
   config.chunk_size = 7;
   config.fvp_every = 2;
-  Trpo one(view_of(a, obs), config, 1), two(view_of(b, obs), config, 2);
-  one.prepare({actions, adv});
-  two.prepare({actions, adv});
+  Trpo one(view_of(a), config, 1), two(view_of(b), config, 2);
+  one.prepare(batch_of(obs, actions, adv));
+  two.prepare(batch_of(obs, actions, adv));
   const torch::Tensor v = torch::randn({52});
   EXPECT_TRUE(torch::equal(one.fisher_vector_product(v), two.fisher_vector_product(v)));
   EXPECT_TRUE(torch::equal(one.surrogate_gradient(), two.surrogate_gradient()));
@@ -145,18 +145,19 @@ TEST(Trpo, AnAcceptedStepKeepsTheKlBoundAndImprovesTheSurrogate) {
   const torch::Tensor actions = old_mean + 0.3 * torch::randn({200, 2});
   const torch::Tensor adv = (actions - old_mean).select(1, 0).sign();
   TrpoConfig config;
-  Trpo trpo(view_of(policy, obs), config, 2);
-  const TrpoStats s = trpo.step({actions, adv});
+  Trpo trpo(view_of(policy), config, 2);
+  const TrpoStats s = trpo.step(batch_of(obs, actions, adv));
   ASSERT_TRUE(s.accepted);
   EXPECT_GT(s.surrogate_gain, 0.0);
   EXPECT_LE(s.kl, config.max_kl);
   // the KL of the kept parameters, recomputed from the networks' outputs
   torch::NoGradGuard no_grad;
   const torch::Tensor m = policy->mean(obs), ls = policy->log_std;
-  const double kl = (ls - old_log_std + (old_log_std.exp().pow(2) + (old_mean - m).pow(2)) / (2 * ls.exp().pow(2)) - 0.5)
-                        .sum(1)
-                        .mean()
-                        .item<double>();
+  const double kl =
+      (ls - old_log_std + (old_log_std.exp().pow(2) + (old_mean - m).pow(2)) / (2 * ls.exp().pow(2)) - 0.5)
+          .sum(1)
+          .mean()
+          .item<double>();
   EXPECT_NEAR(kl, s.kl, 1e-6);
   EXPECT_LE(kl, config.max_kl);
   EXPECT_GT(kl, 0.1 * config.max_kl);  // and it did move: the step is scaled to the bound
@@ -166,8 +167,8 @@ TEST(Trpo, AStepThatWorsensTheSurrogateIsRejectedAndTheOldParametersKept) {
   torch::manual_seed(7);
   TinyPolicy policy;
   const torch::Tensor obs = torch::randn({100, 3});
-  Trpo trpo(view_of(policy, obs), TrpoConfig{}, 2);
-  trpo.prepare({torch::randn({100, 2}), torch::randn({100})});
+  Trpo trpo(view_of(policy), TrpoConfig{}, 2);
+  trpo.prepare(batch_of(obs, torch::randn({100, 2}), torch::randn({100})));
   const torch::Tensor before = trpo.flat_parameters().clone();
   const auto [step, expected] = trpo.natural_step(trpo.surrogate_gradient());
   ASSERT_GT(expected, 0.0);
@@ -186,14 +187,14 @@ TEST(Trpo, TheEntropyTermWidensThePolicyWhenTheAdvantagesSayNothing) {
   const torch::Tensor obs = torch::randn({100, 3});
   TrpoConfig config;
   config.entropy_coefficient = 0.1;
-  Trpo trpo(view_of(policy, obs), config, 2);
+  Trpo trpo(view_of(policy), config, 2);
   const torch::Tensor before = policy->log_std.detach().clone();
   torch::Tensor mean_before;
   {
     torch::NoGradGuard no_grad;
     mean_before = policy->mean(obs).clone();
   }
-  const TrpoStats s = trpo.step({torch::randn({100, 2}), torch::zeros({100})});
+  const TrpoStats s = trpo.step(batch_of(obs, torch::randn({100, 2}), torch::zeros({100})));
   ASSERT_TRUE(s.accepted);
   const torch::Tensor grown = policy->log_std.detach() - before;
   EXPECT_GT(grown.min().item<double>(), 0.0);
@@ -214,11 +215,11 @@ TEST(Trpo, AnExtraObjectivePullsTheMeanTowardItsTarget) {
     return (policy->mean(obs) - target).pow(2).sum(1).mean().item<double>();
   };
   const double before = distance();
-  TrpoBatch batch{torch::randn({100, 2}), torch::zeros({100})};
+  TrpoBatch batch = batch_of(obs, torch::randn({100, 2}), torch::zeros({100}));
   batch.extra_objective = [&](torch::nn::Module& m) {
     return -(dynamic_cast<TinyPolicyImpl&>(m).mean(obs) - target).pow(2).sum(1).mean();
   };
-  Trpo trpo(view_of(policy, obs), TrpoConfig{}, 2);
+  Trpo trpo(view_of(policy), TrpoConfig{}, 2);
   const TrpoStats s = trpo.step(batch);
   ASSERT_TRUE(s.accepted);
   EXPECT_LT(distance(), before);
@@ -274,28 +275,22 @@ TEST(Trpo, LearnsAPointMassToReachItsGoal) {
   TrpoConfig config;
   config.max_kl = 0.02;
   config.fvp_every = 2;
-  torch::Tensor obs_t;
-  Trpo trpo({policy.ptr(),
-             [&](torch::nn::Module& m, const torch::Tensor& rows) {
-               return dynamic_cast<TinyPolicyImpl&>(m).mean(obs_t.index_select(0, rows));
-             },
-             "log_std",
-             {"aux."}},
-            config, 2);
+  Trpo trpo(view_of(policy), config, 2);
   Rng rng(10);
   for (int iteration = 0; iteration < 60; ++iteration) {
     std::vector<std::array<float, 2>> obs, actions;
     std::vector<double> rewards;
     const int episodes = 16;
     for (int e = 0; e < episodes; ++e) {
-      PointMass::episode({rng.uniform(-1, 1), rng.uniform(-1, 1)},
-                         [&](const std::array<float, 2>& o) {
-                           const std::array<float, 2> m = deterministic(o);
-                           const float sd = std::exp(policy->log_std[0].item<float>());
-                           const float sd1 = std::exp(policy->log_std[1].item<float>());
-                           return std::array<float, 2>{m[0] + sd * float(rng.normal()), m[1] + sd1 * float(rng.normal())};
-                         },
-                         &obs, &actions, &rewards);
+      PointMass::episode(
+          {rng.uniform(-1, 1), rng.uniform(-1, 1)},
+          [&](const std::array<float, 2>& o) {
+            const std::array<float, 2> m = deterministic(o);
+            const float sd = std::exp(policy->log_std[0].item<float>());
+            const float sd1 = std::exp(policy->log_std[1].item<float>());
+            return std::array<float, 2>{m[0] + sd * float(rng.normal()), m[1] + sd1 * float(rng.normal())};
+          },
+          &obs, &actions, &rewards);
     }
     // returns to go, less their mean at each time step (a time-indexed baseline)
     std::vector<double> to_go(rewards.size()), baseline(PointMass::kHorizon, 0.0);
@@ -312,14 +307,15 @@ TEST(Trpo, LearnsAPointMassToReachItsGoal) {
     for (std::size_t i = 0; i < to_go.size(); ++i) adv[i] = float(to_go[i] - baseline[i % PointMass::kHorizon]);
     torch::Tensor a = torch::tensor(adv);
     a = (a - a.mean()) / (a.std() + 1e-8);
-    obs_t = torch::from_blob(obs.data(), {std::int64_t(obs.size()), 2}, torch::kFloat32).clone();
-    const torch::Tensor act_t = torch::from_blob(actions.data(), {std::int64_t(actions.size()), 2}, torch::kFloat32).clone();
-    trpo.step({act_t, a});
+    const torch::Tensor obs_t = torch::from_blob(obs.data(), {std::int64_t(obs.size()), 2}, torch::kFloat32).clone();
+    const torch::Tensor act_t =
+        torch::from_blob(actions.data(), {std::int64_t(actions.size()), 2}, torch::kFloat32).clone();
+    trpo.step(batch_of(obs_t, act_t, a));
   }
   const double learnt = mean_return(deterministic);
   // closes at least 80% of the gap between the untrained policy and the oracle
-  EXPECT_GT(learnt - initial, 0.8 * (oracle - initial)) << "initial " << initial << ", learnt " << learnt
-                                                         << ", oracle " << oracle;
+  EXPECT_GT(learnt - initial, 0.8 * (oracle - initial))
+      << "initial " << initial << ", learnt " << learnt << ", oracle " << oracle;
 }
 
 }  // namespace
@@ -338,19 +334,15 @@ TEST(Trpo, AGeneratorStepIsTheSameForAnyThreadCount) {
   const std::int64_t n = 230;
   const torch::Tensor depth = 3.5 * torch::rand({n, 1, 10, 16}), desired = torch::randn({n, 2});
   const torch::Tensor actions = torch::randn({n, 2}), adv = torch::randn({n});
-  auto view = [&](Generator& m) {
-    return GaussianPolicy{m.ptr(),
-                          [&](torch::nn::Module& r, const torch::Tensor& rows) {
-                            return dynamic_cast<GeneratorImpl&>(r)
-                                .forward(depth.index_select(0, rows), desired.index_select(0, rows))
-                                .action_mean;
-                          },
-                          "log_std",
-                          {"force_hidden.", "force_out."}};
-  };
+  auto view = [&](Generator& m) { return GaussianPolicy{m.ptr(), "log_std", {"force_hidden.", "force_out."}}; };
+  const TrpoBatch batch{actions, adv, [&](torch::nn::Module& r, const torch::Tensor& rows) {
+                          return dynamic_cast<GeneratorImpl&>(r)
+                              .forward(depth.index_select(0, rows), desired.index_select(0, rows))
+                              .action_mean;
+                        }};
   Trpo one(view(a), TrpoConfig{}, 1), two(view(b), TrpoConfig{}, 2);
-  one.prepare({actions, adv});
-  two.prepare({actions, adv});
+  one.prepare(batch);
+  two.prepare(batch);
   const torch::Tensor ga = one.surrogate_gradient(), gb = two.surrogate_gradient();
   EXPECT_TRUE(torch::equal(ga, gb));
   const torch::Tensor v = torch::randn({ga.numel()});

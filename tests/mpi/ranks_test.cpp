@@ -77,14 +77,11 @@ TEST(Ranks, ATrpoStepOnTwoRanksEqualsOneProcess) {
   for (const bool shared : {false, true}) {
     torch::manual_seed(7);
     TinyPolicy p;
-    learn::GaussianPolicy view{p.ptr(),
-                               [&](torch::nn::Module& m, const torch::Tensor& rows) {
-                                 return dynamic_cast<TinyPolicyImpl&>(m).mean(obs.index_select(0, rows));
-                               },
-                               "log_std",
-                               {}};
-    learn::Trpo trpo(view, config, shared ? 1 : 2, shared ? &ranks() : nullptr);
-    const learn::TrpoStats s = trpo.step({actions, adv});
+    learn::Trpo trpo(learn::GaussianPolicy{p.ptr(), "log_std", {}}, config, shared ? 1 : 2,
+                     shared ? &ranks() : nullptr);
+    const learn::TrpoStats s = trpo.step({actions, adv, [&](torch::nn::Module& m, const torch::Tensor& rows) {
+                                            return dynamic_cast<TinyPolicyImpl&>(m).mean(obs.index_select(0, rows));
+                                          }});
     EXPECT_TRUE(s.accepted);
     after.push_back(flat(trpo.flat_parameters()));
   }

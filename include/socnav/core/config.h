@@ -35,6 +35,14 @@ class ConfigNode {
 
   bool has(const std::string& key) const;
   ConfigNode child(const std::string& key) const;
+  /// A text that names a preset ("passing") or a file. A relative path (one with a '/' or
+  /// ending in .yaml) is taken relative to the file this node came from, not the working
+  /// directory, so that a config can be moved with the files it names.
+  std::string reference(const std::string& key) const;
+  std::string reference(const std::string& key, const std::string& fallback) const;
+  /// A list of such references; an absent key is an empty list.
+  std::vector<std::string> references(const std::string& key) const;
+  std::vector<std::string> one_or_more_references(const std::string& key) const;
   /// Elements of a list-valued key (each element a map); an absent key is an empty list.
   std::vector<ConfigNode> children(const std::string& key) const;
 
@@ -74,6 +82,14 @@ class ConfigNode {
   std::unique_ptr<Impl> impl_;
 };
 
+/// Whether `name_or_path` is a path to a file rather than the name of a preset.
+bool is_file_reference(const std::string& name_or_path);
+
+/// Every file that the YAML file at `path` names by path, and every file those name in
+/// turn, in first-seen order (relative paths taken as ConfigNode::reference does). A
+/// fingerprint of a config must cover them: a changed scenario file changes the result.
+std::vector<std::string> referenced_files(const std::string& path);
+
 /// Where two YAML documents hold different data: comments, key order and number
 /// formatting (1 vs 1.0) do not count. `key` is the dotted path ("" for the whole
 /// document), `first`/`second` the values there ("(absent)" when missing).
@@ -84,5 +100,11 @@ struct YamlDifference {
 /// `ignored` top-level keys do not count (e.g. a thread count that changes no result).
 YamlDifference yaml_difference(const std::string& first, const std::string& second,
                                const std::vector<std::string>& ignored = {});
+
+/// The resume check of a training run: throws unless the `given` config holds the data of
+/// the `stored` one (the config the run in `checkpoint` was made with) but for the keys
+/// that `may_change` (top level), naming the first difference.
+void require_resumable_config(const std::string& checkpoint, const std::string& stored, const std::string& given,
+                              const std::vector<std::string>& may_change);
 
 }  // namespace socnav

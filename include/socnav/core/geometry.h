@@ -63,4 +63,14 @@ inline Vec2 closest_point(const Segment& s, const Vec2& p) {
 
 inline double distance_to(const Segment& s, const Vec2& p) { return (p - closest_point(s, p)).norm(); }
 
+/// Whether two segments cross, each point strictly on the other's opposite sides (touching
+/// end points and collinear overlaps do not count).
+inline bool segments_cross(const Segment& s, const Segment& t) {
+  const auto side = [](const Vec2& a, const Vec2& b, const Vec2& p) {
+    const Vec2 ab = b - a, ap = p - a;
+    return ab.x() * ap.y() - ab.y() * ap.x();
+  };
+  return side(s.a, s.b, t.a) * side(s.a, s.b, t.b) < 0 && side(t.a, t.b, s.a) * side(t.a, t.b, s.b) < 0;
+}
+
 }  // namespace socnav

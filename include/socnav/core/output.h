@@ -6,6 +6,7 @@
 /// cannot be written (a folder where a file is expected) is refused up front.
 
 #include <string>
+#include <vector>
 
 namespace socnav {
 
@@ -46,6 +47,13 @@ void refuse_to_replace(const std::string& path, const std::string& what_is_there
 /// The files of a run folder, for an error message: "best.pt, metrics.csv" (lock files
 /// and temporary files left out); empty when the folder is absent or empty.
 std::string list_folder(const std::string& path);
+
+/// Makes `dir` ready for a training run (BC, GAIL). A folder holding `run_files` (another
+/// run's files, found by the caller) is refused unless asked to continue it (`resume`,
+/// which needs its `last.pt`) or to start over (`force`, which removes those files and
+/// nothing else). Every refusal names a flag that works: a run stopped before its first
+/// checkpoint can only start over.
+void prepare_run_folder(const std::string& dir, const std::vector<std::string>& run_files, bool resume, bool force);
 
 /// A path given as an input file must be a readable regular file; throws naming `what`.
 void check_input_file(const std::string& path, const std::string& what);

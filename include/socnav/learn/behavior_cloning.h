@@ -54,11 +54,13 @@ BcConfig parse_bc_config(const std::string& text, const std::string& origin);
 /// The config as YAML that parse_bc_config reads back to equal values.
 std::string bc_config_yaml(const BcConfig& config);
 
-/// Throws socnav::Error unless a run made with `run` (which has done `epochs_done` whole
-/// epochs, and `mid_epoch` when it stopped inside the next) can go on with `given`. Values
-/// are compared, not texts; `threads` and `checkpoint_every_epochs` may change, `epochs`
-/// may grow. The message names the first differing key and both values.
-void check_resumable(const BcConfig& run, const BcConfig& given, int epochs_done, bool mid_epoch);
+/// Throws socnav::Error unless the run in `checkpoint`, made with the config text
+/// `run_config` (it has done `epochs_done` whole epochs, and `mid_epoch` when it stopped
+/// inside the next), can go on with `given_config`. The YAML data is compared, not the
+/// texts, so that no key escapes; `threads` and `checkpoint_every_epochs` may change,
+/// `epochs` (`given_epochs`) may grow. The message names the first differing key.
+void check_resumable(const std::string& checkpoint, const std::string& run_config, const std::string& given_config,
+                     int given_epochs, int epochs_done, bool mid_epoch);
 
 /// The learning rate in `epoch` (0-based): learning_rate * decay_factor^floor(epoch / decay_every_epochs).
 double learning_rate_at(const BcConfig& config, int epoch);

@@ -34,13 +34,10 @@ class Communicator;
 
 namespace socnav::learn {
 
-
 /// How TRPO sees a diagonal Gaussian policy held in a module.
 struct GaussianPolicy {
   /// A Cloneable module (workers use clones).
   std::shared_ptr<torch::nn::Module> module;
-  /// The mean actions (rows x A) of the batch rows `rows` (int64), computed by `replica`.
-  std::function<torch::Tensor(torch::nn::Module& replica, const torch::Tensor& rows)> mean;
   /// Name of the log standard deviation parameter (A values).
   std::string log_std_name;
   /// Parameters TRPO leaves alone: names starting with one of these prefixes.
@@ -50,6 +47,10 @@ struct GaussianPolicy {
 struct TrpoBatch {
   torch::Tensor actions;     ///< N x A, the actions taken
   torch::Tensor advantages;  ///< N
+  /// The policy's mean actions (rows x A) at the batch rows `rows` (int64), computed by
+  /// `replica` (a clone of the module, or the module itself) from the batch's observations,
+  /// which the function holds; called only within `Trpo::step` (or `prepare` and what follows).
+  std::function<torch::Tensor(torch::nn::Module& replica, const torch::Tensor& rows)> mean;
   /// Optional: a differentiable objective of the policy module itself, maximised with the
   /// surrogate under the same KL bound (GAIL's anchor to the expert's actions, DAPG's
   /// behavior-cloning term). It must give the same value on every rank.
