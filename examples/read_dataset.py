@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reads socnav's expert data set with h5py (layout: README, "Data set file (HDF5)").
+"""Reads socnav's expert data set with h5py (layout: docs/formats.md, "The expert data set (HDF5)").
 
     python3 examples/read_dataset.py data/small.h5
 """

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Prints the README's Results tables from an evaluation folder or a pipeline run.
+"""Prints the results tables (README, docs/results.md) from an evaluation folder or a pipeline run.
 
 usage: scripts/results_table.py [--compact] RUN_OR_EVAL_DIR
 Per scenario and policy: the min-dist and travel-time ratios over the reference (BC; the

@@ -113,3 +113,13 @@ else()
            COMMAND sh -c "echo 'skipped: OpenMPI (libopenmpi-dev, openmpi-bin) or python3-h5py is not installed, or SOCNAV_BUILD_MPI is OFF'; exit 77")
   set_tests_properties(Collect.MpiSkippedWithoutMpiOrH5py PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# every relative link in README.md and docs/ resolves, anchors included (scripts/check_links.py);
+# the top level looks for Python only when the Python module is wanted, so look here too
+if(NOT Python3_Interpreter_FOUND)
+  find_package(Python3 COMPONENTS Interpreter)
+endif()
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Docs.RelativeLinksResolve
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_links.py ${PROJECT_SOURCE_DIR})
+endif()

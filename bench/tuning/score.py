@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """The tuning score of the policies in an evaluation of the tuning variants.
 
-usage: bench/tuning/score.py EVAL_DIR [REFERENCE_POLICY]
+usage: bench/tuning/score.py EVAL_DIR
 Reads EVAL_DIR/random/summary.json (randomized seeds of bench/tuning/scenarios) and prints,
 per policy, the mean over scenarios of success, collision, the min-dist and travel-time
-ratios over the reference (bc), and the score train-gail picks best.pt by:
+ratios over the first policy (BC in evaluate.sh), how many scenarios meet the targets, and
+a tuning score simpler than train-gail's best.pt score (src/gail/config.cpp):
 success - collision + 0.2 (min-dist ratio - 1) - 0.2 (travel-time ratio - 1).
 """
 import json

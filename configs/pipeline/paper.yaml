@@ -2,7 +2,7 @@
 # on the test seeds and 50 randomized seeds per scenario. The data set is collected with
 # DART noise (configs/collect/dart.yaml; labels stay the noise-free expert's): BC on the
 # plain expert data fails 7 of the 10 overtaking test episodes, BC on DART data 1
-# (README, "Behavior cloning in closed loop").
+# (docs/results.md, "Behavior cloning in closed loop").
 collect: dart
 bc: bc_paper
 gail: [gail_paper, gail_socnav]   # both recipes, each into a folder of its name

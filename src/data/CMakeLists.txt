@@ -1,4 +1,4 @@
-# HDF5 only here (DESIGN.md): linked privately, its headers stay out of include/socnav/data
+# HDF5 only here (docs/design.md): linked privately, its headers stay out of include/socnav/data
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 
 socnav_module(data

@@ -1,4 +1,4 @@
-// The trajectory file's schema (as README documents it) and the trajectory figure.
+// The trajectory file's schema (as docs/formats.md documents it) and the trajectory figure.
 
 #include <gtest/gtest.h>
 

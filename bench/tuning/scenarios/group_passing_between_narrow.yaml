@@ -12,7 +12,7 @@ robot:
   start: {x: [-5.5, -4.5], y: [-0.2, 0.2], heading_deg: [-10, 10]}
   goal: {x: 5.0, y: 0.0}
 groups:
-  # 1.8-2.1 m centre to centre leaves a 1.3-1.6 m gap, room for the robot
+  # 1.6-1.8 m centre to centre leaves a 1.1-1.3 m gap
   - size: 2
     spacing_m: [1.6, 1.8]
     start: {x: [3.0, 4.5], y: [-0.15, 0.15], heading_deg: [175, 185]}

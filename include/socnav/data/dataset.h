@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The expert data set: state-action pairs in one HDF5 file (layout in README).
+/// The expert data set: state-action pairs in one HDF5 file (layout in docs/formats.md).
 /// Writing goes to a temporary file that is renamed on `finish()`; an interrupted write
 /// leaves a `.partial` file that `DatasetWriter::resume` continues without losing or
 /// duplicating pairs. Reading validates names, shapes, dtypes and the format version

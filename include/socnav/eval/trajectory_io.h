@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The trajectory file (JSON, schema in README): what `socnav simulate` writes.
+/// The trajectory file (JSON, schema in docs/formats.md): what `socnav simulate` writes.
 
 #include <string>
 
