@@ -9,7 +9,6 @@
 #include "socnav/core/error.h"
 #include "socnav/core/output.h"
 #include "socnav/deploy/policy_file.h"
-#include "socnav/learn/checkpoint.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sim/config.h"
 #include "trained_platform.h"

@@ -22,7 +22,7 @@
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
 #include "socnav/eval/report_page.h"
-#include "socnav/learn/checkpoint.h"
+#include "socnav/learn/checkpoint_meta.h"
 #include "socnav/sim/config.h"
 
 namespace socnav::app {

@@ -4,7 +4,7 @@
 
 #include "socnav/core/config.h"
 #include "socnav/core/error.h"
-#include "socnav/learn/checkpoint.h"
+#include "socnav/learn/checkpoint_meta.h"
 
 namespace socnav::app {
 namespace {
