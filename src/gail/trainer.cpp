@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
-#include <sstream>
 
 #include "socnav/core/clock.h"
 #include "socnav/core/config.h"
+#include "socnav/core/csv.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
@@ -816,20 +816,11 @@ learn::ExpertPairs load_held_out_pairs(const std::string& data) {
 }  // namespace
 
 void write_gail_metrics_csv(const std::string& path, const std::vector<IterationMetrics>& history) {
-  std::ostringstream out;
-  out.precision(9);
-  out << "iteration,accepted,backtracks,episodes,samples";
-  for (const auto& [name, field] : real_columns()) out << ',' << name;
-  out << '\n';
-  for (const IterationMetrics& m : history) {
-    const std::vector<double> row = to_row(m);
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      if (k > 0) out << ',';
-      if (std::isfinite(row[k])) out << row[k];
-    }
-    out << '\n';
-  }
-  write_file_atomically(path, out.str());
+  std::vector<std::string> columns{"iteration", "accepted", "backtracks", "episodes", "samples"};
+  for (const auto& [name, field] : real_columns()) columns.push_back(name);
+  std::vector<std::vector<double>> rows;
+  for (const IterationMetrics& m : history) rows.push_back(to_row(m));
+  write_numbers_csv(path, columns, rows);
 }
 
 namespace {

@@ -12,6 +12,7 @@
 
 #include "batch_stream.h"
 #include "socnav/core/clock.h"
+#include "socnav/core/csv.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
@@ -302,20 +303,14 @@ double ThroughputMeter::samples_per_s() const {
 }
 
 void write_metrics_csv(const std::string& path, const std::vector<EpochMetrics>& history) {
-  std::ostringstream out;
-  out << "epoch,learning_rate,train_action_mean,train_action_std,train_social_force_mean,train_social_force_std,"
-         "train_total_mean,train_total_std,eval_action_mean,eval_action_std,eval_social_force_mean,"
-         "eval_social_force_std,eval_total_mean,eval_total_std,seconds\n";
-  out.precision(9);
-  for (const EpochMetrics& m : history) {
-    const std::vector<double> r = to_row(m);
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      out << (i ? "," : "");
-      if (!std::isnan(r[i])) out << r[i];
-    }
-    out << "\n";
-  }
-  write_file_atomically(path, out.str());
+  std::vector<std::vector<double>> rows;
+  for (const EpochMetrics& m : history) rows.push_back(to_row(m));
+  write_numbers_csv(
+      path,
+      {"epoch", "learning_rate", "train_action_mean", "train_action_std", "train_social_force_mean",
+       "train_social_force_std", "train_total_mean", "train_total_std", "eval_action_mean", "eval_action_std",
+       "eval_social_force_mean", "eval_social_force_std", "eval_total_mean", "eval_total_std", "seconds"},
+      rows);
 }
 
 BcSummary train_bc(const BcConfig& config, const std::string& data_path, const std::string& out_dir,

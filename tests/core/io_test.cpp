@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
+#include "socnav/core/csv.h"
 #include "socnav/core/error.h"
 #include "socnav/core/text.h"
 
@@ -20,6 +23,19 @@ TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
   write_file_atomically(path, "second");
   EXPECT_EQ(read_file(path), "second");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "sub"), fs::directory_iterator()), 1);
+  fs::remove_all(dir);
+}
+
+// metrics.csv of BC and GAIL: what was not measured (NaN) or blew up (inf) is an empty cell
+TEST(NumbersCsv, NineDigitsAndEmptyCellsForWhatIsNotFinite) {
+  const fs::path dir = fs::temp_directory_path() / "socnav_csv_test";
+  fs::remove_all(dir);
+  const std::string path = (dir / "metrics.csv").string();
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  write_numbers_csv(path, {"iteration", "loss", "ratio"}, {{0, nan, 1}, {1, 0.123456789012, inf}});
+  EXPECT_EQ(read_file(path), "iteration,loss,ratio\n0,,1\n1,0.123456789,\n");
+  EXPECT_THROW(write_numbers_csv(path, {"a", "b"}, {{1}}), Error);
+  EXPECT_EQ(read_file(path), "iteration,loss,ratio\n0,,1\n1,0.123456789,\n") << "a refused table leaves the old file";
   fs::remove_all(dir);
 }
 
