@@ -1,6 +1,7 @@
 // A policy trained for your own robot stays on it, through the real binary: a data set
-// collected with a custom platform, BC on it, then evaluate, export and train-gail all
-// use that platform by default and refuse another given by flag or config, in one line.
+// collected with a custom platform, BC on it, then evaluate, export, train-gail and a
+// whole pipeline all use that platform by default and refuse another given by flag or
+// config, in one line.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -40,8 +41,8 @@ class PlatformCli : public ::testing::Test {
           "epochs: 1\nbatch_size: 16\nseed: 1\nthreads: 2\ncheckpoint_every_epochs: 1\nshuffle_buffer: 1000\n");
     const CommandRun collect = socnav("collect --config " + path("collect.yaml") + " --out " + path("data.h5"));
     ASSERT_EQ(collect.exit_code, 0) << collect.output;
-    const CommandRun bc = socnav("train-bc --config " + path("bc.yaml") + " --data " + path("data.h5") + " --out " +
-                                 path("bc"));
+    const CommandRun bc =
+        socnav("train-bc --config " + path("bc.yaml") + " --data " + path("data.h5") + " --out " + path("bc"));
     ASSERT_EQ(bc.exit_code, 0) << bc.output;
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -91,9 +92,9 @@ TEST_F(PlatformCli, EvaluateNamesPoliciesAsToldAndRecordsWhatEachWasMadeFrom) {
   EXPECT_EQ(summary.at("sources").at("walker"), "expert");
   EXPECT_EQ(summary.at("sources").at("straight"), "straight");
   EXPECT_TRUE(fs::exists(path("named/trajectories/start/passing_1001.json")));
-  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy a=expert --policy a=straight --scenario passing --out " +
-                                         path("twice")),
-                                  "--policy a=...: the name is given twice"));
+  EXPECT_TRUE(failed_as_bad_input(
+      socnav("evaluate --policy a=expert --policy a=straight --scenario passing --out " + path("twice")),
+      "--policy a=...: the name is given twice"));
 }
 
 TEST_F(PlatformCli, DatasetInfoAndModelInfoShowThePlatform) {
@@ -113,9 +114,9 @@ TEST_F(PlatformCli, ExportWritesTheCheckpointsPlatformAndRefusesAnother) {
   EXPECT_EQ(info.platform.name, "mybot");
   EXPECT_DOUBLE_EQ(info.platform.max_speed_mps, 0.5);
   EXPECT_DOUBLE_EQ(info.platform.camera.height_m, 0.4);
-  EXPECT_TRUE(failed_as_bad_input(
-      socnav("export --policy " + path("bc/best.pt") + " --out " + path("waffle.socnav") + " --platform turtlebot3_waffle"),
-      "was trained for platform mybot"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("export --policy " + path("bc/best.pt") + " --out " + path("waffle.socnav") +
+                                         " --platform turtlebot3_waffle"),
+                                  "was trained for platform mybot"));
   EXPECT_FALSE(fs::exists(path("waffle.socnav")));
 }
 
@@ -124,16 +125,31 @@ TEST_F(PlatformCli, TrainGailSamplesOnTheBcPlatformAndItsCheckpointRecordsIt) {
   const CommandRun r = socnav("train-gail --config " + path("gail.yaml") + " --bc " + path("bc/best.pt") + " --data " +
                               path("data.h5") + " --out " + path("gail"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const CommandRun e = socnav("evaluate --policy " + path("gail/best.pt") + " --scenario passing --out " +
-                              path("gail_eval"));
+  const CommandRun e =
+      socnav("evaluate --policy " + path("gail/best.pt") + " --scenario passing --out " + path("gail_eval"));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   EXPECT_NE(e.output.find("platform mybot, the checkpoints'"), std::string::npos) << e.output;
 
   write("gail_sim_agent.yaml", gail_config(", platform: sim_agent"));
-  EXPECT_TRUE(failed_as_bad_input(socnav("train-gail --config " + path("gail_sim_agent.yaml") + " --bc " +
-                                         path("bc/best.pt") + " --data " + path("data.h5") + " --out " +
-                                         path("gail_sim_agent")),
-                                  "train-gail: passing would run platform sim_agent but"));
+  EXPECT_TRUE(
+      failed_as_bad_input(socnav("train-gail --config " + path("gail_sim_agent.yaml") + " --bc " + path("bc/best.pt") +
+                                 " --data " + path("data.h5") + " --out " + path("gail_sim_agent")),
+                          "train-gail: passing would run platform sim_agent but"));
+}
+
+// A preset of your own naming its stage configs by paths relative to itself: every stage
+// runs, and the evaluation drives the data set's robot, with no platform key anywhere.
+TEST_F(PlatformCli, APipelineOfYourOwnRunsEveryStageOnTheDataSetsPlatform) {
+  write("pipeline_gail.yaml", gail_config(""));
+  write("mine.yaml",
+        "collect: collect.yaml\nbc: bc.yaml\ngail: pipeline_gail.yaml\n"
+        "evaluate: {seeds: 0, scenarios: [passing], baselines: [straight], threads: 2}\n");
+  const CommandRun r = socnav("pipeline --preset " + path("mine.yaml") + " --out " + path("pipe"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json summary = nlohmann::json::parse(socnav::read_file(path("pipe/eval/summary.json")));
+  EXPECT_EQ(summary["platforms"]["passing"], nlohmann::json::array({"mybot"})) << summary["platforms"];
+  EXPECT_NE(socnav::read_file(path("pipe/report.html")).find("<tr><td>platform</td><td>mybot</td></tr>"),
+            std::string::npos);
 }
 
 }  // namespace
