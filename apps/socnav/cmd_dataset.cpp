@@ -46,8 +46,7 @@ void print_info(const std::string& path) {
   for (const auto& [key, text] : attrs) {
     if (key.rfind("platform.", 0) != 0) continue;
     const sim::PlatformSpec p = sim::parse_platform(ConfigNode::parse(text, path + " (" + key + ")"));
-    std::cout << fmt::format("recorded on platform {} ({} m/s, camera {} m)\n", p.name, p.max_speed_mps,
-                             p.camera.height_m);
+    std::cout << "recorded on platform " << sim::platform_summary(p) << "\n";
   }
   if (!reader.complete()) {
     std::cout << "INCOMPLETE: an interrupted collection (only its finished episodes are here); the same "

@@ -168,8 +168,7 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
                              m.latency_ms, m.latency_runs, threads, threads == 1 ? "" : "s");
     if (!opts->checkpoint.empty()) {
       const std::optional<sim::PlatformSpec> p = recorded_platform(opts->checkpoint);
-      std::cout << fmt::format("trained for     {}\n", p ? fmt::format("platform {} ({} m/s, camera {} m)", p->name,
-                                                                       p->max_speed_mps, p->camera.height_m)
+      std::cout << fmt::format("trained for     {}\n", p ? "platform " + sim::platform_summary(*p)
                                                          : "a platform it does not record (an older socnav made it)");
     }
   });

@@ -9,10 +9,6 @@
 namespace socnav::app {
 namespace {
 
-std::string described(const sim::PlatformSpec& p) {
-  return fmt::format("{} ({} m/s, camera {} m)", p.name, p.max_speed_mps, p.camera.height_m);
-}
-
 bool same(const sim::PlatformSpec& a, const sim::PlatformSpec& b) { return sim::platform_yaml(a) == sim::platform_yaml(b); }
 
 }  // namespace
@@ -39,10 +35,10 @@ std::optional<sim::PlatformSpec> platform_for(const std::vector<std::string>& ch
     if (given.empty()) {
       throw Error(fmt::format("{} was trained for platform {} but {} for {}: evaluate policies of one platform "
                               "together",
-                              c, described(*trained), chosen_by, described(*chosen)));
+                              c, sim::platform_summary(*trained), chosen_by, sim::platform_summary(*chosen)));
     }
     throw Error(fmt::format("{} was trained for platform {}, not {}'s {}: drop --platform to run it on its own", c,
-                            described(*trained), chosen_by, described(*chosen)));
+                            sim::platform_summary(*trained), chosen_by, sim::platform_summary(*chosen)));
   }
   return chosen;
 }

@@ -215,12 +215,6 @@ py::array_t<float> act(LoadedPolicy& policy, const py::array_t<float, py::array:
   return actions;
 }
 
-std::string described(const sim::PlatformSpec& p) {
-  char text[96];
-  std::snprintf(text, sizeof text, " (%g m/s, camera %g m)", p.max_speed_mps, p.camera.height_m);
-  return p.name + text;
-}
-
 /// A policy to act in `env` must see its frames and be trained for its robot.
 LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, std::int64_t seed,
                          const VectorEnv* env) {
@@ -236,8 +230,8 @@ LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, s
   for (int i = 0; i < env->num_envs(); ++i) {
     const sim::PlatformSpec& drives = env->platform(std::size_t(i));
     if (sim::platform_yaml(drives) == sim::platform_yaml(*policy.platform())) continue;
-    throw Error("load_policy " + spec + ": trained for platform " + described(*policy.platform()) +
-                ", but environment " + std::to_string(i) + " drives " + described(drives) +
+    throw Error("load_policy " + spec + ": trained for platform " + sim::platform_summary(*policy.platform()) +
+                ", but environment " + std::to_string(i) + " drives " + sim::platform_summary(drives) +
                 ": make the VectorEnv with platform='" + policy.platform()->name + "'");
   }
   return policy;

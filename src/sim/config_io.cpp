@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "socnav/core/error.h"
@@ -115,6 +116,12 @@ PlatformSpec parse_platform(const ConfigNode& n) {
   p.camera = parse_camera_mount(n.child("camera"));
   n.reject_unknown_keys();
   return p;
+}
+
+std::string platform_summary(const PlatformSpec& p) {
+  char numbers[96];
+  std::snprintf(numbers, sizeof numbers, " (%g m/s, camera %g m)", p.max_speed_mps, p.camera.height_m);
+  return p.name + numbers;
 }
 
 std::string platform_yaml(const PlatformSpec& p) {

@@ -149,6 +149,8 @@ PlatformSpec load_platform(const std::string& path);
 PlatformSpec parse_platform(const ConfigNode& node);
 /// The platform as YAML in the layout of configs/platforms/*.yaml (numbers round-trip).
 std::string platform_yaml(const PlatformSpec& platform);
+/// The platform in a few words for messages: "mybot (0.5 m/s, camera 0.4 m)".
+std::string platform_summary(const PlatformSpec& platform);
 CameraMount parse_camera_mount(const ConfigNode& node);
 ScenarioSpec load_scenario(const std::string& path);
 ScenarioSpec parse_scenario(const ConfigNode& root);
