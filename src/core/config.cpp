@@ -34,32 +34,69 @@ std::string format_value(const T& v) {
   return out.str();
 }
 
-/// yaml-cpp keeps both entries of a repeated key and reads the first: a silent surprise.
-void reject_duplicate_keys(const YAML::Node& node, const std::string& file, const std::string& path) {
-  if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      reject_duplicate_keys(node[i], file, path + "[" + std::to_string(i) + "]");
+/// No config holds more than a few hundred nodes; an alias bomb (ten aliases of ten
+/// aliases of ...) expands to billions, and every walk over it would hang.
+constexpr int kMaxYamlNodes = 100000;
+constexpr std::size_t kMaxYamlBytes = std::size_t(1) << 20;
+
+/// One walk over a parsed text, aliases expanded, bounded by kMaxYamlNodes: every map key
+/// a plain scalar, none repeated (yaml-cpp keeps both entries of a repeated key and reads
+/// the first: a silent surprise).
+class ShapeCheck {
+ public:
+  explicit ShapeCheck(const std::string& file) : file_(file) {}
+
+  void walk(const YAML::Node& node, const std::string& path) {
+    if (++visited_ > kMaxYamlNodes) {
+      throw Error(file_ + ": more than " + std::to_string(kMaxYamlNodes) +
+                  " YAML nodes with its aliases expanded (aliases of aliases?)");
     }
-    return;
-  }
-  if (!node.IsMap()) return;
-  std::map<std::string, int> seen;  // key -> line
-  for (const auto& entry : node) {
-    if (!entry.first.IsScalar()) continue;
-    const std::string key = entry.first.Scalar();
-    const int line = entry.first.Mark().line + 1;
-    if (const auto it = seen.find(key); it != seen.end()) {
-      throw Error(file + ": " + join_key(path, key) + " appears twice (lines " + std::to_string(it->second) + " and " +
-                  std::to_string(line) + ")");
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) walk(node[i], path + "[" + std::to_string(i) + "]");
+      return;
     }
-    seen[key] = line;
-    reject_duplicate_keys(entry.second, file, join_key(path, key));
+    if (!node.IsMap()) return;
+    std::map<std::string, int> seen;  // key -> line
+    for (const auto& entry : node) {
+      const int line = entry.first.Mark().line + 1;
+      if (!entry.first.IsScalar()) {
+        throw Error(file_ + ": " + (path.empty() ? "the top level" : path) + " has a key that is not a name (a " +
+                    (entry.first.IsMap() ? "map" : entry.first.IsSequence() ? "list" : "null") + ", line " +
+                    std::to_string(line) + ")");
+      }
+      const std::string key = entry.first.Scalar();
+      if (const auto it = seen.find(key); it != seen.end()) {
+        throw Error(file_ + ": " + join_key(path, key) + " appears twice (lines " + std::to_string(it->second) +
+                    " and " + std::to_string(line) + ")");
+      }
+      seen[key] = line;
+      walk(entry.second, join_key(path, key));
+    }
   }
+
+ private:
+  std::string file_;
+  int visited_ = 0;
+};
+
+/// Every YAML text socnav reads, parsed and checked (ShapeCheck) or refused with one line
+/// naming `origin`: at most 1 MiB, nesting bounded by yaml-cpp's own depth guard.
+YAML::Node load_yaml(const std::string& text, const std::string& origin) {
+  if (text.size() > kMaxYamlBytes) {
+    throw Error(origin + ": " + std::to_string(text.size()) + " bytes of YAML, more than the 1 MiB a config may have");
+  }
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(origin + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  ShapeCheck(origin).walk(node, "");
+  return node;
 }
 
 void require_map(const YAML::Node& node, const std::string& file) {
   if (!node.IsMap()) throw Error(file + ": expected a map of keys at the top level");
-  reject_duplicate_keys(node, file, "");
 }
 
 /// The candidate closest to `word` when it is close enough to be a typo of it, else "".
@@ -86,23 +123,13 @@ ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
 }
 
 ConfigNode ConfigNode::load_file(const std::string& path) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(read_file(path));
-  } catch (const YAML::Exception& e) {
-    throw Error(path + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  YAML::Node node = load_yaml(read_file(path, kMaxYamlBytes), path);
   require_map(node, path);
   return ConfigNode(std::make_unique<Impl>(Impl{path, "", node}));
 }
 
 ConfigNode ConfigNode::parse(const std::string& text, const std::string& origin) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(origin + ": malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  YAML::Node node = load_yaml(text, origin);
   require_map(node, origin);
   return ConfigNode(std::make_unique<Impl>(Impl{origin, "", node}));
 }
@@ -340,11 +367,15 @@ void collect_references(const YAML::Node& node, const std::string& file, std::ve
     found.push_back(path);
     const std::string ext = std::filesystem::path(path).extension().string();
     if (ext != ".yaml" && ext != ".yml") return;
+    YAML::Node node;
     try {
-      collect_references(YAML::Load(read_file(path)), path, found);
+      node = YAML::Load(read_file(path, kMaxYamlBytes));
     } catch (const YAML::Exception&) {
       // not YAML after all: its bytes are in the fingerprint, there is nothing to follow
+      return;
     }
+    ShapeCheck(path).walk(node, "");
+    collect_references(node, path, found);
   }
 }
 
@@ -354,11 +385,7 @@ std::vector<std::string> referenced_files(const std::string& path) {
   // the file itself counts as seen, so that a file naming it back ends the walk
   const std::string self = std::filesystem::path(path).lexically_normal().string();
   std::vector<std::string> found{self};
-  try {
-    collect_references(YAML::Load(read_file(path)), path, found);
-  } catch (const YAML::Exception& e) {
-    throw Error(path + ": not readable YAML (" + e.msg + ")");
-  }
+  collect_references(load_yaml(read_file(path, kMaxYamlBytes), path), path, found);
   found.erase(found.begin());
   return found;
 }
@@ -466,6 +493,8 @@ YamlDifference yaml_difference(const std::string& first, const std::string& seco
                                const std::vector<std::string>& ignored) {
   try {
     YAML::Node a = YAML::Load(first), b = YAML::Load(second);
+    ShapeCheck("the stored config").walk(a, "");
+    ShapeCheck("the given config").walk(b, "");
     for (const std::string& key : ignored) {
       if (a.IsMap()) a.remove(key);
       if (b.IsMap()) b.remove(key);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "error_of.h"
@@ -86,9 +87,43 @@ TEST(Config, MalformedYamlGivesLine) {
   EXPECT_NE(msg.find("bad.yaml: malformed YAML at line"), std::string::npos) << msg;
 }
 
+/// Nine levels of ten aliases each: 10^9 nodes once expanded, in a few hundred bytes.
+std::string alias_bomb(int levels) {
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int k = 1; k <= levels; ++k) {
+    const std::string p = "*l" + std::to_string(k - 1);
+    text += "l" + std::to_string(k) + ": &l" + std::to_string(k) + " [" + p;
+    for (int i = 1; i < 10; ++i) text += ", " + p;
+    text += "]\n";
+  }
+  return text;
+}
+
+// an alias bomb hung every loader (18 s at 7 levels, ten times more per level): one line,
+// at once, whatever the depth; and a config's handful of aliases still reads
+TEST(Config, AliasBombsDeepNestingHugeTextsAndComplexKeysAreOneLine) {
+  for (const int levels : {4, 9}) {
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(error_of([&] { ConfigNode::parse(alias_bomb(levels), "bomb.yaml"); }),
+              "bomb.yaml: more than 100000 YAML nodes with its aliases expanded (aliases of aliases?)");
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  }
+  const ConfigNode ok = ConfigNode::parse("a: &v {x: 1}\nb: *v\n", "ok.yaml");
+  EXPECT_EQ(ok.child("b").number("x", 0, 2), 1.0);
+  EXPECT_NE(error_of([&] { ConfigNode::parse(std::string(100000, '[') + std::string(100000, ']'), "deep.yaml"); })
+                .find("deep.yaml: malformed YAML"),
+            std::string::npos);
+  EXPECT_EQ(error_of([&] { ConfigNode::parse("a: " + std::string(2 << 20, 'x') + "\n", "huge.yaml"); }),
+            "huge.yaml: 2097156 bytes of YAML, more than the 1 MiB a config may have");
+  EXPECT_EQ(error_of([&] { ConfigNode::parse("? [a, b]\n: 1\n", "complex.yaml"); }),
+            "complex.yaml: the top level has a key that is not a name (a list, line 1)");
+  EXPECT_EQ(error_of([&] { ConfigNode::parse("sim:\n  ? {a: 1}\n  : 1\n", "complex.yaml"); }),
+            "complex.yaml: sim has a key that is not a name (a map, line 2)");
+}
+
 TEST(Config, MissingFileIsNamed) {
   EXPECT_EQ(error_of([] { ConfigNode::load_file("/nonexistent/x.yaml"); }),
-            "/nonexistent/x.yaml: cannot open the file");
+            "/nonexistent/x.yaml: no such file");
 }
 
 // A scenario in <dir>/scenarios names its platform as ../plat/mybot.yaml: that is

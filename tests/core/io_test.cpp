@@ -1,19 +1,26 @@
 #include "socnav/core/io.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <csignal>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
 #include "socnav/core/csv.h"
+#include "error_of.h"
 #include "socnav/core/error.h"
+#include "socnav/core/sectioned_file.h"
 #include "socnav/core/text.h"
 
 namespace socnav {
 namespace {
 
 namespace fs = std::filesystem;
+using socnav::testing::error_of;
 
 TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
   const fs::path dir = fs::temp_directory_path() / "socnav_io_test";
@@ -53,6 +60,69 @@ TEST(AtomicWrite, FailedWriteKeepsTheOldFile) {
   EXPECT_EQ(read_file(path), "precious");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
   fs::remove_all(dir);
+}
+
+/// In a child process: writes 100 kB under a 4 kB file size limit, prints the error and
+/// exits 0 if the old content stayed.
+[[noreturn]] void write_over_the_size_limit(const std::string& path) {
+  std::signal(SIGXFSZ, SIG_IGN);
+  const rlimit limit{4096, 4096};
+  setrlimit(RLIMIT_FSIZE, &limit);
+  try {
+    write_file_atomically(path, std::string(100000, 'x'));
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    std::exit(read_file(path) == "precious" ? 0 : 1);
+  }
+  std::exit(2);
+}
+
+// a file size limit (ulimit -f) with SIGXFSZ ignored makes write() fail with EFBIG, as a
+// full disk makes it fail with ENOSPC: one message naming the file and the cause, the old
+// file kept and no temporary left
+TEST(AtomicWrite, AWriteOverTheFileSizeLimitNamesTheFileAndKeepsTheOldOne) {
+  const fs::path dir = fs::temp_directory_path() / "socnav_io_limit";
+  fs::remove_all(dir);
+  const std::string path = (dir / "out.bin").string();
+  write_file_atomically(path, "precious");
+  EXPECT_EXIT(write_over_the_size_limit(path), ::testing::ExitedWithCode(0), "out.bin: cannot write: File too large");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  fs::remove_all(dir);
+}
+
+TEST(ReadFile, RefusesDevicesFoldersAndFilesOverTheLimit) {
+  EXPECT_EQ(error_of([] { read_file("/dev/zero"); }), "/dev/zero: is not a regular file");
+  const fs::path dir = fs::temp_directory_path() / "socnav_io_read";
+  fs::remove_all(dir);
+  const std::string path = (dir / "big.yaml").string();
+  write_file_atomically(path, std::string(2000, 'a'));
+  EXPECT_EQ(read_file(path, 2000).size(), 2000u);
+  EXPECT_EQ(error_of([&] { read_file(path, 1999); }),
+            path + ": is 2000 bytes, more than the 1999 this kind of file may have");
+  EXPECT_EQ(error_of([&] { read_file(dir.string()); }), dir.string() + ": is a folder, not a file");
+  EXPECT_EQ(error_of([&] { read_file((dir / "none").string()); }), (dir / "none").string() + ": no such file");
+  fs::remove_all(dir);
+}
+
+TEST(SectionedFile, RoundTripAndEveryCutOrChangedByteIsRefused) {
+  const SectionedFileKind kind{"socnav-test", 3, {"meta", "data"}, "test file", "not a test file", "write it again"};
+  const std::string file = sectioned_file("socnav-test", 3, {{"meta", "a: 1\n"}, {"data", std::string("\0\n\xff", 3)}});
+  const std::string head = "socnav-test\nformat_version 3\nmeta_bytes 5\na: 1\n\ndata_bytes 3\n";
+  EXPECT_EQ(file.substr(0, head.size()), head);
+  EXPECT_EQ(read_sectioned_file(file, kind, "f"), (std::vector<std::string>{"a: 1\n", std::string("\0\n\xff", 3)}));
+  for (std::size_t cut = 0; cut < file.size(); ++cut) {
+    EXPECT_THROW(read_sectioned_file(file.substr(0, cut), kind, "f"), Error) << "cut at " << cut;
+  }
+  for (std::size_t at = 0; at < file.size(); ++at) {
+    std::string changed = file;
+    changed[at] = char(changed[at] ^ 0x20);
+    EXPECT_THROW(read_sectioned_file(changed, kind, "f"), Error) << "byte " << at;
+  }
+  EXPECT_EQ(error_of([&] { read_sectioned_file("other\n", kind, "f"); }), "f: not a test file");
+  EXPECT_EQ(error_of([&] { read_sectioned_file(sectioned_file("socnav-test", 4, {}), kind, "f"); }),
+            "f: test file format version 4, this socnav reads version 3 (write it again)");
+  EXPECT_NE(error_of([&] { read_sectioned_file(file + "x", kind, "f"); }).find("f: test file is corrupt (bytes after"),
+            std::string::npos);
 }
 
 TEST(ExactNumber, ShortestTextThatReadsBackExactly) {
