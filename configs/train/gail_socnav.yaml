@@ -20,9 +20,11 @@ policy:
   # BC's e^-1 made 10-40% of the sampled episodes collide
   initial_std: 0.07
 cost:
-  # a collision ends the episode and so saves the rest of the horizon's cost (about log 2
-  # per step at the expert's level, 107 over 300 steps discounted): it must cost more
-  collision: 200.0
+  # a collision ends the episode and so saves the rest of the horizon's cost: about 3 per
+  # step here (the time cost, the critic's log 2 at the expert's level, the proximity cost),
+  # 466 over 300 steps discounted. It must cost more: at 200 a collision half-way cost about
+  # as much as 2 s of travel, and the policies took the risk (docs/gail.md, v19a)
+  collision: 600.0
   # a dense cost for every metre the robot's centre comes closer than 1.2 m to a person's
   proximity_weight: 2.0
   proximity_range_m: 1.2

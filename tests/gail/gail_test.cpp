@@ -114,10 +114,13 @@ TEST(Returns, ReachingTheGoalOutReturnsCirclingInExpertLikeStatesForTheWholeHori
 
 TEST(Returns, ACollisionCostsMoreThanTheRestOfTheHorizonAtTheExpertsLevel) {
   // a crash ends the episode and saves the cost of the steps after it: the shipped
-  // recipes' collision cost outweighs 300 steps (the 30 s limit at 10 Hz) at log 2 each
+  // recipes' collision cost outweighs 300 steps (the 30 s limit at 10 Hz) of what a step
+  // costs a policy at the expert's level, the critic's log 2 plus the time cost (at 200
+  // gail_socnav's collision, with a time cost of 2, cost less than 300 steps' 419)
   for (const char* recipe : {"gail_paper", "gail_socnav", "gail_quick"}) {
     const GailConfig g = load_gail_config(std::string(SOCNAV_CONFIGS_DIR) + "/train/" + recipe + ".yaml");
-    const double rest_of_horizon = std::log(2.0) * (1 - std::pow(g.cost.gamma, 300)) / (1 - g.cost.gamma);
+    const double per_step = g.cost.critic_weight * std::log(2.0) + g.cost.time;
+    const double rest_of_horizon = per_step * (1 - std::pow(g.cost.gamma, 300)) / (1 - g.cost.gamma);
     EXPECT_GT(g.cost.collision, rest_of_horizon) << recipe;
   }
 }
