@@ -2,16 +2,25 @@
 // exception becomes a one-line socnav::Error naming the file; HDF5's own error printing
 // is off. A reader is not for concurrent use: it keeps one scratch buffer for batches.
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 
 #include "layout.h"
+#include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/data/dataset.h"
 
 namespace socnav::data {
 
 using namespace detail;
+
+/// Depth no camera of socnav reports (its far limit is at most 1000 m), for files that do
+/// not say their sensor config.
+constexpr float kMaxDepthM = 1000.0f;
 
 struct DatasetReader::Impl {
   std::string path;
@@ -33,10 +42,84 @@ struct DatasetReader::Impl {
     }
   }
 
+  /// The camera's far limit, from the sensor config the file was recorded with: no depth
+  /// read from the file may be beyond it.
+  float far_m = kMaxDepthM;
+
   void check_range(std::int64_t first, std::int64_t count) const;
+  /// Every depth of pair `index` is finite and within [0, far_m].
+  void check_depth(std::int64_t index, const std::vector<float>& depth) const;
   /// Rows [first, first + count) of `column` into `out`, in one hyperslab read.
   void read_rows(Column column, std::int64_t first, std::int64_t count, void* out) const;
 };
+
+namespace {
+
+std::string pair_text(std::size_t i, const char* column) { return "pair " + std::to_string(i) + ": " + column; }
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+/// The far limit of the sensor config a file names, or kMaxDepthM.
+float recorded_far_m(const Attributes& attributes, const std::string& path) {
+  const auto it = attributes.find("sensor_config");
+  if (it == attributes.end()) return kMaxDepthM;
+  const ConfigNode sensors = ConfigNode::parse(it->second, path + " (its sensor_config attribute)");
+  if (!sensors.has("camera") || !sensors.child("camera").has("far_m")) return kMaxDepthM;
+  return float(sensors.child("camera").number("far_m", 0.1, 1000.0));
+}
+
+/// The small columns, value by value: finite vectors within physical bounds, indices
+/// within their tables. No count or allocation anywhere is sized from a value unchecked.
+void check_columns(const DatasetReader::Columns& c, const Attributes& attributes, const std::string& path) {
+  const auto names = attributes.find("scenario_names");
+  std::int64_t scenarios = 10000;
+  if (names != attributes.end()) scenarios = 1 + std::count(names->second.begin(), names->second.end(), ',');
+  const auto vectors = [&](const std::vector<std::array<float, 2>>& v, const char* column, float bound,
+                           const char* what) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      for (const float x : v[i]) {
+        if (!(std::abs(x) <= bound)) {
+          fail(path, pair_text(i, column) + " (" + number(v[i][0]) + ", " + number(v[i][1]) +
+                         ") is not finite or beyond +-" + number(bound) + " (" + what + ")");
+        }
+      }
+    }
+  };
+  vectors(c.desired_force, "desired_force", 1.001f, "a unit vector");
+  vectors(c.social_force, "social_force", 1e4f, "a force");
+  vectors(c.action, "action", 10.0f, "a velocity over the top speed");
+  vectors(c.velocity, "velocity", 100.0f, "m/s");
+  vectors(c.position, "position", 1e6f, "m");
+  const auto index = [&](const std::vector<std::int32_t>& v, const char* column, std::int64_t end,
+                         const std::string& what) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (v[i] < 0 || v[i] >= end) fail(path, pair_text(i, column) + " " + std::to_string(v[i]) + " is not " + what);
+    }
+  };
+  index(c.scenario, "scenario", scenarios, "an index of its " + std::to_string(scenarios) + " scenario names");
+  index(c.episode, "episode", std::numeric_limits<std::int32_t>::max(), "an episode number");
+  index(c.step, "step", std::numeric_limits<std::int32_t>::max(), "a step number");
+  index(c.perspective, "perspective", 2, "0 (robot) or 1 (pedestrian)");
+  index(c.split, "split", 2, "0 (train) or 1 (eval)");
+  for (std::size_t i = 0; i < c.heading.size(); ++i) {
+    if (!std::isfinite(c.heading[i])) fail(path, pair_text(i, "heading") + " is not finite");
+  }
+}
+
+}  // namespace
+
+void DatasetReader::Impl::check_depth(std::int64_t index, const std::vector<float>& depth) const {
+  for (std::size_t k = 0; k < depth.size(); ++k) {
+    if (!(depth[k] >= 0.0f && depth[k] <= far_m)) {
+      fail(path, pair_text(std::size_t(index), "depth") + " pixel " + std::to_string(k) + " = " +
+                     number(depth[k]) + " m is not finite or outside [0, " + number(far_m) + "] (the camera's range)");
+    }
+  }
+}
 
 void DatasetReader::Impl::check_range(std::int64_t first, std::int64_t count) const {
   if (first < 0 || count < 0 || first > size - count) {
@@ -79,6 +162,8 @@ DatasetReader::DatasetReader(const std::string& path) : impl_(std::make_unique<I
   } catch (const H5::Exception&) {
     fail(path, "cannot read the file's structure: it is truncated or corrupt" + hdf5_detail());
   }
+  m.far_m = recorded_far_m(m.attributes, path);
+  check_columns(columns(), m.attributes, path);
 }
 
 DatasetReader::~DatasetReader() = default;
@@ -100,6 +185,7 @@ void DatasetReader::read(std::int64_t index, Sample& out) const {
   m.check_range(index, 1);
   size_images(out, m.shape);
   for (int c = 0; c < kColumnCount; ++c) m.read_rows(Column(c), index, 1, field(out, Column(c)));
+  m.check_depth(index, out.depth);
 }
 
 void DatasetReader::read_range(std::int64_t first, std::int64_t count, std::vector<Sample>& out) const {
@@ -114,6 +200,7 @@ void DatasetReader::read_range(std::int64_t first, std::int64_t count, std::vect
     m.read_rows(Column(c), first, count, m.scratch.data());
     for (std::size_t i = 0; i < out.size(); ++i) std::memcpy(field(out[i], Column(c)), &m.scratch[i * bytes], bytes);
   }
+  for (std::size_t i = 0; i < out.size(); ++i) m.check_depth(first + std::int64_t(i), out[i].depth);
 }
 
 DatasetReader::Columns DatasetReader::columns() const {

@@ -2,10 +2,8 @@
 
 #include <torch/torch.h>
 
-#include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -13,6 +11,7 @@
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
+#include "socnav/core/sectioned_file.h"
 #include "socnav/core/text.h"
 #include "socnav/learn/checkpoint.h"
 #include "socnav/learn/chunked_gradient.h"
@@ -22,12 +21,6 @@ namespace socnav::deploy {
 namespace {
 
 constexpr const char* kMagic = "socnav-policy";
-
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ std::uint8_t(data[i])) * 1099511628211ull;
-  return h;
-}
 
 /// A YAML double-quoted scalar.
 std::string quoted(const std::string& text) {
@@ -115,6 +108,12 @@ PolicyInfo parse_meta(const std::string& text, const std::string& origin) {
   p.reject_unknown_keys();
   pre.output_width_px = info.model.width_px;
   pre.output_height_px = info.model.height_px;
+  // the loader's check, so that Python, the navigator and evaluate refuse the same files
+  try {
+    pre.validate();
+  } catch (const Error& e) {
+    throw Error(origin + ": " + e.what());
+  }
   const ConfigNode camera = root.child("camera");
   info.hfov_deg = camera.number("hfov_deg", 1.0, 179.0);
   camera.reject_unknown_keys();
@@ -124,51 +123,11 @@ PolicyInfo parse_meta(const std::string& text, const std::string& origin) {
   return info;
 }
 
-/// Reads "<key> <value>\n" at `pos`, advancing it; throws when the line is not there.
-std::string header_line(const std::string& file, std::size_t& pos, const std::string& key, const std::string& path) {
-  const std::size_t end = file.find('\n', pos);
-  const std::string line = end == std::string::npos ? file.substr(pos) : file.substr(pos, end - pos);
-  if (end == std::string::npos || line.rfind(key + " ", 0) != 0) {
-    throw Error(path + ": policy file is truncated or corrupt (no '" + key + "' line where expected)");
-  }
-  pos = end + 1;
-  return line.substr(key.size() + 1);
-}
-
-std::size_t parse_size(const std::string& text, const std::string& key, const std::string& path) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 15) {
-    throw Error(path + ": policy file is corrupt ('" + key + " " + text + "' is not a byte count)");
-  }
-  return std::size_t(std::stoull(text));
-}
-
-/// `count` bytes at `pos`, advancing it past them and the newline after them.
-std::string section(const std::string& file, std::size_t& pos, std::size_t count, const std::string& what,
-                    const std::string& path) {
-  if (file.size() < pos + count + 1) throw Error(path + ": policy file is truncated (in its " + what + ")");
-  std::string bytes = file.substr(pos, count);
-  pos += count;
-  if (file[pos] != '\n') throw Error(path + ": policy file is corrupt (after its " + what + ")");
-  ++pos;
-  return bytes;
-}
-
-/// LibTorch's `load` replaces tensors whatever their shape: check every shape too.
-void load_weights(learn::Generator& model, const std::string& bytes, const std::string& path) {
-  std::vector<std::vector<std::int64_t>> shapes;
-  for (const auto& p : model->parameters()) shapes.push_back(p.sizes().vec());
-  try {
-    std::istringstream in(bytes);
-    torch::serialize::InputArchive archive;
-    archive.load_from(in);
-    model->load(archive);
-  } catch (const c10::Error& e) {
-    throw Error(path + ": policy weights do not fit the model: " + e.what_without_backtrace());
-  }
-  const auto params = model->parameters();
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    if (params[i].sizes().vec() != shapes[i]) throw Error(path + ": policy weight shapes do not fit the model");
-  }
+const SectionedFileKind& policy_file_kind() {
+  static const SectionedFileKind kind{kMagic, kPolicyFormatVersion, {"meta", "weights"}, "policy file",
+                                      "not a socnav policy file (socnav export writes them)",
+                                      "export it again with this socnav"};
+  return kind;
 }
 
 }  // namespace
@@ -202,14 +161,8 @@ PolicyInfo export_policy(const ExportRequest& r) {
   } catch (const c10::Error& e) {
     throw Error(r.checkpoint + ": cannot serialise the generator: " + e.what_without_backtrace());
   }
-  const std::string meta_text = meta_yaml(info);
-  const std::string weight_bytes = weights.str();
-  std::string file = std::string(kMagic) + "\nformat_version " + std::to_string(kPolicyFormatVersion) + "\n";
-  file += "meta_bytes " + std::to_string(meta_text.size()) + "\n" + meta_text + "\n";
-  file += "weights_bytes " + std::to_string(weight_bytes.size()) + "\n" + weight_bytes + "\n";
-  char checksum[40];
-  std::snprintf(checksum, sizeof checksum, "checksum %016" PRIx64 "\n", fnv1a(file.data(), file.size()));
-  file += checksum;
+  const std::string file =
+      sectioned_file(kMagic, kPolicyFormatVersion, {{"meta", meta_yaml(info)}, {"weights", weights.str()}});
   write_file_atomically(r.out, file);
   return info;
 }
@@ -229,31 +182,9 @@ const PolicyInfo& DeployedPolicy::info() const { return impl_->info; }
 
 DeployedPolicy DeployedPolicy::load(const std::string& path, const PolicyExpectations& expect) {
   check_input_file(path, "policy file");
-  const std::string file = read_file(path);
-  // the magic and the version first: a later version may lay out the rest differently
-  std::size_t pos = 0;
-  const std::string magic = std::string(kMagic) + "\n";
-  if (file.compare(0, magic.size(), magic) != 0) {
-    throw Error(path + ": not a socnav policy file (socnav export writes them)");
-  }
-  pos = magic.size();
-  const std::string version = header_line(file, pos, "format_version", path);
-  if (version != std::to_string(kPolicyFormatVersion)) {
-    throw Error(path + ": policy file format version " + version + ", this socnav reads version " +
-                std::to_string(kPolicyFormatVersion) + " (export it again with this socnav)");
-  }
-  const std::size_t meta_n = parse_size(header_line(file, pos, "meta_bytes", path), "meta_bytes", path);
-  const std::string meta_text = section(file, pos, meta_n, "metadata", path);
-  const std::size_t weights_n = parse_size(header_line(file, pos, "weights_bytes", path), "weights_bytes", path);
-  const std::string weight_bytes = section(file, pos, weights_n, "weights", path);
-  const std::size_t checked = pos;
-  const std::string checksum = header_line(file, pos, "checksum", path);
-  char expected[20];
-  std::snprintf(expected, sizeof expected, "%016" PRIx64, fnv1a(file.data(), checked));
-  if (checksum != expected) {
-    throw Error(path + ": policy file is corrupt (checksum " + checksum + ", its content gives " + expected + ")");
-  }
-  if (pos != file.size()) throw Error(path + ": policy file is corrupt (bytes after its checksum)");
+  const std::vector<std::string> sections = read_sectioned_file(read_file(path), policy_file_kind(), path);
+  const std::string& meta_text = sections[0];
+  const std::string& weight_bytes = sections[1];
 
   auto impl = std::make_unique<Impl>();
   impl->info = parse_meta(meta_text, path + " (metadata)");
@@ -269,7 +200,14 @@ DeployedPolicy DeployedPolicy::load(const std::string& path, const PolicyExpecta
   }
   learn::use_single_threaded_kernels();
   impl->model = learn::Generator(info.model);
-  load_weights(impl->model, weight_bytes, path);
+  try {
+    std::istringstream in(weight_bytes);
+    torch::serialize::InputArchive archive;
+    archive.load_from(in);
+    learn::load_module(*impl->model, archive, path);
+  } catch (const c10::Error& e) {
+    throw Error(path + ": policy weights are not LibTorch's: " + e.what_without_backtrace());
+  }
   impl->model->eval();
   return DeployedPolicy(std::move(impl));
 }

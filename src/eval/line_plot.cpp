@@ -34,6 +34,8 @@ Axes fit(const PlotPanel& p, double ox, double oy) {
         lo = std::log10(std::max(lo, s.mean[i] * 0.1));
         hi = std::log10(hi);
       }
+      // a diverged loss (inf) or an unmeasured point (NaN) has no place on the axes
+      if (!std::isfinite(s.x[i]) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
       x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]);
       y0 = std::min(y0, lo), y1 = std::max(y1, hi);
     }
@@ -107,7 +109,7 @@ void draw_series(cairo_t* cr, const Series& s, const Axes& a) {
 
 std::vector<double> log_axis_ticks(double lo, double hi) {
   std::vector<double> ticks;
-  if (!(lo > 0) || !(hi >= lo)) return ticks;
+  if (!(lo > 0) || !(hi >= lo) || !std::isfinite(hi)) return ticks;
   for (const std::vector<double>& mantissas :
        {std::vector<double>{1, 2, 5}, std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9}}) {
     ticks.clear();

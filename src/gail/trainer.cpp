@@ -465,6 +465,21 @@ class Run {
     m.total_s += seconds_since(start);
   }
 
+  /// A training whose networks are no longer finite is stopped before a checkpoint takes
+  /// them: `kept` is the iteration last.pt holds.
+  void require_finite(int iteration, int kept) {
+    const std::pair<const char*, torch::nn::Module*> networks[] = {
+        {"the policy", policy_.get()}, {"the critic", critic_.network().get()}, {"the value network", value_.get()}};
+    for (const auto& [name, network] : networks) {
+      for (const torch::Tensor& p : network->parameters()) {
+        if (torch::isfinite(p).all().item<bool>()) continue;
+        throw Error("train-gail: the training diverged in iteration " + std::to_string(iteration) + ": a weight of " +
+                    name + " is not finite (NaN or inf); lower its learning rate or trpo.max_kl and train again; " +
+                    (kept > 0 ? "last.pt keeps iteration " + std::to_string(kept) : "no last.pt was written"));
+      }
+    }
+  }
+
   void save(const std::string& path, const learn::CheckpointMeta& meta, bool full) {
     if (!full) {
       learn::save_checkpoint(path, policy_, nullptr, meta);
@@ -485,14 +500,22 @@ class Run {
 
   learn::CheckpointMeta load(const std::string& path) {
     return learn::load_checkpoint(path, policy_, nullptr, [&](torch::serialize::InputArchive& a) {
-      auto get = [&](const char* key, auto& thing) {
-        torch::serialize::InputArchive sub;
-        if (!a.try_read(key, sub)) throw Error(path + ": not a GAIL checkpoint (no '" + key + "'); cannot resume");
-        thing.load(sub);
+      auto sub = [&](const char* key) {
+        torch::serialize::InputArchive archive;
+        if (!a.try_read(key, archive)) throw Error(path + ": not a GAIL checkpoint (no '" + key + "'); cannot resume");
+        return archive;
       };
-      get("gail/critic", *critic_.network());
+      auto network = [&](const char* key, torch::nn::Module& m) {
+        torch::serialize::InputArchive archive = sub(key);
+        learn::load_module(m, archive, path);
+      };
+      auto get = [&](const char* key, torch::optim::Optimizer& o) {
+        torch::serialize::InputArchive archive = sub(key);
+        o.load(archive);
+      };
+      network("gail/critic", *critic_.network());
       get("gail/critic_optimizer", critic_.optimizer());
-      get("gail/value", *value_);
+      network("gail/value", *value_);
       get("gail/value_optimizer", value_optimizer_);
     });
   }
@@ -953,7 +976,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
   }
 
   const auto started = Clock::now();
-  int ran = 0;
+  int ran = 0, saved = done;
   bool stopped = false;
   for (int it = done + 1; it <= config.iterations; ++it) {
     std::optional<IterationMetrics> m = run.iterate(it, options.should_stop);
@@ -961,6 +984,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
       stopped = true;
       break;
     }
+    run.require_finite(it, saved);
     if (it % config.evaluate_every == 0 || it == config.iterations) {
       run.evaluate(*m);
       files.evaluated(it, *m, summary);
@@ -971,7 +995,10 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
     files.metrics(summary);
     bool stop = options.should_stop && options.should_stop();
     if (ranks != nullptr) stop = ranks->any(stop);
-    if (it % config.checkpoint_every == 0 || it == config.iterations || stop) files.save_last(it, summary);
+    if (it % config.checkpoint_every == 0 || it == config.iterations || stop) {
+      files.save_last(it, summary);
+      saved = it;
+    }
     if (options.on_iteration) {
       options.on_iteration(summary.history, seconds_since(started) / ran * (config.iterations - it));
     }

@@ -1,5 +1,6 @@
 #include "socnav/learn/behavior_cloning.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -59,6 +60,10 @@ EpochMetrics from_row(const std::vector<double>& r) {
   for (int i = 0; i < 6; ++i) *s[i] = {r.at(2 + 2 * i), r.at(3 + 2 * i)};
   m.seconds = r.at(14);
   return m;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
 /// The model, its optimizer, and the workers that share each batch.
@@ -212,6 +217,7 @@ struct Run {
     auto t0 = Clock::now();
     while (train.next(b)) {
       losses.push_back(trainer.batch(b, true));
+      if (!all_finite(losses.back())) throw diverged(index, std::int64_t(losses.size()), "its loss");
       const double s = seconds_since(t0);
       t0 = Clock::now();
       meter.add(b.action.size(0), s);
@@ -229,7 +235,10 @@ struct Run {
     PassLosses el;
     eval.start(0, false);
     Batch b;
-    while (eval.next(b)) el.push_back(trainer.batch(b, false));
+    while (eval.next(b)) {
+      el.push_back(trainer.batch(b, false));
+      if (!all_finite(el.back())) throw diverged(index, train.batches(), "the held-out loss");
+    }
     eval_seconds = seconds_since(e0);
     EpochMetrics m;
     m.epoch = index + 1;
@@ -254,9 +263,26 @@ struct Run {
     return meta;
   }
 
+  /// A training whose loss or weights are no longer finite: stopped, with what to change,
+  /// before any checkpoint takes the weights (last.pt keeps the last finite epoch).
+  Error diverged(int index, std::int64_t batch, const std::string& what) const {
+    const int kept = summary.history.empty() ? 0 : summary.history.back().epoch;
+    return Error("train-bc: the training diverged in epoch " + std::to_string(index + 1) + ", batch " +
+                 std::to_string(batch) + ": " + what + " is not finite (NaN or inf); lower optimizer.learning_rate (" +
+                 number_text(learning_rate_at(config, index)) + ") and train again; " +
+                 (kept > 0 ? last + " keeps epoch " + std::to_string(kept) : "no checkpoint was written"));
+  }
+
+  void require_finite_weights(int index, std::int64_t batch) const {
+    for (const torch::Tensor& p : trainer.model->parameters()) {
+      if (!torch::isfinite(p).all().item<bool>()) throw diverged(index, batch, "a weight");
+    }
+  }
+
   /// Records the epoch: best.pt when the held-out loss improved (the training loss when
   /// nothing is held out), epoch_NNNN.pt when due, last.pt and metrics.csv always.
   void save(const EpochMetrics& m) {
+    require_finite_weights(m.epoch - 1, train.batches());
     summary.history.push_back(m);
     const double score = eval.size() > 0 ? m.eval_total.mean : m.train_total.mean;
     const bool improved = summary.best_epoch == 0 || score < summary.best_eval_total;
@@ -274,6 +300,7 @@ struct Run {
 
   /// last.pt of a run stopped inside epoch `index`, with what resuming needs.
   void save_stopped(int index, const PassLosses& losses) {
+    require_finite_weights(index, std::int64_t(losses.size()));
     CheckpointMeta stopped = meta(index);
     stopped.batch = std::int64_t(losses.size());
     stopped.partial = losses;

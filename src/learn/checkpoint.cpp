@@ -1,9 +1,11 @@
 #include "socnav/learn/checkpoint.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/sectioned_file.h"
 
 namespace socnav::learn {
 namespace {
@@ -29,13 +31,28 @@ double read_double(torch::serialize::InputArchive& a, const std::string& key, co
   return v.toDouble();
 }
 
+const SectionedFileKind& checkpoint_file_kind() {
+  static const SectionedFileKind kind{"socnav-checkpoint", 1, {"kind", "archive"}, "checkpoint",
+                                      "not a socnav checkpoint (train-bc and train-gail write them)",
+                                      "train it again with this socnav"};
+  return kind;
+}
+
+/// The checkpoint's archive, after its checksum: LibTorch reads no byte before it holds.
 torch::serialize::InputArchive open_archive(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(path + ": no such checkpoint");
+  const std::string file = read_file(path);
+  // a ZIP archive: what socnav wrote before its checkpoints carried a checksum
+  if (file.rfind("PK\x03\x04", 0) == 0) {
+    throw Error(path + ": a checkpoint of an earlier socnav, without a checksum: train it again with this socnav");
+  }
+  const std::vector<std::string> sections = read_sectioned_file(file, checkpoint_file_kind(), path);
   torch::serialize::InputArchive archive;
   try {
-    archive.load_from(path);
+    std::istringstream in(sections[1]);
+    archive.load_from(in);
   } catch (const c10::Error&) {
-    throw Error(path + ": not a readable checkpoint (truncated, corrupt or another format)");
+    throw Error(path + ": not a readable checkpoint (its archive is not LibTorch's)");
   }
   return archive;
 }
@@ -108,6 +125,46 @@ bool same_shape(const GeneratorConfig& a, const GeneratorConfig& b) {
 
 }  // namespace
 
+namespace {
+
+/// Every stored tensor of `module` (and of its children, in their own archives, as
+/// Module::load reads them) has the shape and type the module's has and is finite:
+/// LibTorch's load would convert another type silently and take another shape.
+void check_stored_tensors(const torch::nn::Module& module, torch::serialize::InputArchive& archive,
+                          const std::string& path, const std::string& prefix) {
+  const auto check = [&](const std::string& name, const torch::Tensor& expected, bool is_buffer) {
+    torch::Tensor stored;
+    const std::string what = "weight '" + prefix + name + "'";
+    if (!archive.try_read(name, stored, is_buffer)) throw Error(path + ": " + what + " is missing");
+    if (stored.scalar_type() != expected.scalar_type()) {
+      throw Error(path + ": " + what + " is " + c10::toString(stored.scalar_type()) + ", not " +
+                  c10::toString(expected.scalar_type()));
+    }
+    if (stored.sizes() != expected.sizes()) throw Error(path + ": " + what + " has another shape than the network's");
+    if (stored.is_floating_point() && !torch::isfinite(stored).all().item<bool>()) {
+      throw Error(path + ": " + what + " is not finite (NaN or inf)");
+    }
+  };
+  for (const auto& p : module.named_parameters(/*recurse=*/false)) check(p.key(), p.value(), false);
+  for (const auto& b : module.named_buffers(/*recurse=*/false)) check(b.key(), b.value(), true);
+  for (const auto& child : module.named_children()) {
+    torch::serialize::InputArchive sub;
+    if (!archive.try_read(child.key(), sub)) throw Error(path + ": layer '" + prefix + child.key() + "' is missing");
+    check_stored_tensors(*child.value(), sub, path, prefix + child.key() + ".");
+  }
+}
+
+}  // namespace
+
+void load_module(torch::nn::Module& module, torch::serialize::InputArchive& archive, const std::string& path) {
+  try {
+    check_stored_tensors(module, archive, path, "");
+    module.load(archive);
+  } catch (const c10::Error& e) {
+    throw Error(path + ": the weights do not fit the network: " + e.what_without_backtrace());
+  }
+}
+
 void save_checkpoint(const std::string& path, Generator& model, torch::optim::Optimizer* optimizer,
                      const CheckpointMeta& meta, const ExtraWriter& extra) {
   torch::serialize::OutputArchive archive;
@@ -141,13 +198,15 @@ void save_checkpoint(const std::string& path, Generator& model, torch::optim::Op
     archive.write("optimizer", optimizer_archive);
   }
   if (extra) extra(archive);
-  replace_file_atomically(path, [&](const std::string& tmp) {
-    try {
-      archive.save_to(tmp);
-    } catch (const c10::Error& e) {
-      throw Error(path + ": cannot write checkpoint: " + e.what_without_backtrace());
-    }
-  });
+  // in memory first: LibTorch's writer aborts the process on a full disk
+  std::ostringstream bytes;
+  try {
+    archive.save_to(bytes);
+  } catch (const c10::Error& e) {
+    throw Error(path + ": cannot serialise the checkpoint: " + e.what_without_backtrace());
+  }
+  write_file_atomically(path, sectioned_file(checkpoint_file_kind().magic, checkpoint_file_kind().version,
+                                             {{"kind", meta.kind}, {"archive", bytes.str()}}));
 }
 
 CheckpointMeta read_checkpoint_meta(const std::string& path) {
@@ -164,13 +223,10 @@ CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch:
                 std::to_string(meta.model.height_px) + " images with " + std::to_string(meta.model.stream_channels) +
                 " stream channels and " + std::to_string(meta.model.hidden) + " hidden units, not the one configured");
   }
-  // LibTorch's load replaces tensors whatever their shape: check every shape ourselves
-  std::vector<std::vector<std::int64_t>> shapes;
-  for (const auto& p : model->parameters()) shapes.push_back(p.sizes().vec());
+  torch::serialize::InputArchive model_archive;
+  if (!archive.try_read("model", model_archive)) throw Error(path + ": checkpoint has no model");
+  load_module(*model, model_archive, path);
   try {
-    torch::serialize::InputArchive model_archive;
-    if (!archive.try_read("model", model_archive)) throw Error(path + ": checkpoint has no model");
-    model->load(model_archive);
     if (optimizer) {
       torch::serialize::InputArchive optimizer_archive;
       if (!archive.try_read("optimizer", optimizer_archive)) throw Error(path + ": checkpoint has no optimizer state");
@@ -179,10 +235,6 @@ CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch:
     if (extra) extra(archive);
   } catch (const c10::Error& e) {
     throw Error(path + ": checkpoint does not fit the model: " + e.what_without_backtrace());
-  }
-  const auto params = model->parameters();
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    if (params[i].sizes().vec() != shapes[i]) throw Error(path + ": checkpoint parameter shapes do not fit the model");
   }
   return meta;
 }

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstring>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -36,7 +38,8 @@ Sample make_sample(int k, int episode, int step) {
         s.rgb[std::size_t(3 * (r * w + c) + ch)] = std::uint8_t((k + r + c + 50 * ch) % 256);
     }
   }
-  s.desired_force = {0.5f * float(k), -1.0f * float(k)};
+  // a unit vector, as the reader requires
+  s.desired_force = {std::cos(0.1f * float(k)), std::sin(0.1f * float(k))};
   s.social_force = {float(k) + 0.25f, float(k) - 0.75f};
   s.action = {1.0f / float(k + 1), -2.0f / float(k + 1)};
   s.velocity = {0.001f * float(k), 0.002f * float(k)};
@@ -285,6 +288,52 @@ TEST_F(DatasetTest, WriterRejectsBadShapesAndImages) {
   EXPECT_ERROR(w.append(wrong), "need 35 and 105");
   w.finish();
   EXPECT_EQ(DatasetReader(path).size(), 0);
+}
+
+// values a collection never writes: NaN depth, an action of 3e38 (its loss is inf and the
+// training diverges), a scenario index of 1e8 (dataset info sized a table by it and hung):
+// each refused on load, naming the pair and the column
+TEST_F(DatasetTest, ReaderRejectsValuesNoCollectionWrites) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<std::pair<std::function<void(Sample&)>, std::string>> cases{
+      {[&](Sample& s) { s.action[0] = 3e38f; }, "pair 57: action (3e+38, "},
+      {[&](Sample& s) { s.desired_force[1] = nan; }, "pair 57: desired_force"},
+      {[&](Sample& s) { s.velocity[0] = INFINITY; }, "pair 57: velocity"},
+      {[&](Sample& s) { s.heading = nan; }, "pair 57: heading is not finite"},
+      {[&](Sample& s) { s.scenario = 100000000; }, "pair 57: scenario 100000000 is not an index of its"},
+      {[&](Sample& s) { s.split = Split(7); }, "pair 57: split 7 is not 0 (train) or 1 (eval)"},
+      {[&](Sample& s) { s.episode = -3; }, "pair 57: episode -3 is not an episode number"},
+  };
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    std::vector<Sample> samples = samples_;
+    cases[c].first(samples[57]);
+    const std::string path = file("bad_" + std::to_string(c) + ".h5");
+    DatasetWriter w(path, kShape, provenance());
+    for (const Sample& s : samples) {
+      w.append(s);
+      if (s.step + 1 == kEpisodeLengths[std::size_t(s.episode)]) w.end_episode();
+    }
+    w.finish({});
+    EXPECT_ERROR(open_reader(path), path + ": " + cases[c].second);
+  }
+  // depth: on reading the pair, beyond the camera's range of the file's sensor config
+  std::vector<Sample> samples = samples_;
+  samples[3].depth[5] = nan;
+  const std::string path = file("bad_depth.h5");
+  Attributes with_range = provenance();
+  with_range["sensor_config"] = "camera: {far_m: 200.0}\n";
+  DatasetWriter w(path, kShape, with_range);
+  for (const Sample& s : samples) {
+    w.append(s);
+    if (s.step + 1 == kEpisodeLengths[std::size_t(s.episode)]) w.end_episode();
+  }
+  w.finish({});
+  const DatasetReader reader(path);
+  Sample got;
+  reader.read(2, got);
+  EXPECT_ERROR(reader.read(3, got), path + ": pair 3: depth pixel 5 = nan m is not finite or outside [0, 200]");
+  std::vector<Sample> range;
+  EXPECT_ERROR(reader.read_range(0, 10, range), "pair 3: depth pixel 5");
 }
 
 TEST_F(DatasetTest, ReaderRejectsMissingAndNonHdf5Files) {

@@ -6,9 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "error_of.h"
 #include "socnav/core/io.h"
+#include "socnav/core/sectioned_file.h"
 #include "socnav/learn/checkpoint.h"
 #include "test_policy.h"
 
@@ -104,6 +106,30 @@ TEST(PolicyFile, ForeignVersionedTruncatedCorruptAndMismatchedFilesGiveOneLine) 
             out + ": policy was trained for a camera 1.000 m above the floor (platform sim_agent), but this robot's is "
                   "0.104 m; train and export for this robot's platform");
   EXPECT_EQ(error_of([&] { DeployedPolicy::load(out, {1.005}); }), "");
+}
+
+// a file whose checksum is right but whose content no robot can use: every loader
+// (evaluate, the navigator, Python) reads it through DeployedPolicy::load and refuses it
+TEST(PolicyFile, ValidChecksumButNearBeyondFarOrDoubleWeightsIsRefused) {
+  const std::string out = temp_path("valid_but_wrong.socnav");
+  export_policy(export_request(make_checkpoint("valid_but_wrong"), out, "sim_agent"));
+  const SectionedFileKind kind{"socnav-policy", kPolicyFormatVersion, {"meta", "weights"}, "policy file", "", ""};
+  const std::vector<std::string> sections = read_sectioned_file(read_file(out), kind, out);
+  std::string meta = sections[0];
+  meta.replace(meta.find("near_m: "), meta.find('\n', meta.find("near_m: ")) - meta.find("near_m: "), "near_m: 9");
+  const std::string bad = temp_path("near_beyond_far.socnav");
+  write_file_atomically(bad, sectioned_file("socnav-policy", kPolicyFormatVersion, {{"meta", meta}, {"weights", sections[1]}}));
+  EXPECT_NE(error_of([&] { DeployedPolicy::load(bad); }).find("near_m must be at least 0 and below far_m"),
+            std::string::npos);
+
+  learn::Generator wide = learn::load_generator(make_checkpoint("valid_but_wrong"));
+  wide->to(torch::kDouble);
+  std::ostringstream weights;
+  torch::serialize::OutputArchive archive;
+  wide->save(archive);
+  archive.save_to(weights);
+  write_file_atomically(bad, sectioned_file("socnav-policy", kPolicyFormatVersion, {{"meta", sections[0]}, {"weights", weights.str()}}));
+  EXPECT_NE(error_of([&] { DeployedPolicy::load(bad); }).find("is Double, not Float"), std::string::npos);
 }
 
 TEST(PolicyFile, ExportRefusesBadInputBeforeWriting) {

@@ -3,6 +3,7 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <memory>
 
 #include "socnav/core/error.h"
@@ -136,6 +137,22 @@ TEST(LogAxisTicks, AnAxisWithinOneDecadeStillGetsSeveralTicks) {
   ASSERT_EQ(wide.size(), expected.size());
   for (std::size_t i = 0; i < wide.size(); ++i) EXPECT_NEAR(wide[i], expected[i], 1e-9);
   EXPECT_TRUE(log_axis_ticks(0, 1).empty());
+  EXPECT_TRUE(log_axis_ticks(1, std::numeric_limits<double>::infinity()).empty());
+}
+
+// a diverged training (an action of 3e38 in a data set made the loss inf) looped forever
+// in the tick loop until memory ran out: the plot skips what is not finite
+TEST(LinePlot, NonFiniteAndHugeValuesStillGiveAPlot) {
+  const TempFolder dir("nonfinite_plot");
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const bool log_y : {true, false}) {
+    PlotPanel p{"loss", "epoch", "loss", log_y, {}};
+    p.series.push_back(Series{"train", 0, 0, 1, {1, 2, 3, 4}, {0.5, inf, nan, 3e300}, {}});
+    p.series.push_back(Series{"held out", 1, 0, 0, {1, 2, 3, 4}, {0.4, 0.3, 1e-300, 0.2}, {0.1, nan, inf, 0.1}});
+    const std::string path = dir.file(log_y ? "log.png" : "linear.png");
+    write_line_plot(path, {p});
+    EXPECT_TRUE(Png(path).ok());
+  }
 }
 
 }  // namespace

@@ -83,6 +83,25 @@ TEST(BehaviorCloning, ScheduleReachesTheOptimizer) {
   EXPECT_NE(s.history[0].train_total.mean, s.history[2].train_total.mean);  // the first epoch did learn
 }
 
+// learning_rate 1.0 (which the config allows) made the model output NaN on the paper's
+// data set, train-bc printed its losses as "n/a" and exited 0. Here a rate that overflows
+// the weights in the first step: training stops, says where and what to change, and
+// writes no checkpoint of the broken weights
+TEST(BehaviorCloning, ADivergingTrainingStopsNamingEpochAndBatchAndWritesNoBrokenCheckpoint) {
+  const std::string data = testing::write_tiny_dataset("diverge", 8, 8);
+  BcConfig c = tiny_config(3);
+  c.learning_rate = 1e30;
+  const std::string dir = fresh_dir("diverge");
+  const std::string e = error_of([&] { train_bc(c, data, dir); });
+  EXPECT_NE(e.find("train-bc: the training diverged in epoch 1, batch "), std::string::npos) << e;
+  EXPECT_NE(e.find("is not finite (NaN or inf); lower optimizer.learning_rate (1e+30) and train again; no checkpoint "
+                   "was written"),
+            std::string::npos)
+      << e;
+  EXPECT_FALSE(fs::exists(dir + "/last.pt"));
+  EXPECT_FALSE(fs::exists(dir + "/best.pt"));
+}
+
 TEST(BehaviorCloning, BothTasksLossesFallTenfoldAndHeldOutFalls) {
   const std::string data = testing::write_tiny_dataset("learn");
   const std::string dir = fresh_dir("learn");

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "error_of.h"
 #include "socnav/core/error.h"
@@ -60,24 +61,72 @@ TEST(Checkpoint, CorruptTruncatedForeignAndMismatchedFilesGiveClearErrors) {
 
   const std::string truncated = temp("truncated.pt");
   write_file_atomically(truncated, bytes.substr(0, bytes.size() / 2));
-  EXPECT_NE(error_of([&] { load_generator(truncated); }).find("not a readable checkpoint"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_generator(truncated); }).find(truncated + ": checkpoint is truncated"),
+            std::string::npos);
 
   const std::string text = temp("text.pt");
   write_file_atomically(text, "hello, I am not a checkpoint\n");
-  EXPECT_NE(error_of([&] { load_generator(text); }).find("not a readable checkpoint"), std::string::npos);
+  EXPECT_EQ(error_of([&] { load_generator(text); }),
+            text + ": not a socnav checkpoint (train-bc and train-gail write them)");
 
-  const std::string foreign = temp("foreign.pt");
+  // LibTorch's own archive, as socnav wrote them before they carried a checksum
+  const std::string bare = temp("bare.pt");
   torch::nn::Linear linear(3, 4);
   torch::serialize::OutputArchive archive;
   linear->save(archive);
-  archive.save_to(foreign);
-  EXPECT_EQ(error_of([&] { load_generator(foreign); }), foreign + ": not a socnav checkpoint");
+  archive.save_to(bare);
+  EXPECT_NE(error_of([&] { load_generator(bare); }).find(bare + ": a checkpoint of an earlier socnav, without a checksum"),
+            std::string::npos);
 
   GeneratorConfig wider;
   wider.stream_channels = 32;
   Generator other(wider);
   EXPECT_NE(error_of([&] { load_checkpoint(good, other, nullptr); }).find("not the one configured"), std::string::npos);
   EXPECT_NE(error_of([&] { load_generator(temp("missing.pt")); }).find("no such checkpoint"), std::string::npos);
+}
+
+/// The byte at `at` changed to `to`.
+std::string changed(std::string bytes, std::size_t at, char to) {
+  bytes[at] = to;
+  return bytes;
+}
+
+TEST(Checkpoint, NoChangedByteLoads) {
+  Generator g(GeneratorConfig{});
+  const std::string good = temp("flip_good.pt"), bad = temp("flip_bad.pt");
+  save_checkpoint(good, g, nullptr, meta_for_test());
+  const std::string bytes = read_file(good);
+  // LibTorch's reader crashed on one changed byte of the archive's code ("Module" ->
+  // "Modrle"): the checksum must refuse it before LibTorch reads anything
+  const std::size_t code = bytes.find("Module");
+  ASSERT_NE(code, std::string::npos);
+  write_file_atomically(bad, changed(bytes, code + 4, 'r'));
+  EXPECT_NE(error_of([&] { load_generator(bad); }).find(bad + ": checkpoint is corrupt (checksum"), std::string::npos);
+  // anywhere else: 200 seeded positions over the whole file, each byte plus one
+  std::uint64_t state = 12345;
+  for (int k = 0; k < 200; ++k) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    const std::size_t at = std::size_t(state >> 33) % bytes.size();
+    write_file_atomically(bad, changed(bytes, at, char(bytes[at] + 1)));
+    const std::string e = error_of([&] { read_checkpoint_meta(bad); });
+    EXPECT_NE(e.find(bad + ": "), std::string::npos) << "byte " << at << " changed, and it loaded";
+  }
+}
+
+TEST(Checkpoint, WeightsOfAnotherTypeOrNotFiniteAreRefused) {
+  const std::string path = temp("typed.pt");
+  Generator wide(GeneratorConfig{});
+  wide->to(torch::kDouble);
+  save_checkpoint(path, wide, nullptr, meta_for_test());
+  EXPECT_NE(error_of([&] { load_generator(path); }).find("is Double, not Float"), std::string::npos);
+
+  Generator poisoned(GeneratorConfig{});
+  {
+    torch::NoGradGuard no_grad;
+    poisoned->parameters().back()[0].fill_(std::numeric_limits<float>::quiet_NaN());
+  }
+  save_checkpoint(path, poisoned, nullptr, meta_for_test());
+  EXPECT_NE(error_of([&] { load_generator(path); }).find("is not finite"), std::string::npos);
 }
 
 }  // namespace
