@@ -16,10 +16,12 @@
 
 #include "commands.h"
 #include "front_end.h"
+#include "interrupt.h"
 #include "socnav/core/clock.h"
 #include "socnav/core/config.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/json.h"
 #include "socnav/core/output.h"
 #include "socnav/eval/report_page.h"
 #include "socnav/learn/checkpoint_meta.h"
@@ -113,12 +115,19 @@ std::string config_inputs_text(const std::string& path) { return read_file(path)
 /// killed mid-way is never recorded as done.
 class StageLog {
  public:
-  explicit StageLog(std::string path) : path_(std::move(path)) {
+  /// A run continues past an unreadable log (`start_afresh`); a report refuses it.
+  StageLog(std::string path, bool start_afresh) : path_(std::move(path)) {
     if (!fs::exists(path_)) return;
     try {
-      log_ = json::parse(read_file(path_));
-    } catch (const json::exception&) {
-      throw Error(path_ + ": not a readable pipeline log; remove it to rerun every stage");
+      log_ = read_json_file(path_, "pipeline log");
+      check_shape(log_);
+    } catch (const Error& e) {
+      if (!start_afresh) throw;
+      // what it says cannot be trusted, so every stage counts as not done; the file stays
+      const std::string kept = path_ + ".unreadable";
+      fs::rename(path_, kept);
+      spdlog::warn("{}; kept as {}, and every stage runs again", e.what(), kept);
+      log_ = json::object();
     }
   }
   json& stage(const std::string& name) { return log_["stages"][name]; }
@@ -133,6 +142,28 @@ class StageLog {
   std::string again;
 
  private:
+  /// What run_stage and the report read, of the types they read it as.
+  void check_shape(const json& log) const {
+    const auto fail = [&](const std::string& key, const std::string& want) {
+      throw Error(path_ + ": not a readable pipeline log (" + key + " is not " + want + ")");
+    };
+    if (!log.is_object()) fail("the top level", "an object");
+    if (log.contains("gail_stages")) {
+      if (!log["gail_stages"].is_array()) fail("gail_stages", "a list of names");
+      for (const json& g : log["gail_stages"]) if (!g.is_string()) fail("gail_stages", "a list of names");
+    }
+    if (!log.contains("stages")) return;
+    if (!log["stages"].is_object()) fail("stages", "an object");
+    for (const auto& [name, stage] : log["stages"].items()) {
+      if (!stage.is_object()) fail("stages." + name, "an object");
+      for (const char* key : {"fingerprint", "state", "config", "software", "made"}) {
+        if (stage.contains(key) && !stage[key].is_string()) fail("stages." + name + "." + key, "a string");
+      }
+      if (stage.contains("seconds") && !stage["seconds"].is_number()) fail("stages." + name + ".seconds", "a number");
+      if (stage.contains("ran") && !stage["ran"].is_boolean()) fail("stages." + name + ".ran", "true or false");
+    }
+  }
+
   std::string path_;
   json log_ = json::object();
 };
@@ -189,6 +220,11 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
   const auto made_ns = std::chrono::system_clock::now().time_since_epoch().count();
   done["made"] = fingerprint({fp, std::to_string(made_ns)});
   log.save();
+  // a signal in the stage's last step: the stage finished, the pipeline still stops
+  if (InterruptGuard::stop_requested()) {
+    throw Interrupted("pipeline: stopped after stage " + name + "; `" + log.again +
+                      "` continues with the next stage and keeps the finished ones");
+  }
   return done["made"].get<std::string>();
 }
 
@@ -228,21 +264,14 @@ std::vector<std::string> gail_stage_names(const std::vector<std::string>& paths,
 
 namespace {
 
-json read_summary(const std::string& path) {
-  try {
-    return json::parse(read_file(path));
-  } catch (const json::exception& e) {
-    throw Error(path + ": not a readable evaluation summary (" + e.what() + ")");
-  }
-}
-
 /// The robots an evaluation drove, from its summary.json's `platforms`.
-std::vector<std::string> evaluated_platforms(const std::string& summary_path) {
-  const json per_scenario = read_summary(summary_path).value("platforms", json::object());
+std::vector<std::string> evaluated_platforms(const json& summary) {
   std::vector<std::string> platforms;
-  for (const auto& [scenario, names] : per_scenario.items()) {
-    for (const std::string& p : names.get<std::vector<std::string>>()) {
-      if (std::find(platforms.begin(), platforms.end(), p) == platforms.end()) platforms.push_back(p);
+  if (!summary.contains("platforms") || !summary["platforms"].is_object()) return platforms;
+  for (const auto& [scenario, names] : summary["platforms"].items()) {
+    if (!names.is_array()) continue;
+    for (const json& p : names) {
+      if (p.is_string() && std::find(platforms.begin(), platforms.end(), p) == platforms.end()) platforms.push_back(p);
     }
   }
   return platforms;
@@ -252,8 +281,10 @@ std::vector<std::string> evaluated_platforms(const std::string& summary_path) {
 /// policies in words, the tables and the figures of the test and the randomized seeds.
 void add_evaluation(eval::RunReport& r, const std::string& eval, const std::vector<std::string>& stated) {
   if (!fs::exists(eval + "/summary.json")) return;
-  const std::vector<std::string> platforms = evaluated_platforms(eval + "/summary.json");
-  const std::string reference = read_summary(eval + "/summary.json").value("reference_policy", "");
+  const json summary = eval::read_evaluation_summary(eval + "/summary.json");
+  const std::vector<std::string> platforms = evaluated_platforms(summary);
+  const std::string reference =
+      summary.contains("reference_policy") && summary["reference_policy"].is_string() ? summary["reference_policy"] : "";
   if (!platforms.empty()) r.facts.push_back({"platform", fmt::format("{}", fmt::join(platforms, ", "))});
   for (const auto& [summary, where] : {std::pair{eval + "/summary.json", "On the test seeds, "},
                                        {eval + "/random/summary.json", "On the randomized seeds, "}}) {
@@ -278,7 +309,7 @@ void add_evaluation(eval::RunReport& r, const std::string& eval, const std::vect
 }
 
 void build_pipeline_report(const std::string& run_dir) {
-  const StageLog log(run_dir + "/stages.json");
+  const StageLog log(run_dir + "/stages.json", false);
   const json& stages = log.data().at("stages");
   eval::RunReport r;
   r.title = "socnav run " + fs::path(run_dir).filename().string();
@@ -320,7 +351,7 @@ void build_pipeline_report(const std::string& run_dir) {
 /// A folder of `socnav evaluate`: every policy but the reference and the baselines is
 /// stated against the reference, and the file behind each policy name is listed.
 void build_evaluation_report(const std::string& eval_dir) {
-  const json summary = read_summary(eval_dir + "/summary.json");
+  const json summary = eval::read_evaluation_summary(eval_dir + "/summary.json");
   eval::RunReport r;
   r.title = "socnav evaluation " + fs::path(eval_dir).filename().string();
   r.software_version = software_version();
@@ -342,8 +373,13 @@ void build_evaluation_report(const std::string& eval_dir) {
 }  // namespace
 
 void build_report(const std::string& dir) {
-  if (fs::exists(dir + "/stages.json")) return build_pipeline_report(dir);
-  if (fs::exists(dir + "/summary.json")) return build_evaluation_report(dir);
+  try {
+    if (fs::exists(dir + "/stages.json")) return build_pipeline_report(dir);
+    if (fs::exists(dir + "/summary.json")) return build_evaluation_report(dir);
+  } catch (const json::exception& e) {
+    // a summary or log edited by hand: a field missing or of another type
+    throw Error(dir + ": its summary.json or stages.json has an unexpected shape (" + e.what() + ")");
+  }
   throw Error(dir +
               ": neither a run folder of `socnav pipeline` (no stages.json) nor an evaluation folder of "
               "`socnav evaluate` (no summary.json)");
@@ -380,7 +416,7 @@ struct PipelineRun {
     world = world_text(global.configs_dir);
     check_output_folder(out);
     fs::create_directories(out);
-    log.emplace(out + "/stages.json");
+    log.emplace(out + "/stages.json", true);
     log->again = "socnav pipeline --preset " + preset_name + " --out " + out;
     log->root()["preset"] = preset_name;
     log->root()["preset_text"] = preset.source;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <optional>
@@ -221,6 +222,15 @@ int exit_code_of(const std::function<int()>& work) {
     return 130;
   } catch (const Error& e) {
     std::cerr << "socnav: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // a path the user gave that the system refuses: a symlink loop, a name too long, a
+    // read-only folder
+    const std::string path = e.path1().empty() ? "" : e.path1().string() + ": ";
+    std::cerr << "socnav: error: " << path << e.code().message() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "socnav: error: out of memory\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "socnav: internal error: " << e.what() << "\n";

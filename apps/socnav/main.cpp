@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "front_end.h"
+#include "interrupt.h"
 
 namespace {
 
@@ -30,6 +31,7 @@ int run_socnav_learn(const std::string& command, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace socnav::app;
+  InterruptGuard::install_process_handlers();
   const std::string command = chosen_command(argc, argv);
   if (is_learning_command(command)) return run_socnav_learn(command, argv);
   CLI::App app;

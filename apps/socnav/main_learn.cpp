@@ -4,9 +4,11 @@
 
 #include "commands.h"
 #include "front_end.h"
+#include "interrupt.h"
 
 int main(int argc, char** argv) {
   using namespace socnav::app;
+  InterruptGuard::install_process_handlers();
   // LibTorch allocates and frees its activation buffers on every training step; by
   // default glibc hands such blocks back to the kernel and faults them in again, which
   // tripled the time of a behavior cloning epoch here (8.7 s against 2.6 s). Keep them.

@@ -6,7 +6,10 @@
 namespace socnav {
 
 nlohmann::json read_json_file(const std::string& path, const std::string& what) {
-  const std::string text = read_file(path);
+  return parse_json(read_file(path), path, what);
+}
+
+nlohmann::json parse_json(const std::string& text, const std::string& path, const std::string& what) {
   const auto bounded = [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
     if (depth > kMaxJsonDepth) {
       throw Error(path + ": not a readable " + what + " (nested deeper than " + std::to_string(kMaxJsonDepth) +

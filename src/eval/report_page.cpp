@@ -8,6 +8,7 @@
 
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/json.h"
 
 namespace socnav::eval {
 namespace {
@@ -52,16 +53,17 @@ std::string number(const nlohmann::json& v, const char* format) {
   return text;
 }
 
-nlohmann::json read_summary(const std::string& path) {
-  nlohmann::json s;
-  try {
-    s = nlohmann::json::parse(read_file(path));
-  } catch (const nlohmann::json::exception& x) {
-    throw Error(path + ": not a readable evaluation summary: " + x.what());
+}  // namespace
+
+nlohmann::json read_evaluation_summary(const std::string& path) {
+  const nlohmann::json s = read_json_file(path, "evaluation summary");
+  if (!s.is_object() || !s.contains("format") || s["format"] != "socnav-evaluation-summary") {
+    throw Error(path + ": not a socnav evaluation summary");
   }
-  if (s.value("format", "") != "socnav-evaluation-summary") throw Error(path + ": not a socnav evaluation summary");
   return s;
 }
+
+namespace {
 
 std::string format(const char* f, double v) {
   char text[64];
@@ -76,36 +78,49 @@ std::string percent_change(double ratio, const char* more, const char* less) {
   return std::to_string(pct) + "% " + (ratio > 1 ? more : less);
 }
 
+/// What `read` makes of the summary at `path`: a field missing or of another type (a
+/// summary edited by hand) is one line naming the file.
+template <typename Read>
+auto from_summary(const std::string& path, Read&& read) {
+  const nlohmann::json s = read_evaluation_summary(path);
+  try {
+    return read(s);
+  } catch (const nlohmann::json::exception& x) {
+    throw Error(path + ": an evaluation summary of an unexpected shape (" + x.what() + ")");
+  }
+}
+
 /// One row per (scenario, policy): outcomes, the two metrics and the paper's ratios.
 std::string evaluation_table(const ReportEvaluation& e) {
-  const nlohmann::json s = read_summary(e.summary_json_path);
-  std::ostringstream h;
-  h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
-    << "<th>episodes</th><th>success</th><th>collision</th><th>timeout</th><th>min-dist (m)</th>"
-    << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th></tr></thead><tbody>\n";
-  for (const auto& scenario : s.at("scenarios")) {
-    const std::string name = scenario.get<std::string>();
-    bool first = true;
-    for (const auto& policy : s.at("policies")) {
-      const std::string p = policy.get<std::string>();
-      if (!s.at("results").contains(name) || !s.at("results").at(name).contains(p)) continue;
-      const auto& r = s.at("results").at(name).at(p);
-      const auto& m = r.at("metrics");
-      h << "<tr" << (first ? " class=\"first\"" : "") << "><td>" << (first ? escaped(name) : "") << "</td><td>"
-        << escaped(p) << "</td><td>" << r.at("episodes").get<int>() << "</td><td>"
-        << number(r.at("rates").at("success"), "%.2f") << "</td><td>"
-        << number(r.at("rates").at("collision"), "%.2f") << "</td><td>"
-        << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>"
-        << number(m.at("min_dist_m").value("mean", nlohmann::json()), "%.3f") << "</td><td>"
-        << number(m.at("travel_time_s").value("mean", nlohmann::json()), "%.2f") << "</td><td>"
-        << number(r.at("ratios").value("min_dist", nlohmann::json()), "%.3f") << "</td><td>"
-        << number(r.at("ratios").value("travel_time", nlohmann::json()), "%.3f") << "</td></tr>\n";
-      first = false;
+  return from_summary(e.summary_json_path, [&](const nlohmann::json& s) {
+    std::ostringstream h;
+    h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
+      << "<th>episodes</th><th>success</th><th>collision</th><th>timeout</th><th>min-dist (m)</th>"
+      << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th></tr></thead><tbody>\n";
+    for (const auto& scenario : s.at("scenarios")) {
+      const std::string name = scenario.get<std::string>();
+      bool first = true;
+      for (const auto& policy : s.at("policies")) {
+        const std::string p = policy.get<std::string>();
+        if (!s.at("results").contains(name) || !s.at("results").at(name).contains(p)) continue;
+        const auto& r = s.at("results").at(name).at(p);
+        const auto& m = r.at("metrics");
+        h << "<tr" << (first ? " class=\"first\"" : "") << "><td>" << (first ? escaped(name) : "") << "</td><td>"
+          << escaped(p) << "</td><td>" << r.at("episodes").get<int>() << "</td><td>"
+          << number(r.at("rates").at("success"), "%.2f") << "</td><td>"
+          << number(r.at("rates").at("collision"), "%.2f") << "</td><td>"
+          << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>"
+          << number(m.at("min_dist_m").value("mean", nlohmann::json()), "%.3f") << "</td><td>"
+          << number(m.at("travel_time_s").value("mean", nlohmann::json()), "%.2f") << "</td><td>"
+          << number(r.at("ratios").value("min_dist", nlohmann::json()), "%.3f") << "</td><td>"
+          << number(r.at("ratios").value("travel_time", nlohmann::json()), "%.3f") << "</td></tr>\n";
+        first = false;
+      }
     }
-  }
-  h << "</tbody></table>\n<p class=\"note\">Ratios: the policy's mean over the mean of <b>"
-    << escaped(s.value("reference_policy", "")) << "</b> on the same scenario (the paper's Fig. 7).</p>\n";
-  return h.str();
+    h << "</tbody></table>\n<p class=\"note\">Ratios: the policy's mean over the mean of <b>"
+      << escaped(s.value("reference_policy", "")) << "</b> on the same scenario (the paper's Fig. 7).</p>\n";
+    return h.str();
+  });
 }
 
 const char* kStyle = R"css(
@@ -144,49 +159,50 @@ window.addEventListener('load', function () {
 
 std::vector<std::string> outcome_sentences(const std::string& summary_json_path, const std::vector<std::string>& policies,
                                            const std::string& where) {
-  const nlohmann::json s = read_summary(summary_json_path);
-  const std::string reference = s.value("reference_policy", "");
-  const auto& results = s.at("results");
-  std::vector<std::string> out;
-  for (const std::string& p : policies) {
-    double dist_sum = 0, time_sum = 0, success = 0, collision = 0, ref_success = 0, ref_collision = 0;
-    int dist_n = 0, time_n = 0, farther = 0, slower = 0, scenarios = 0;
-    for (const auto& scenario : s.at("scenarios")) {
-      const std::string name = scenario.get<std::string>();
-      if (!results.contains(name) || !results.at(name).contains(p) || !results.at(name).contains(reference)) continue;
-      const auto& r = results.at(name).at(p);
-      const auto& ref = results.at(name).at(reference);
-      ++scenarios;
-      const nlohmann::json d = r.at("ratios").value("min_dist", nlohmann::json()),
-                           t = r.at("ratios").value("travel_time", nlohmann::json());
-      if (d.is_number()) dist_sum += d.get<double>(), ++dist_n, farther += d.get<double>() > 1.0;
-      if (t.is_number()) time_sum += t.get<double>(), ++time_n, slower += t.get<double>() > 1.0;
-      success += r.at("rates").value("success", 0.0), collision += r.at("rates").value("collision", 0.0);
-      ref_success += ref.at("rates").value("success", 0.0), ref_collision += ref.at("rates").value("collision", 0.0);
+  return from_summary(summary_json_path, [&](const nlohmann::json& s) {
+    const std::string reference = s.value("reference_policy", "");
+    const auto& results = s.at("results");
+    std::vector<std::string> out;
+    for (const std::string& p : policies) {
+      double dist_sum = 0, time_sum = 0, success = 0, collision = 0, ref_success = 0, ref_collision = 0;
+      int dist_n = 0, time_n = 0, farther = 0, slower = 0, scenarios = 0;
+      for (const auto& scenario : s.at("scenarios")) {
+        const std::string name = scenario.get<std::string>();
+        if (!results.contains(name) || !results.at(name).contains(p) || !results.at(name).contains(reference)) continue;
+        const auto& r = results.at(name).at(p);
+        const auto& ref = results.at(name).at(reference);
+        ++scenarios;
+        const nlohmann::json d = r.at("ratios").value("min_dist", nlohmann::json()),
+                             t = r.at("ratios").value("travel_time", nlohmann::json());
+        if (d.is_number()) dist_sum += d.get<double>(), ++dist_n, farther += d.get<double>() > 1.0;
+        if (t.is_number()) time_sum += t.get<double>(), ++time_n, slower += t.get<double>() > 1.0;
+        success += r.at("rates").value("success", 0.0), collision += r.at("rates").value("collision", 0.0);
+        ref_success += ref.at("rates").value("success", 0.0), ref_collision += ref.at("rates").value("collision", 0.0);
+      }
+      if (scenarios == 0) continue;
+      std::string text = where + p;
+      if (dist_n > 0) {
+        const double ratio = dist_sum / dist_n;
+        const std::string change = percent_change(ratio, "more", "less");
+        text += (change.empty() ? " keeps as much distance as " : " keeps " + change + " distance than ") + reference +
+                " on average (mean min-dist ratio " + format("%.2f", ratio) + "; more in " + std::to_string(farther) +
+                " of " + std::to_string(dist_n) + " scenarios)";
+      }
+      if (time_n > 0) {
+        const double ratio = time_sum / time_n;
+        const std::string change = percent_change(ratio, "slower", "faster");
+        text += std::string(dist_n > 0 ? " and" : "") + " is " + (change.empty() ? std::string("as fast") : change) +
+                " (mean travel-time ratio " + format("%.2f", ratio) + "; slower in " + std::to_string(slower) + " of " +
+                std::to_string(time_n) + ")";
+      }
+      text += "; success " + format("%.2f", success / scenarios) + " against " + reference + "'s " +
+              format("%.2f", ref_success / scenarios) + ", collisions " + format("%.2f", collision / scenarios) +
+              " against " + format("%.2f", ref_collision / scenarios) + " (means over " + std::to_string(scenarios) +
+              " scenarios).";
+      out.push_back(text);
     }
-    if (scenarios == 0) continue;
-    std::string text = where + p;
-    if (dist_n > 0) {
-      const double ratio = dist_sum / dist_n;
-      const std::string change = percent_change(ratio, "more", "less");
-      text += (change.empty() ? " keeps as much distance as " : " keeps " + change + " distance than ") + reference +
-              " on average (mean min-dist ratio " + format("%.2f", ratio) + "; more in " + std::to_string(farther) +
-              " of " + std::to_string(dist_n) + " scenarios)";
-    }
-    if (time_n > 0) {
-      const double ratio = time_sum / time_n;
-      const std::string change = percent_change(ratio, "slower", "faster");
-      text += std::string(dist_n > 0 ? " and" : "") + " is " + (change.empty() ? std::string("as fast") : change) +
-              " (mean travel-time ratio " + format("%.2f", ratio) + "; slower in " + std::to_string(slower) + " of " +
-              std::to_string(time_n) + ")";
-    }
-    text += "; success " + format("%.2f", success / scenarios) + " against " + reference + "'s " +
-            format("%.2f", ref_success / scenarios) + ", collisions " + format("%.2f", collision / scenarios) +
-            " against " + format("%.2f", ref_collision / scenarios) + " (means over " + std::to_string(scenarios) +
-            " scenarios).";
-    out.push_back(text);
-  }
-  return out;
+    return out;
+  });
 }
 
 std::string report_html(const RunReport& r) {

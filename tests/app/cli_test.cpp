@@ -72,6 +72,20 @@ TEST(Cli, MalformedYamlIsOneLineAndExitTwo) {
       "broken.yaml: malformed YAML at line");
 }
 
+// the system's refusals of a path (std::filesystem's exceptions) were exit 3 with
+// "internal error" and libstdc++'s text
+TEST(Cli, ASymlinkLoopOrANameTooLongIsOneLineAndExitTwo) {
+  const fs::path dir = scratch("paths");
+  fs::create_symlink(dir / "b", dir / "a");
+  fs::create_symlink(dir / "a", dir / "b");
+  const std::string loop = (dir / "a" / "x.yaml").string();
+  expect_one_line_error(socnav("simulate --scenario " + loop + " --seed 1 --out " + (dir / "x.json").string()),
+                        "Too many levels of symbolic links");
+  const std::string long_name = (dir / std::string(300, 'n')).string() + ".yaml";
+  expect_one_line_error(socnav("simulate --scenario " + long_name + " --seed 1 --out " + (dir / "x.json").string()),
+                        "File name too long");
+}
+
 TEST(Cli, OutOfRangeParameterIsOneLineAndExitTwo) {
   const fs::path dir = scratch("range");
   std::string text = socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/sim/paper.yaml");

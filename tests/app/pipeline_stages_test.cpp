@@ -3,8 +3,10 @@
 // it only, a stage killed mid-way is never taken for finished output; and the report page
 // as headless Chromium renders it.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -197,6 +199,44 @@ TEST_F(PipelineStages, ACtrlCNamesTheCommandThatContinuesThePipeline) {
   EXPECT_NE(again.output.find("pipeline: gail     runs: resuming where it was interrupted"), std::string::npos)
       << again.output;
   EXPECT_GT(gail_seconds(), before_stop);
+}
+
+// SIGTERM as GAIL's last iteration ends (while it draws its curves, after its last check
+// for a stop) was swallowed: evaluate and report still ran and the exit code was 0. Then a
+// stages.json of the wrong shape is reported, kept aside, and every stage runs again.
+TEST_F(PipelineStages, ASignalAtTheEndOfAStageStopsThePipelineAndAnUnreadableLogRerunsAll) {
+  gail_iterations_ = 1;
+  write_presets();
+  const std::string out = path("term"), log = path("term.log");
+  const std::string binary = SOCNAV_BINARY, preset = path("tiny.yaml");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1), dup2(fd, 2);
+    execl(binary.c_str(), binary.c_str(), "pipeline", "--preset", preset.c_str(), "--out", out.c_str(), nullptr);
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  while (!fs::exists(fs::path(out) / "gail" / "last.pt") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const std::string output = socnav::read_file(log);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status) << "\n" << output;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << output;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "report.html")) << output;
+
+  socnav::write_file_atomically(out + "/stages.json", "{\"stages\": [\"collect\"]}\n");
+  const CommandRun again = pipeline(out);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find(out + "/stages.json: not a readable pipeline log (stages is not an object); kept as " +
+                              out + "/stages.json.unreadable, and every stage runs again"),
+            std::string::npos)
+      << again.output;
+  for (const std::string& s : kStages) EXPECT_TRUE(ran(again, s)) << s << "\n" << again.output;
+  EXPECT_TRUE(fs::exists(out + "/stages.json.unreadable"));
 }
 
 TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible) {

@@ -16,4 +16,7 @@ constexpr int kMaxJsonDepth = 32;
 /// The JSON text of `path`; `what` names its kind in errors ("pipeline log").
 nlohmann::json read_json_file(const std::string& path, const std::string& what);
 
+/// `text` read from `path` (for errors).
+nlohmann::json parse_json(const std::string& text, const std::string& path, const std::string& what);
+
 }  // namespace socnav

@@ -6,6 +6,8 @@
 /// into `<pre id="layout-check">` and counts script errors, so a headless browser can
 /// check the page as a person sees it.
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +46,10 @@ struct RunReport {
 /// travel-time ratio 1.04; slower in 3 of 6); success 0.98 against bc's 0.97, collisions
 /// 0.02 against 0.03." `where` opens it ("On the test seeds, "). Throws socnav::Error
 /// naming a summary it cannot read.
+/// An evaluation's summary.json (docs/formats.md), checked to be one; socnav::Error
+/// naming the file otherwise.
+nlohmann::json read_evaluation_summary(const std::string& path);
+
 std::vector<std::string> outcome_sentences(const std::string& summary_json_path, const std::vector<std::string>& policies,
                                            const std::string& where);
 
