@@ -155,7 +155,44 @@ std::uint64_t seed_value(std::int64_t seed, const char* where) {
 
 std::vector<std::string> as_names(const py::object& scenarios) {
   if (py::isinstance<py::str>(scenarios)) return {scenarios.cast<std::string>()};
-  return scenarios.cast<std::vector<std::string>>();
+  if (!py::isinstance<py::sequence>(scenarios)) {
+    throw Error("VectorEnv: scenarios must be a name or a list of names, not " +
+                std::string(py::str(scenarios.get_type().attr("__name__"))));
+  }
+  std::vector<std::string> names;
+  for (const py::handle item : scenarios) {
+    if (!py::isinstance<py::str>(item)) {
+      throw Error("VectorEnv: scenarios[" + std::to_string(names.size()) + "] must be a name (str), not " +
+                  std::string(py::str(item.get_type().attr("__name__"))));
+    }
+    names.push_back(item.cast<std::string>());
+  }
+  return names;
+}
+
+/// Per-environment episode seeds: non-negative integers, refused by position otherwise.
+std::vector<std::uint64_t> as_seeds(const py::handle& seeds) {
+  if (!py::isinstance<py::sequence>(seeds)) throw Error("VectorEnv.reset: episode_seeds must be a list of integers");
+  std::vector<std::uint64_t> out;
+  for (const py::handle item : seeds) {
+    const std::string where = "VectorEnv.reset: episode_seeds[" + std::to_string(out.size()) + "]";
+    if (!py::isinstance<py::int_>(item) || py::isinstance<py::bool_>(item)) throw Error(where + " must be an integer");
+    if (py::int_(0).attr("__gt__")(item).cast<bool>()) throw Error(where + " must be 0 or more");
+    try {
+      out.push_back(item.cast<std::uint64_t>());
+    } catch (const py::cast_error&) {
+      throw Error(where + " must be below 2**64");
+    }
+  }
+  return out;
+}
+
+/// The frame size of an untrained policy: what the network's layers can be built for.
+void check_frame_size(int width_px, int height_px) {
+  if (width_px < 8 || width_px > 4096 || height_px < 8 || height_px > 4096) {
+    throw Error("load_policy: width_px and height_px must be within [8, 4096], got " + std::to_string(width_px) +
+                " x " + std::to_string(height_px));
+  }
 }
 
 VectorEnv make_env(const py::object& scenarios, int num_envs, std::int64_t seed, const std::string& sim_config,
@@ -175,6 +212,15 @@ VectorEnv make_env(const py::object& scenarios, int num_envs, std::int64_t seed,
 
 py::tuple step(const py::object& self, const py::object& actions) {
   VectorEnv& env = self.cast<VectorEnv&>();
+  // a complex array would lose its imaginary part and a masked one its mask: neither is an action
+  if (py::module_::import("numpy.ma").attr("isMaskedArray")(actions).cast<bool>()) {
+    throw Error("VectorEnv.step: actions must be a plain array, not a masked one (fill it first)");
+  }
+  const py::array given = py::array::ensure(actions);
+  if (given && (given.dtype().kind() == 'c' || given.dtype().kind() == 'O' || given.dtype().kind() == 'U')) {
+    throw Error("VectorEnv.step: actions must be real numbers, not of dtype " +
+                std::string(py::str(given.dtype())));
+  }
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(actions);
   if (!a) throw py::value_error("VectorEnv.step: actions must be a numeric array of shape (num_envs, 2)");
   if (a.ndim() != 2 || a.shape(0) != env.num_envs() || a.shape(1) != 2) {
@@ -219,6 +265,7 @@ py::array_t<float> act(LoadedPolicy& policy, const py::array_t<float, py::array:
 LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, std::int64_t seed,
                          const VectorEnv* env) {
   if (env) width_px = env->width_px(), height_px = env->height_px();
+  check_frame_size(width_px, height_px);
   LoadedPolicy policy = LoadedPolicy::load(spec, width_px, height_px, unsigned(seed_value(seed, "load_policy")));
   if (!env) return policy;
   if (policy.width_px() != env->width_px() || policy.height_px() != env->height_px()) {
@@ -243,7 +290,21 @@ LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, s
 PYBIND11_MODULE(socnav, m) {
   using namespace socnav::python;
   m.doc() = "socnav: the social navigation simulator, its depth camera, expert labels and policies";
-  py::register_exception<socnav::Error>(m, "Error", PyExc_ValueError);
+  // the message decoded with replacement: a file name or YAML text of invalid UTF-8 left
+  // pybind11's own translation an empty message
+  static py::exception<socnav::Error> error_type(m, "Error", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const socnav::Error& e) {
+      const std::string text = e.what();
+      PyObject* message = PyUnicode_DecodeUTF8(text.data(), py::ssize_t(text.size()), "replace");
+      PyErr_SetObject(error_type.ptr(), message);
+      Py_XDECREF(message);
+    } catch (const std::bad_alloc&) {
+      PyErr_SetString(error_type.ptr(), "socnav: out of memory (a size too large for this machine?)");
+    }
+  });
 
   py::class_<Box>(m, "Box", "float32 values within [low, high], in gymnasium.spaces.Box's terms")
       .def_property_readonly("shape", [](const Box& b) { return py::tuple(py::cast(b.shape)); })
@@ -268,7 +329,7 @@ PYBIND11_MODULE(socnav, m) {
           [](const py::object& self, std::optional<std::int64_t> seed, const std::optional<py::dict>& options) {
             std::vector<std::uint64_t> episode_seeds;
             if (options && options->contains("episode_seeds"))
-              episode_seeds = (*options)["episode_seeds"].cast<std::vector<std::uint64_t>>();
+              episode_seeds = as_seeds((*options)["episode_seeds"]);
             std::optional<std::uint64_t> start;
             if (seed) start = seed_value(*seed, "VectorEnv.reset");
             self.cast<VectorEnv&>().reset(start, episode_seeds);

@@ -203,3 +203,31 @@ def test_bad_configuration_names_what_is_wrong():
         socnav.VectorEnv("nowhere", num_envs=1)
     with pytest.raises(socnav.Error, match="collision_penalty"):
         socnav.VectorEnv("passing", collision_penalty=-1.0)
+
+
+def test_odd_inputs_are_socnav_errors_not_crashes_or_silent_casts(tmp_path):
+    with pytest.raises(socnav.Error, match=r"scenarios\[0\] must be a name \(str\), not NoneType"):
+        socnav.VectorEnv([None])
+    with pytest.raises(socnav.Error, match="scenarios must be a name or a list of names, not int"):
+        socnav.VectorEnv(3)
+    env = socnav.VectorEnv("passing", num_envs=2)
+    with pytest.raises(socnav.Error, match=r"episode_seeds\[1\] must be 0 or more"):
+        env.reset(options={"episode_seeds": [1, -2]})
+    with pytest.raises(socnav.Error, match=r"episode_seeds\[0\] must be below 2\*\*64"):
+        env.reset(options={"episode_seeds": [2**70, 1]})
+    env.reset(seed=1)
+    with pytest.raises(socnav.Error, match="actions must be real numbers, not of dtype complex128"):
+        env.step(np.zeros((2, 2), complex))
+    with pytest.raises(socnav.Error, match="not a masked one"):
+        env.step(np.ma.masked_array(np.zeros((2, 2)), mask=[[1, 0], [0, 0]]))
+    with pytest.raises(socnav.Error, match="width_px and height_px must be within"):
+        socnav.load_policy("untrained", width_px=10**9)
+    with pytest.raises(socnav.Error, match="/dev/zero: is not a regular file"):
+        socnav.VectorEnv("passing", sim_config="/dev/zero")
+    # a message quoting bytes of invalid UTF-8 (a key in a config) still reads
+    odd = tmp_path / "odd.yaml"
+    paper = (pathlib.Path(__file__).resolve().parents[2] / "configs" / "sim" / "paper.yaml").read_bytes()
+    odd.write_bytes(paper.replace(b"dynamics:\n", b"dynamics:\n  k_\xff\xfe: 1\n", 1))
+    with pytest.raises(socnav.Error, match="odd.yaml") as raised:
+        socnav.VectorEnv("passing", sim_config=str(odd))
+    assert "\ufffd" in str(raised.value)
