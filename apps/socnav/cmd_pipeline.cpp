@@ -23,6 +23,7 @@
 #include "socnav/core/io.h"
 #include "socnav/core/json.h"
 #include "socnav/core/output.h"
+#include "socnav/data/dataset.h"
 #include "socnav/eval/report_page.h"
 #include "socnav/learn/checkpoint_meta.h"
 #include "socnav/sim/config.h"
@@ -177,22 +178,40 @@ using Clock = SteadyClock;
 /// each stage records: a rebuilt socnav keeps finished stages. Returns what the stages
 /// after it fingerprint: a token that changes whenever the stage runs again, so that a
 /// rerun (say of a removed folder) reruns everything downstream.
+/// Why a stage's output (or its checkpoint to resume from) cannot be used, as its own
+/// loader says (a checkpoint of an earlier socnav, a damaged file), or "" when it can.
+std::string unusable(const std::string& path) {
+  try {
+    const std::string ext = fs::path(path).extension().string();
+    if (ext == ".pt") learn::read_checkpoint_meta(path);
+    if (ext == ".h5") (void)data::DatasetReader(path).size();
+    if (fs::path(path).filename() == "summary.json") eval::read_evaluation_summary(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 std::string run_stage(StageLog& log, const std::string& name, const std::string& fp, const std::string& output,
                       const std::string& config_text, const std::string& resume_from,
                       const std::function<void(bool resume)>& body) {
   json& s = log.stage(name);
   if (!s.is_object()) s = json::object();
   const bool same = s.value("fingerprint", "") == fp;
-  if (same && s.value("state", "") == "done" && fs::exists(output)) {
+  const bool finished = same && s.value("state", "") == "done" && fs::exists(output);
+  const std::string broken = finished ? unusable(output) : "";
+  if (finished && broken.empty()) {
     spdlog::info("pipeline: {:<8} skipped: made from the same inputs ({})", name, output);
     s["ran"] = false;
     log.save();
     return s.value("made", fp);  // a log from before the tokens: the fingerprint stood for the output
   }
-  const bool resume = same && s.value("state", "") == "started" && !resume_from.empty() && fs::exists(resume_from);
+  const bool resume = same && s.value("state", "") == "started" && !resume_from.empty() && fs::exists(resume_from) &&
+                     unusable(resume_from).empty();
   const std::string why = resume                       ? "resuming where it was interrupted"
                           : !s.contains("fingerprint") ? "no earlier output"
                           : !same                      ? "its inputs changed"
+                          : !broken.empty()            ? "its output does not load (" + broken + ")"
                                                        : "its output is missing";
   spdlog::info("pipeline: {:<8} runs: {}", name, why);
   // a resumed stage's time includes the runs before its interruptions (a killed run's is lost)

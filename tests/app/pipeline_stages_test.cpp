@@ -203,7 +203,8 @@ TEST_F(PipelineStages, ACtrlCNamesTheCommandThatContinuesThePipeline) {
 
 // SIGTERM as GAIL's last iteration ends (while it draws its curves, after its last check
 // for a stop) was swallowed: evaluate and report still ran and the exit code was 0. Then a
-// stages.json of the wrong shape is reported, kept aside, and every stage runs again.
+// stages.json of the wrong shape is reported, kept aside, and every stage runs again; and a
+// stage whose output does not load runs again.
 TEST_F(PipelineStages, ASignalAtTheEndOfAStageStopsThePipelineAndAnUnreadableLogRerunsAll) {
   gail_iterations_ = 1;
   write_presets();
@@ -237,6 +238,20 @@ TEST_F(PipelineStages, ASignalAtTheEndOfAStageStopsThePipelineAndAnUnreadableLog
       << again.output;
   for (const std::string& s : kStages) EXPECT_TRUE(ran(again, s)) << s << "\n" << again.output;
   EXPECT_TRUE(fs::exists(out + "/stages.json.unreadable"));
+
+  // a finished stage whose output no longer loads (one byte changed in BC's best.pt, or a
+  // checkpoint of an earlier socnav) is not taken for done
+  std::string best = socnav::read_file(out + "/bc/best.pt");
+  best[best.size() / 2] = char(best[best.size() / 2] ^ 1);
+  socnav::write_file_atomically(out + "/bc/best.pt", best);
+  const CommandRun damaged = pipeline(out);
+  ASSERT_EQ(damaged.exit_code, 0) << damaged.output;
+  EXPECT_TRUE(skipped(damaged, "collect")) << damaged.output;
+  EXPECT_NE(damaged.output.find("pipeline: bc       runs: its output does not load (" + out +
+                                "/bc/best.pt: checkpoint is corrupt (checksum"),
+            std::string::npos)
+      << damaged.output;
+  for (const char* s : {"gail", "evaluate", "report"}) EXPECT_TRUE(ran(damaged, s)) << s << "\n" << damaged.output;
 }
 
 TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible) {
