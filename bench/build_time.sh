@@ -42,6 +42,9 @@ def torch_unit(path):
         text = open(path).read()
     except OSError:
         return False
+    # a unity unit (CMake's, socnav_unity_group) is the sources it includes
+    if path.endswith(".cxx"):
+        return any(torch_unit(p) for p in re.findall(r'#include "(/[^"]+)"', text))
     return "torch" in text or re.search(r'#include "socnav/(learn|gail)/', text) is not None
 torch = sum(s for s, f in rows if torch_unit(f))
 print(f"build wall clock {wall // 60} min {wall % 60:02d} s with -j {jobs}; {len(rows)} translation units, "

@@ -11,3 +11,12 @@ function(socnav_module name)
     set_target_properties(socnav_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   endif()
 endfunction()
+
+# socnav_unity_group(TARGET GROUP SOURCES...): compiles these sources of TARGET as one
+# translation unit (CMake's unity build, group mode). Parsing LibTorch's headers takes about
+# 20 s of a unit's 25-40 s, once per unit, so the sources that include them share it. Two
+# groups per target keep -j2 busy; sources in no group compile alone.
+function(socnav_unity_group target group)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(${ARGN} TARGET_DIRECTORY ${target} PROPERTIES UNITY_GROUP ${target}_${group})
+endfunction()

@@ -27,6 +27,8 @@ socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp
                              learn/chunked_gradient_test.cpp learn/critic_test.cpp learn/trpo_test.cpp
             LIBS socnav::learn socnav::data)
+socnav_unity_group(learn_test models learn/generator_test.cpp learn/checkpoint_test.cpp learn/critic_test.cpp)
+socnav_unity_group(learn_test training learn/behavior_cloning_test.cpp learn/chunked_gradient_test.cpp learn/trpo_test.cpp)
 socnav_test(app_test SOURCES app/cli_test.cpp app/collect_cli_test.cpp app/pipeline_test.cpp app/trajectory_test.cpp
                             app/scenarios_cli_test.cpp app/train_cli_test.cpp app/evaluate_cli_test.cpp
                             app/pipeline_stages_test.cpp app/export_cli_test.cpp app/platform_cli_test.cpp

@@ -21,3 +21,4 @@ target_link_libraries(socnav-learn PRIVATE socnav_front_end socnav::deploy socna
                                            socnav_warnings)
 # socnav runs socnav-learn from its own folder: building one builds both
 add_dependencies(socnav socnav-learn)
+socnav_unity_group(socnav-learn torch cmd_gail.cpp cmd_pipeline.cpp cmd_train.cpp trained_platform.cpp)
