@@ -5,7 +5,10 @@ BUILD ?= build
 JOBS ?= 2
 SOCNAV := $(BUILD)/apps/socnav/socnav
 
-.PHONY: demo test build bootstrap bench clean
+FUZZ_SECONDS ?= 600
+FUZZ_TARGETS := yaml_fuzz sectioned_file_fuzz json_fuzz dataset_fuzz
+
+.PHONY: demo test build bootstrap bench fuzz clean
 
 bootstrap:
 	@scripts/bootstrap
@@ -32,5 +35,17 @@ bench: build
 	@$(BUILD)/bench/trpo_bench
 	@taskset -c 0 $(BUILD)/bench/deploy_bench
 
+# libFuzzer with ASan and UBSan (Debian's clang), FUZZ_SECONDS per target (docs/benchmarks.md)
+fuzz:
+	@scripts/bootstrap --fuzz
+	@mkdir -p build-fuzz
+	@cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" \
+	  -DSOCNAV_BUILD_FUZZ=ON -DSOCNAV_BUILD_TESTS=OFF -DSOCNAV_BUILD_BENCH=OFF -DSOCNAV_BUILD_ROS=OFF \
+	  -DSOCNAV_BUILD_PYTHON=OFF -DSOCNAV_BUILD_MPI=OFF > build-fuzz/configure.log 2>&1 \
+	  || { cat build-fuzz/configure.log; exit 1; }
+	@cmake --build build-fuzz -j $(JOBS) --target $(FUZZ_TARGETS)
+	@fuzz/run.sh build-fuzz $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-fuzz
