@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -212,6 +213,15 @@ void add_training_options(CLI::App& cmd, TrainingRequest& request, const std::st
       "worker threads, 1 to 256 (default: the config's)");
   cmd.add_flag("--resume", request.resume, "continue the run in --out (it may be given more " + resume_adds + ")");
   cmd.add_flag("--force", request.force, "remove the run files in --out and start over");
+}
+
+int leave_with(int code) {
+  if (code == 0) return 0;
+  spdlog::shutdown();
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 int exit_code_of(const std::function<int()>& work) {

@@ -65,4 +65,9 @@ void add_training_options(CLI::App& cmd, TrainingRequest& request, const std::st
 /// exit code 130 (socnav::Interrupted), 2 (socnav::Error) or 3 (anything else).
 int exit_code_of(const std::function<int()>& work);
 
+/// main's last step: a failed command's process leaves at once, its output flushed,
+/// without the libraries' exit handlers, which may trip over what the failure left (HDF5,
+/// closing a file whose write had failed, crashed after the one-line message).
+int leave_with(int code);
+
 }  // namespace socnav::app

@@ -24,5 +24,5 @@ int main(int argc, char** argv) {
   add_model_command(app, global);
   add_evaluate_command(app, global);
   add_export_command(app, global);
-  return run_on_ranks(&argc, &argv, global, [&] { return parse_and_run(app, argc, argv); });
+  return leave_with(run_on_ranks(&argc, &argv, global, [&] { return parse_and_run(app, argc, argv); }));
 }

@@ -166,6 +166,9 @@ struct DatasetWriter::Impl {
   std::int64_t committed = 0;
   std::vector<std::int32_t> completed;
   bool open = false;
+  /// A write failed (a full disk, a file size limit): HDF5 then crashes when it closes the
+  /// file, at once or at exit, so such a writer is left as it is (its .partial stays).
+  bool write_failed = false;
 
   ~Impl() { close_quietly(); }
 
@@ -205,8 +208,21 @@ void DatasetWriter::Impl::write_pending() {
 void DatasetWriter::Impl::close() {
   if (!open) return;
   open = false;
-  for (H5::DataSet& ds : datasets) ds.close();
-  file.close();
+  // every object, also after one fails (a full disk): each one left open prints at exit
+  bool failed = false;
+  for (H5::DataSet& ds : datasets) {
+    try {
+      ds.close();
+    } catch (const H5::Exception&) {
+      failed = true;
+    }
+  }
+  try {
+    file.close();
+  } catch (const H5::Exception&) {
+    failed = true;
+  }
+  if (failed) throw H5::FileIException("DatasetWriter::close", "cannot close the file");
 }
 
 DatasetWriter::DatasetWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -289,9 +305,17 @@ DatasetWriter DatasetWriter::resume(const std::string& path, DatasetShape shape,
   return DatasetWriter(std::move(impl));
 }
 
-DatasetWriter::~DatasetWriter() = default;
+DatasetWriter::~DatasetWriter() {
+  // deliberately not destroyed (above): a few objects until the process, which reports
+  // the failure and exits, ends
+  if (impl_ && impl_->write_failed) (void)impl_.release();
+}
 DatasetWriter::DatasetWriter(DatasetWriter&&) noexcept = default;
-DatasetWriter& DatasetWriter::operator=(DatasetWriter&&) noexcept = default;
+DatasetWriter& DatasetWriter::operator=(DatasetWriter&& other) noexcept {
+  if (impl_ && impl_->write_failed) (void)impl_.release();
+  impl_ = std::move(other.impl_);
+  return *this;
+}
 
 void DatasetWriter::append(const Sample& sample) {
   assert(impl_ && "use of a moved-from DatasetWriter");
@@ -325,6 +349,7 @@ void DatasetWriter::end_episode() {
     m.file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception&) {
     // state unchanged: a retry rewrites the same rows
+    m.write_failed = true;
     fail(m.partial, "cannot write pairs" + hdf5_detail());
   }
   m.committed = committed;
@@ -358,6 +383,7 @@ void DatasetWriter::finish(const Attributes& final_attributes) {
     provenance.close();
     m.close();
   } catch (const H5::Exception&) {
+    m.write_failed = true;
     fail(m.partial, "cannot finish the data set" + hdf5_detail());
   }
   std::error_code ec;

@@ -117,6 +117,24 @@ CommandRun interrupt(const std::string& args, const std::string& ready) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
 }
 
+// a file size limit (a full disk as EFBIG) in the middle of a collection: collect crashed
+// (HDF5 closing a file whose write had failed) and printed HDF5's close errors; now one line
+// naming the file and the cause, exit 2. (Resuming that .partial is not yet possible: HDF5
+// leaves it shorter than its own records say.)
+TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndExitTwo) {
+  socnav::write_file_atomically(path("configs/collect/big.yaml"),
+                                "scenarios: [passing]\nseed: 3\npairs: 2000\neval_pairs: 10\n"
+                                "eval_every_episodes: 2\nrecord_every_steps: 4\npedestrian_perspectives: 1\n"
+                                "threads: 1\n");
+  const std::string out = path("big.h5");
+  const CommandRun r = socnav::testing::socnav_under_file_size_limit(
+      {"--configs", path("configs"), "collect", "--config", "big", "--out", out}, 600 * 1024);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("socnav: error: " + out + ".partial: cannot write pairs (File too large)\n"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("H5"), std::string::npos) << "HDF5's own messages:\n" << r.output;
+}
+
 TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130) {
   // a collection long enough to be caught in the middle
   socnav::write_file_atomically(path("configs/collect/long.yaml"),

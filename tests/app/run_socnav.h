@@ -2,11 +2,17 @@
 // Runs the socnav binary as a user would, capturing what it prints.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace socnav::testing {
 
@@ -21,6 +27,32 @@ inline CommandRun socnav(const std::string& args) {
   char buf[4096];
   while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
   return {WEXITSTATUS(pclose(pipe)), out};
+}
+
+/// socnav with `args` under a file size limit of `limit_bytes` (ulimit -f), which its
+/// writes meet as a full disk (EFBIG); a run killed by a signal has exit code 128 + it.
+inline CommandRun socnav_under_file_size_limit(const std::vector<std::string>& args, rlim_t limit_bytes) {
+  const std::string log =
+      (std::filesystem::temp_directory_path() / ("socnav_limited_" + std::to_string(getpid()) + ".log")).string();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlimit limit{limit_bytes, limit_bytes};
+    setrlimit(RLIMIT_FSIZE, &limit);
+    FILE* f = std::fopen(log.c_str(), "w");
+    dup2(fileno(f), STDOUT_FILENO);
+    dup2(fileno(f), STDERR_FILENO);
+    std::vector<char*> argv{const_cast<char*>(SOCNAV_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(SOCNAV_BINARY, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::ostringstream out;
+  out << std::ifstream(log).rdbuf();
+  std::filesystem::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out.str()};
 }
 
 /// The run failed as bad input: exit code 2, a message naming `fragment`, in one line.

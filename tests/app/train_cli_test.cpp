@@ -116,6 +116,28 @@ bool wait_for(const std::string& log, const std::string& text) {
   return false;
 }
 
+// a full disk (here a file size limit, which the process meets as EFBIG) while last.pt is
+// written: LibTorch's writer aborted the process, left last.pt.tmp.PID and lost the epoch.
+// Now one line names the file and the cause, exit 2, no temporary stays, and the best.pt
+// written before it loads
+TEST_F(TrainCli, AFailedCheckpointWriteIsOneLineAndLeavesNoTemporary) {
+  const std::string unlimited = out("unlimited");
+  ASSERT_EQ(socnav("train-bc --config " + config(1) + " --data " + data_ + " --out " + unlimited).exit_code, 0);
+  const auto best = fs::file_size(unlimited + "/best.pt"), last = fs::file_size(unlimited + "/last.pt");
+  ASSERT_LT(best, last);
+  const std::string limited = out("limited");
+  const CommandRun r = socnav::testing::socnav_under_file_size_limit(
+      {"train-bc", "--config", config(1), "--data", data_, "--out", limited}, (best + last) / 2);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("socnav: error: " + limited + "/last.pt: cannot write: File too large\n"), std::string::npos)
+      << r.output;
+  for (const auto& entry : fs::directory_iterator(limited)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+  const CommandRun best_pt = socnav("model info --checkpoint " + limited + "/best.pt");
+  EXPECT_EQ(best_pt.exit_code, 0) << best_pt.output;
+}
+
 // A long run: a second writer is turned away at once; Ctrl-C stops it after a batch with
 // exit code 130 and a last.pt to resume from.
 TEST_F(TrainCli, SecondWriterIsRefusedAndCtrlCStopsCleanly) {
