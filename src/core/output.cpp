@@ -139,6 +139,16 @@ void prepare_run_folder(const std::string& dir, const std::vector<std::string>& 
   for (const std::string& f : run_files) fs::remove_all(f);
 }
 
+OutputLock open_run_folder(const std::string& dir,
+                           const std::function<std::vector<std::string>(const std::string&)>& run_files_in,
+                           bool resume, bool force) {
+  if (resume && force) throw Error("--resume and --force exclude each other: continue the run, or start over");
+  check_output_folder(dir);
+  OutputLock lock(dir, OutputLock::Target::Folder);
+  prepare_run_folder(dir, run_files_in(dir), resume, force);
+  return lock;
+}
+
 void check_input_file(const std::string& path, const std::string& what) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw Error(path + ": is a folder, not " + what);

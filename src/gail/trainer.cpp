@@ -950,11 +950,7 @@ GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const
   const bool root = ranks == nullptr || ranks->is_root();
   // the run folder is rank 0's: the other ranks may be on hosts that do not see it
   std::optional<OutputLock> lock;
-  if (root) {
-    check_output_folder(out_dir);
-    lock.emplace(out_dir, OutputLock::Target::Folder);
-    prepare_run_folder(out_dir, run_files_in(out_dir), options.resume, options.force);
-  }
+  if (root) lock.emplace(open_run_folder(out_dir, run_files_in, options.resume, options.force));
 
   learn::use_single_threaded_kernels();
   check_input_file(inputs.bc_checkpoint, "the behavior-cloning checkpoint");

@@ -344,12 +344,7 @@ BcSummary train_bc(const BcConfig& config, const std::string& data_path, const s
                    const BcOptions& options) {
   use_single_threaded_kernels();
   torch::manual_seed(config.seed);
-  if (options.resume && options.force) {
-    throw Error("--resume and --force exclude each other: continue the run, or start over");
-  }
-  check_output_folder(out_dir);
-  const OutputLock lock(out_dir, OutputLock::Target::Folder);
-  prepare_run_folder(out_dir, run_files_in(out_dir), options.resume, options.force);
+  const OutputLock lock = open_run_folder(out_dir, run_files_in, options.resume, options.force);
   Run run(config, data_path, out_dir);
   PassLosses losses;
   const int start = options.resume ? run.restore(losses) : 0;

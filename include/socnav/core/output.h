@@ -5,6 +5,7 @@
 /// once), an existing output is replaced only when asked (`--force`), and a path that
 /// cannot be written (a folder where a file is expected) is refused up front.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,14 @@ std::string list_folder(const std::string& path);
 /// nothing else). Every refusal names a flag that works: a run stopped before its first
 /// checkpoint can only start over.
 void prepare_run_folder(const std::string& dir, const std::vector<std::string>& run_files, bool resume, bool force);
+
+/// How a trainer (BC, GAIL) takes its run folder: `resume` and `force` checked against
+/// each other, the folder checked and locked, then prepare_run_folder with the run files
+/// `run_files_in(dir)` finds there once the lock is held. The lock is held until the
+/// returned object goes.
+OutputLock open_run_folder(const std::string& dir,
+                           const std::function<std::vector<std::string>(const std::string&)>& run_files_in,
+                           bool resume, bool force);
 
 /// A path given as an input file must be a readable regular file; throws naming `what`.
 void check_input_file(const std::string& path, const std::string& what);
