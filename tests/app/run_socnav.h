@@ -29,14 +29,14 @@ inline CommandRun socnav(const std::string& args) {
   return {WEXITSTATUS(pclose(pipe)), out};
 }
 
-/// socnav with `args` under a file size limit of `limit_bytes` (ulimit -f), which its
-/// writes meet as a full disk (EFBIG); a run killed by a signal has exit code 128 + it.
-inline CommandRun socnav_under_file_size_limit(const std::vector<std::string>& args, rlim_t limit_bytes) {
-  const std::string log =
-      (std::filesystem::temp_directory_path() / ("socnav_limited_" + std::to_string(getpid()) + ".log")).string();
+/// Starts socnav with `args`, its output going to `log`, under a file size limit of
+/// `file_size_limit` bytes (ulimit -f: its writes meet it as a full disk, EFBIG); returns
+/// the child's pid.
+inline pid_t start_socnav(const std::vector<std::string>& args, const std::string& log,
+                          rlim_t file_size_limit = RLIM_INFINITY) {
   const pid_t pid = fork();
   if (pid == 0) {
-    const rlimit limit{limit_bytes, limit_bytes};
+    const rlimit limit{file_size_limit, file_size_limit};
     setrlimit(RLIMIT_FSIZE, &limit);
     FILE* f = std::fopen(log.c_str(), "w");
     dup2(fileno(f), STDOUT_FILENO);
@@ -47,8 +47,16 @@ inline CommandRun socnav_under_file_size_limit(const std::vector<std::string>& a
     execv(SOCNAV_BINARY, argv.data());
     _exit(127);
   }
+  return pid;
+}
+
+/// socnav with `args` under a file size limit of `limit_bytes`, to its end; a run killed
+/// by a signal has exit code 128 + it.
+inline CommandRun socnav_under_file_size_limit(const std::vector<std::string>& args, rlim_t limit_bytes) {
+  const std::string log =
+      (std::filesystem::temp_directory_path() / ("socnav_limited_" + std::to_string(getpid()) + ".log")).string();
   int status = 0;
-  waitpid(pid, &status, 0);
+  waitpid(start_socnav(args, log, limit_bytes), &status, 0);
   std::ostringstream out;
   out << std::ifstream(log).rdbuf();
   std::filesystem::remove(log);

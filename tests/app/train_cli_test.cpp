@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 
 using socnav::testing::CommandRun;
 using socnav::testing::socnav;
+using socnav::testing::start_socnav;
 
 class TrainCli : public ::testing::Test {
  protected:
@@ -89,22 +90,6 @@ TEST_F(TrainCli, NothingHeldOutIsSaidAndShownAsNotAvailable) {
   EXPECT_NE(r.output.find("action 0."), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(" / n/a"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("0.00000"), std::string::npos) << r.output;
-}
-
-/// Starts socnav with its output going to `log`; returns the child's pid.
-pid_t start_socnav(const std::vector<std::string>& args, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    FILE* f = std::fopen(log.c_str(), "w");
-    dup2(fileno(f), STDOUT_FILENO);
-    dup2(fileno(f), STDERR_FILENO);
-    std::vector<char*> argv{const_cast<char*>(SOCNAV_BINARY)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(SOCNAV_BINARY, argv.data());
-    _exit(127);
-  }
-  return pid;
 }
 
 /// Waits (at most a minute) until `log` contains `text`.
