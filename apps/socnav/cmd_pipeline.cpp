@@ -157,7 +157,7 @@ class StageLog {
     if (!log["stages"].is_object()) fail("stages", "an object");
     for (const auto& [name, stage] : log["stages"].items()) {
       if (!stage.is_object()) fail("stages." + name, "an object");
-      for (const char* key : {"fingerprint", "state", "config", "software", "made"}) {
+      for (const char* key : {"fingerprint", "state", "config", "software", "made", "output"}) {
         if (stage.contains(key) && !stage[key].is_string()) fail("stages." + name + "." + key, "a string");
       }
       if (stage.contains("seconds") && !stage["seconds"].is_number()) fail("stages." + name + ".seconds", "a number");
@@ -192,6 +192,16 @@ std::string unusable(const std::string& path) {
   return "";
 }
 
+/// What a finished stage's output looked like when the stage made it (its size and time
+/// of change), so that a file replaced since (another data set, an edited summary) is not
+/// taken for the stage's own.
+std::string output_stamp(const std::string& path) {
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  const auto changed = fs::last_write_time(path, ec).time_since_epoch().count();
+  return ec ? "" : std::to_string(size) + " bytes, changed " + std::to_string(changed);
+}
+
 std::string run_stage(StageLog& log, const std::string& name, const std::string& fp, const std::string& output,
                       const std::string& config_text, const std::string& resume_from,
                       const std::function<void(bool resume)>& body) {
@@ -200,7 +210,9 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
   const bool same = s.value("fingerprint", "") == fp;
   const bool finished = same && s.value("state", "") == "done" && fs::exists(output);
   const std::string broken = finished ? unusable(output) : "";
-  if (finished && broken.empty()) {
+  // a log from before the stamps has none: its outputs are taken as they are
+  const bool replaced = finished && s.contains("output") && s["output"] != output_stamp(output);
+  if (finished && broken.empty() && !replaced) {
     spdlog::info("pipeline: {:<8} skipped: made from the same inputs ({})", name, output);
     s["ran"] = false;
     log.save();
@@ -212,6 +224,7 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
                           : !s.contains("fingerprint") ? "no earlier output"
                           : !same                      ? "its inputs changed"
                           : !broken.empty()            ? "its output does not load (" + broken + ")"
+                          : replaced                   ? "its output changed since it was made (" + output + ")"
                                                        : "its output is missing";
   spdlog::info("pipeline: {:<8} runs: {}", name, why);
   // a resumed stage's time includes the runs before its interruptions (a killed run's is lost)
@@ -238,6 +251,7 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
   done["seconds"] = earlier_s + seconds_since(t0);
   const auto made_ns = std::chrono::system_clock::now().time_since_epoch().count();
   done["made"] = fingerprint({fp, std::to_string(made_ns)});
+  done["output"] = output_stamp(output);
   log.save();
   // a signal in the stage's last step: the stage finished, the pipeline still stops
   if (InterruptGuard::stop_requested()) {

@@ -252,6 +252,18 @@ TEST_F(PipelineStages, ASignalAtTheEndOfAStageStopsThePipelineAndAnUnreadableLog
             std::string::npos)
       << damaged.output;
   for (const char* s : {"gail", "evaluate", "report"}) EXPECT_TRUE(ran(damaged, s)) << s << "\n" << damaged.output;
+
+  // an output replaced since its stage made it (here the data set, written anew) is not
+  // taken for the stage's own: that stage and every one after it run again
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  socnav::write_file_atomically(out + "/expert.h5", socnav::read_file(out + "/expert.h5"));
+  const CommandRun swapped = pipeline(out);
+  ASSERT_EQ(swapped.exit_code, 0) << swapped.output;
+  EXPECT_NE(swapped.output.find("pipeline: collect  runs: its output changed since it was made (" + out +
+                                "/expert.h5)"),
+            std::string::npos)
+      << swapped.output;
+  for (const std::string& s : kStages) EXPECT_TRUE(ran(swapped, s)) << s << "\n" << swapped.output;
 }
 
 TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible) {
