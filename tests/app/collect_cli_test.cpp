@@ -34,10 +34,17 @@ class CollectCli : public ::testing::Test {
     fs::create_directories(dir_);
     // a configs folder of our own, so that a preset name can be tested
     fs::copy(SOCNAV_CONFIGS_DIR, dir_ / "configs", fs::copy_options::recursive);
-    socnav::write_file_atomically((dir_ / "configs/collect/tiny.yaml").string(),
-                                  "scenarios: [passing]\nseed: 3\npairs: 40\neval_pairs: 10\n"
-                                  "eval_every_episodes: 2\nrecord_every_steps: 4\npedestrian_perspectives: 1\n"
-                                  "threads: 2\n");
+    write_preset("tiny", "[passing]", 40, 4, 2);
+  }
+  /// configs/collect/NAME.yaml of our configs folder: `pairs` pairs of `scenarios`, every
+  /// `record_every`th step, on `threads` threads.
+  void write_preset(const std::string& name, const std::string& scenarios, int pairs, int record_every,
+                    int threads) const {
+    socnav::write_file_atomically((dir_ / ("configs/collect/" + name + ".yaml")).string(),
+                                  "scenarios: " + scenarios + "\nseed: 3\npairs: " + std::to_string(pairs) +
+                                      "\neval_pairs: 10\neval_every_episodes: 2\nrecord_every_steps: " +
+                                      std::to_string(record_every) + "\npedestrian_perspectives: 1\nthreads: " +
+                                      std::to_string(threads) + "\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -122,10 +129,7 @@ CommandRun interrupt(const std::string& args, const std::string& ready) {
 // naming the file and the cause, exit 2. (Resuming that .partial is not yet possible: HDF5
 // leaves it shorter than its own records say.)
 TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndExitTwo) {
-  socnav::write_file_atomically(path("configs/collect/big.yaml"),
-                                "scenarios: [passing]\nseed: 3\npairs: 2000\neval_pairs: 10\n"
-                                "eval_every_episodes: 2\nrecord_every_steps: 4\npedestrian_perspectives: 1\n"
-                                "threads: 1\n");
+  write_preset("big", "[passing]", 2000, 4, 1);
   const std::string out = path("big.h5");
   const CommandRun r = socnav::testing::socnav_under_file_size_limit(
       {"--configs", path("configs"), "collect", "--config", "big", "--out", out}, 600 * 1024);
@@ -137,10 +141,7 @@ TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndExitTwo) {
 
 TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130) {
   // a collection long enough to be caught in the middle
-  socnav::write_file_atomically(path("configs/collect/long.yaml"),
-                                "scenarios: [passing, crossing]\nseed: 3\npairs: 200000\neval_pairs: 10\n"
-                                "eval_every_episodes: 2\nrecord_every_steps: 1\npedestrian_perspectives: 1\n"
-                                "threads: 2\n");
+  write_preset("long", "[passing, crossing]", 200000, 1, 2);
   const std::string out = path("long.h5");
   const std::string args = "--configs " + path("configs") + " collect --config long --out " + out;
   const CommandRun once = interrupt(args, "pairs/s");
