@@ -102,8 +102,9 @@ void collect_dataset(const GlobalOptions& global, const CollectRequest& r) {
   for (std::size_t i = 0; i < config.scenarios.size(); ++i) {
     split += fmt::format("\n  {:<24} train {:>5}  eval {:>5}", config.scenarios[i], s.train_pairs[i], s.eval_pairs[i]);
   }
-  spdlog::info("collect: {} pairs from {} episodes in {:.1f} s ({:.0f} pairs/s, {}) -> {}{}", s.pairs, s.episodes,
-               s.seconds, s.pairs / s.seconds, workers(s.ranks, s.threads), r.out, split);
+  const std::string resumed = r.resume ? fmt::format(" ({} of them found in the .partial file)", s.resumed_pairs) : "";
+  spdlog::info("collect: {} pairs{} from {} episodes in {:.1f} s ({:.0f} pairs/s, {}) -> {}{}", s.pairs, resumed,
+               s.episodes, s.seconds, s.pairs / s.seconds, workers(s.ranks, s.threads), r.out, split);
 }
 
 void add_collect_command(CLI::App& app, const GlobalOptions& global) {

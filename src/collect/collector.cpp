@@ -482,6 +482,7 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
     writer = options.resume ? data::DatasetWriter::resume(out_path, shape, setup.attributes, same_provenance)
                             : data::DatasetWriter(out_path, shape, setup.attributes);
     if (options.resume) first = replay(c, setup, *writer, quotas, summary);
+    summary.resumed_pairs = summary.pairs;
   }
   first = broadcast_value(ranks, first);
   {

@@ -178,6 +178,7 @@ struct DatasetWriter::Impl {
 
   void write_pending();
   void close();
+  static void rebuild_truncated(const std::string& partial, std::uint64_t recorded_bytes);
   void close_quietly() noexcept {
     try {
       close();
@@ -203,6 +204,67 @@ void DatasetWriter::Impl::write_pending() {
     const H5::DataSpace memory_space(int(count.size()), count.data());
     ds.write(pending[c].data(), memory_type(kColumns[c].dtype), memory_space, file_space);
   }
+}
+
+// A write that failed half-way (a full disk, a file size limit) can leave the partial file
+// shorter than HDF5's own records of it, and HDF5 refuses to open such a file. Its committed
+// episodes were flushed before the failure, so they are read from a copy padded to the
+// recorded size and written afresh, episode by episode as the writer wrote them, into a file
+// that then replaces it. An episode that no longer reads back (its chunk was being moved by
+// the failed write) is dropped with every one after it: collect runs them again. The partial
+// file stays as it was until its replacement is complete.
+void DatasetWriter::Impl::rebuild_truncated(const std::string& partial, std::uint64_t recorded_bytes) {
+  const std::string padded = partial + ".padded", rebuilt = partial + ".rebuilt";
+  const auto remove_copies = [&] {
+    std::error_code ignored;
+    fs::remove(padded, ignored);
+    fs::remove(rebuilt + ".partial", ignored);
+  };
+  std::error_code ec;
+  fs::copy_file(partial, padded, fs::copy_options::overwrite_existing, ec);
+  if (!ec) fs::resize_file(padded, recorded_bytes, ec);
+  if (ec) {
+    remove_copies();
+    fail(partial, "cannot resume: a failed write left it short, and the copy to rebuild it from cannot be made (" +
+                      ec.message() + ")");
+  }
+  try {
+    const H5::H5File source = open_file(padded, H5F_ACC_RDONLY);
+    const FileInfo info = validate(source, partial);
+    const std::int64_t committed = info.committed.value_or(0);
+    for (std::int64_t rows : info.rows) {
+      if (rows < committed) fail(partial, "cannot resume: fewer pairs than 'committed' says");
+    }
+    std::vector<std::int32_t> episodes(std::size_t(committed), 0);
+    if (committed > 0) read_rows(info.datasets[kEpisode], kEpisode, info.shape, 0, episodes.size(), episodes.data());
+    DatasetWriter out(rebuilt, info.shape, info.attributes);
+    Impl& m = *out.impl_;
+    for (std::size_t first = 0, end = first; first < episodes.size(); first = end) {
+      while (end < episodes.size() && episodes[end] == episodes[first]) ++end;
+      try {
+        for (int c = 0; c < kColumnCount; ++c) {
+          m.pending[c].resize((end - first) * row_bytes(Column(c), info.shape));
+          read_rows(info.datasets[c], Column(c), info.shape, first, end - first, m.pending[c].data());
+        }
+      } catch (const H5::Exception&) {
+        H5Eclear2(H5E_DEFAULT);
+        break;
+      }
+      m.pending_episodes.assign(episodes.begin() + std::ptrdiff_t(first), episodes.begin() + std::ptrdiff_t(end));
+      out.end_episode();
+    }
+    m.close();
+  } catch (const H5::Exception&) {
+    const std::string detail = hdf5_detail();
+    remove_copies();
+    fail(partial, "cannot resume: a failed write left it short and damaged" + detail);
+  } catch (const Error&) {
+    remove_copies();
+    throw;
+  }
+  fs::rename(rebuilt + ".partial", partial, ec);
+  remove_copies();
+  if (ec) fail(partial, "cannot resume: cannot replace it with its rebuilt copy (" + ec.message() + ")");
 }
 
 void DatasetWriter::Impl::close() {
@@ -279,6 +341,7 @@ DatasetWriter DatasetWriter::resume(const std::string& path, DatasetShape shape,
   std::error_code ec;
   if (!fs::exists(partial, ec)) fail(partial, "cannot resume: no such file (nothing to resume)");
   H5::Exception::dontPrint();
+  if (const auto recorded_bytes = recorded_size_of_truncated(partial)) Impl::rebuild_truncated(partial, *recorded_bytes);
   impl->file = open_file(partial, H5F_ACC_RDWR);
   impl->open = true;
   try {

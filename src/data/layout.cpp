@@ -321,20 +321,27 @@ std::string hdf5_detail() {
   return " (" + e + ")";
 }
 
+namespace {
+
+/// The sizes in HDF5's "truncated file: eof = N, sblock->base_addr = 0, stored_eof = M".
+bool parse_truncation(const std::string& e, unsigned long long& eof, unsigned long long& stored) {
+  const std::size_t at = e.find("truncated file"), stored_at = e.find("stored_eof = ");
+  return at != std::string::npos && stored_at != std::string::npos &&
+         std::sscanf(e.c_str() + at, "truncated file: eof = %llu", &eof) == 1 &&
+         std::sscanf(e.c_str() + stored_at, "stored_eof = %llu", &stored) == 1;
+}
+
+}  // namespace
+
 std::string open_failure(const std::string& otherwise) {
   const std::vector<std::string> errors = take_errors();
   for (const std::string& e : errors) {
     if (e.find("signature not found") != std::string::npos) return "not an HDF5 file";
     unsigned long long eof = 0, stored = 0;
-    const std::size_t at = e.find("truncated file");
-    if (at != std::string::npos) {
-      const std::size_t stored_at = e.find("stored_eof = ");
-      if (std::sscanf(e.c_str() + at, "truncated file: eof = %llu", &eof) == 1 && stored_at != std::string::npos &&
-          std::sscanf(e.c_str() + stored_at, "stored_eof = %llu", &stored) == 1) {
-        return "truncated (" + std::to_string(eof) + " of " + std::to_string(stored) + " bytes)";
-      }
-      return "truncated";
+    if (parse_truncation(e, eof, stored)) {
+      return "truncated (" + std::to_string(eof) + " of " + std::to_string(stored) + " bytes)";
     }
+    if (e.find("truncated file") != std::string::npos) return "truncated";
     if (e.find("unable to lock") != std::string::npos) {
       return "another process has it open for writing (HDF5 file locking)";
     }
@@ -354,6 +361,20 @@ H5::H5File open_file(const std::string& path, unsigned flags) {
   } catch (const H5::Exception&) {
     fail(path, "cannot open: " + open_failure("not an HDF5 file or truncated"));
   }
+}
+
+std::optional<std::uint64_t> recorded_size_of_truncated(const std::string& path) {
+  const H5::FileAccPropList fapl = file_access();
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.getId());
+  if (id >= 0) {
+    H5Fclose(id);
+    return std::nullopt;
+  }
+  for (const std::string& e : take_errors()) {
+    unsigned long long eof = 0, stored = 0;
+    if (parse_truncation(e, eof, stored) && eof < stored) return std::uint64_t(stored);
+  }
+  return std::nullopt;
 }
 
 H5::FileAccPropList file_access() {

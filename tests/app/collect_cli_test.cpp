@@ -14,6 +14,7 @@
 
 #include "interrupt.h"
 #include "run_socnav.h"
+#include "same_pairs.h"
 #include "socnav/core/io.h"
 #include "socnav/core/output.h"
 
@@ -126,17 +127,35 @@ CommandRun interrupt(const std::string& args, const std::string& ready) {
 
 // a file size limit (a full disk as EFBIG) in the middle of a collection: collect crashed
 // (HDF5 closing a file whose write had failed) and printed HDF5's close errors; now one line
-// naming the file and the cause, exit 2. (Resuming that .partial is not yet possible: HDF5
-// leaves it shorter than its own records say.)
-TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndExitTwo) {
+// naming the file and the cause, exit 2. The failed write leaves the .partial shorter than
+// HDF5's records of it, which HDF5 refused to open ("cannot open: truncated"): --resume on a
+// disk with room now finishes it, with the same pairs as a collection that never failed
+TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndResumesToTheSameData) {
   write_preset("big", "[passing]", 2000, 4, 1);
-  const std::string out = path("big.h5");
+  const std::string out = path("big.h5"), whole = path("whole.h5");
+  const std::string collect = "collect --config big --out ";
   const CommandRun r = socnav::testing::socnav_under_file_size_limit(
       {"--configs", path("configs"), "collect", "--config", "big", "--out", out}, 600 * 1024);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("socnav: error: " + out + ".partial: cannot write pairs (File too large)\n"), std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("H5"), std::string::npos) << "HDF5's own messages:\n" << r.output;
+  const CommandRun short_file = run("dataset info " + out + ".partial");
+  EXPECT_NE(short_file.output.find("truncated"), std::string::npos) << short_file.output;
+
+  const CommandRun resumed = run(collect + out + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  // the pairs committed before the failure are kept, not collected again
+  std::int64_t kept = 0;
+  const std::size_t at = resumed.output.find("collect: 2000 pairs (");
+  ASSERT_NE(at, std::string::npos) << resumed.output;
+  ASSERT_EQ(std::sscanf(resumed.output.c_str() + at, "collect: 2000 pairs (%ld of them found", &kept), 1);
+  EXPECT_GT(kept, 0) << resumed.output;
+  ASSERT_EQ(run(collect + whole).exit_code, 0);
+  socnav::testing::expect_same_pairs(whole, out);
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path() << " was left";
+  }
 }
 
 TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130) {

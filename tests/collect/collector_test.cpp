@@ -12,6 +12,7 @@
 #include <set>
 
 #include "socnav/core/error.h"
+#include "same_pairs.h"
 #include "socnav/data/dataset.h"
 
 namespace socnav::collect {
@@ -38,27 +39,6 @@ std::string temp_path(const std::string& name) {
   fs::remove(p);
   fs::remove(p.string() + ".partial");
   return p.string();
-}
-
-void expect_same_data(const std::string& a_path, const std::string& b_path) {
-  const data::DatasetReader a(a_path), b(b_path);
-  ASSERT_EQ(a.size(), b.size());
-  std::vector<data::Sample> sa, sb;
-  a.read_range(0, a.size(), sa);
-  b.read_range(0, b.size(), sb);
-  for (std::int64_t i = 0; i < a.size(); ++i) {
-    const data::Sample &x = sa[std::size_t(i)], &y = sb[std::size_t(i)];
-    ASSERT_EQ(x.depth, y.depth) << i;
-    ASSERT_EQ(x.rgb, y.rgb) << i;
-    ASSERT_EQ(x.action, y.action) << i;
-    ASSERT_EQ(x.social_force, y.social_force) << i;
-    ASSERT_EQ(x.desired_force, y.desired_force) << i;
-    ASSERT_EQ(x.velocity, y.velocity) << i;
-    ASSERT_EQ(x.episode, y.episode) << i;
-    ASSERT_EQ(x.step, y.step) << i;
-    ASSERT_EQ(x.split, y.split) << i;
-    ASSERT_EQ(x.perspective, y.perspective) << i;
-  }
 }
 
 TEST(Collect, QuotasPerScenarioAndSplitByWholeEpisodes) {
@@ -103,7 +83,7 @@ TEST(Collect, SameDataForAnyThreadCount) {
   const std::string one = temp_path("t1"), two = temp_path("t2");
   collect(small(1), kPaths, one);
   collect(small(2), kPaths, two);
-  expect_same_data(one, two);
+  socnav::testing::expect_same_pairs(one, two);
 }
 
 TEST(Collect, InterruptAndResumeEqualsUninterruptedRun) {
@@ -121,7 +101,7 @@ TEST(Collect, InterruptAndResumeEqualsUninterruptedRun) {
   const CollectSummary second = collect(small(), kPaths, resumed, resume);
   EXPECT_TRUE(second.complete);
   EXPECT_EQ(second.pairs, 300);
-  expect_same_data(whole, resumed);
+  socnav::testing::expect_same_pairs(whole, resumed);
 }
 
 TEST(Collect, ResumingWithAnotherConfigurationFails) {

@@ -80,6 +80,8 @@ struct CollectSummary {
   bool complete = false;
   std::int64_t pairs = 0;
   std::int64_t episodes = 0;
+  /// Of `pairs`, those a resumed run found in the partial file.
+  std::int64_t resumed_pairs = 0;
   double seconds = 0.0;
   /// Worker threads used (in this process), and the ranks sharing the episodes.
   int threads = 0;
