@@ -56,6 +56,8 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
   if (n.has("critic")) {
     const ConfigNode k = n.child("critic");
     c.critic = learn::parse_critic_config(k, c.critic);
+    c.critic_same_scenario = k.choice("expert_pairs", {"any", "same_scenario"},
+                                      c.critic_same_scenario ? "same_scenario" : "any") == "same_scenario";
     k.reject_unknown_keys();
   }
   if (n.has("trpo")) {

@@ -328,6 +328,7 @@ Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const
       s.min_dist_m.push_back(step.min_dist_m);
       s.progress_m.push_back(step.progress_m);
       s.episode_end.push_back(t + 1 == r.steps.size());
+      s.world.push_back(r.request.world);
     }
   }
   return s;
@@ -382,6 +383,7 @@ class Run {
       critic_expert_.image = scale_(expert_features_);
       critic_held_out_.image = scale_(held_out_features_);
     }
+    select_critic_pairs(in.data);
     probe_ = make_probe(worlds_, in.sensors);
     if (critic_reads_features()) {
       for (learn::PairTensors* p : {&probe_.with_person, &probe_.without_person, &probe_.half_speed}) {
@@ -553,7 +555,7 @@ class Run {
   /// critic's numbers in `m`).
   std::vector<double> judge(const IterationSamples& samples, int iteration, IterationMetrics& m) {
     const auto t = Clock::now();
-    m.wasserstein = train_critic(samples.critic_pairs, iteration);
+    m.wasserstein = train_critic(samples.critic_pairs, samples.steps.world, iteration);
     const std::vector<double> scores = to_vector(critic_.score(samples.critic_pairs));
     const torch::Tensor expert_scores = critic_.score(critic_held_out_);
     m.critic_auc = learn::roc_auc(to_tensor(scores), expert_scores);
@@ -623,7 +625,57 @@ class Run {
     s.policy_image = config_.train_trunk ? s.steps.pairs.image : features;
   }
 
-  double train_critic(const learn::PairTensors& policy_pairs, int iteration) {
+  /// The expert pairs the critic compares the policy's with: those of the scenarios it is
+  /// sampled in (all, when the data set holds none of them), with critic.expert_pairs:
+  /// same_scenario each world's own; the held-out pairs that place the expert's level and
+  /// the AUC alike.
+  void select_critic_pairs(const std::string& data) {
+    const std::vector<std::vector<std::int64_t>> rows = rows_of_each_world(expert_, data);
+    const std::vector<std::int64_t> held_out = all_of(rows_of_each_world(held_out_expert_, data + " (held out)"));
+    if (config_.critic_same_scenario) {
+      expert_rows_of_world_ = rows;
+    } else if (const std::vector<std::int64_t> sampled = all_of(rows);
+               !sampled.empty() && std::int64_t(sampled.size()) < critic_expert_.size()) {
+      critic_expert_ = critic_expert_.rows(torch::tensor(sampled));
+    }
+    if (!held_out.empty() && std::int64_t(held_out.size()) < critic_held_out_.size()) {
+      critic_held_out_ = critic_held_out_.rows(torch::tensor(held_out));
+    }
+  }
+
+  /// The rows of each of `lists`, once each and in order.
+  static std::vector<std::int64_t> all_of(const std::vector<std::vector<std::int64_t>>& lists) {
+    std::vector<std::int64_t> rows;
+    for (const auto& l : lists) rows.insert(rows.end(), l.begin(), l.end());
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+    return rows;
+  }
+
+  /// For each world, the rows of `pairs` of its scenario. With critic.expert_pairs:
+  /// same_scenario a world without any is an error.
+  std::vector<std::vector<std::int64_t>> rows_of_each_world(const learn::ExpertPairs& pairs,
+                                                            const std::string& data) const {
+    const std::vector<std::string>& names = pairs.scenario_names;
+    std::vector<std::vector<std::int64_t>> rows(worlds_.size());
+    for (std::size_t w = 0; w < worlds_.size(); ++w) {
+      const std::string& name = worlds_[w].scenario.name;
+      const auto index = std::int32_t(std::find(names.begin(), names.end(), name) - names.begin());
+      for (std::size_t i = 0; i < pairs.scenario.size(); ++i) {
+        if (pairs.scenario[i] == index) rows[w].push_back(std::int64_t(i));
+      }
+      if (!rows[w].empty() || !config_.critic_same_scenario) continue;
+      std::string held;
+      for (const std::string& n : names) held += (held.empty() ? "" : ", ") + n;
+      throw Error(data + " holds no expert pairs of scenario " + name + " (it holds " +
+                  (held.empty() ? "no scenario names" : held) +
+                  "): critic.expert_pairs: same_scenario needs them; collect them or use expert_pairs: any");
+    }
+    return rows;
+  }
+
+  double train_critic(const learn::PairTensors& policy_pairs, const std::vector<std::size_t>& world_of_pair,
+                      int iteration) {
     const learn::CriticConfig& k = config_.critic;
     const int steps = iteration <= k.warmup_iterations ? k.warmup_steps : k.steps;
     Rng rng(Rng::derive(Rng::derive(config_.seed, kCriticStream), std::uint64_t(iteration)));
@@ -634,7 +686,14 @@ class Run {
       std::vector<std::int64_t> p(static_cast<std::size_t>(k.batch_size)), e(static_cast<std::size_t>(k.batch_size));
       std::vector<float> mix(static_cast<std::size_t>(k.batch_size));
       for (auto& i : p) i = std::int64_t(rng.below(std::uint64_t(np)));
-      for (auto& i : e) i = std::int64_t(rng.below(std::uint64_t(ne)));
+      for (std::size_t j = 0; j < e.size(); ++j) {
+        if (expert_rows_of_world_.empty()) {
+          e[j] = std::int64_t(rng.below(std::uint64_t(ne)));
+        } else {
+          const auto& rows = expert_rows_of_world_[world_of_pair[std::size_t(p[j])]];
+          e[j] = rows[rng.below(rows.size())];
+        }
+      }
       for (auto& x : mix) x = float(rng.uniform());
       w = critic_.step(policy_pairs.rows(torch::tensor(p)), expert.rows(torch::tensor(e)), torch::tensor(mix));
     }
@@ -745,6 +804,9 @@ class Run {
   /// expert pairs (training and held out) in that view.
   learn::FeatureScaler scale_;
   learn::PairTensors critic_expert_, critic_held_out_;
+  /// With critic.expert_pairs: same_scenario, the rows of critic_expert_ of each world's
+  /// scenario (else empty).
+  std::vector<std::vector<std::int64_t>> expert_rows_of_world_;
   learn::WassersteinCritic critic_;
   learn::ScoreNetwork value_;
   torch::optim::Adam value_optimizer_;

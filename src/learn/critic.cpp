@@ -1,6 +1,7 @@
 #include "socnav/learn/critic.h"
 
 #include <limits>
+#include <sstream>
 
 #include "batch_stream.h"
 #include "socnav/core/error.h"
@@ -9,8 +10,7 @@ namespace socnav::learn {
 namespace {
 
 ImageInput parse_image_input(const ConfigNode& n, ImageInput fallback) {
-  return n.choice("input", {"depth", "bc_features"}, fallback == ImageInput::Depth ? "depth" : "bc_features") ==
-                 "depth"
+  return n.choice("input", {"depth", "bc_features"}, fallback == ImageInput::Depth ? "depth" : "bc_features") == "depth"
              ? ImageInput::Depth
              : ImageInput::BcFeatures;
 }
@@ -62,8 +62,24 @@ ExpertPairs load_expert_pairs(const std::string& path, bool held_out) {
   stream.start(0, false);
   Batch b;
   stream.next(b);
-  return {{b.depth, b.desired_force, b.action}, dataset_fingerprint(reader), reader.shape().height,
-          reader.shape().width};
+  ExpertPairs e;
+  e.pairs = {b.depth, b.desired_force, b.action};
+  e.fingerprint = dataset_fingerprint(reader);
+  e.height_px = reader.shape().height;
+  e.width_px = reader.shape().width;
+  // the stream gave the split's pairs in file order
+  const auto names = reader.attributes().find("scenario_names");
+  if (names != reader.attributes().end()) {
+    std::stringstream list(names->second);
+    for (std::string name; std::getline(list, name, ',');) e.scenario_names.push_back(name);
+  }
+  const data::DatasetReader::Columns columns = reader.columns();
+  for (std::size_t i = 0; i < columns.split.size(); ++i) {
+    if (columns.split[i] != std::int32_t(split)) continue;
+    const std::int32_t s = columns.scenario[i];
+    e.scenario.push_back(s >= 0 && std::size_t(s) < e.scenario_names.size() ? s : -1);
+  }
+  return e;
 }
 
 namespace {
@@ -108,7 +124,8 @@ double WassersteinCritic::step(const PairTensors& policy, const PairTensors& exp
   const std::int64_t n = policy.size();
   if (n < 1 || expert.size() != n) throw Error("critic step: as many expert as policy pairs are needed");
   const bool penalty = config_.lipschitz == Lipschitz::GradientPenalty;
-  if (penalty && (!mix.defined() || mix.size(0) != n)) throw Error("critic step: the gradient penalty needs one mix per pair");
+  if (penalty && (!mix.defined() || mix.size(0) != n))
+    throw Error("critic step: the gradient penalty needs one mix per pair");
   // per chunk of pairs: E_expert[D] - E_policy[D] (the loss to descend), plus the penalty
   const ChunkedGradient::ChunkLoss loss = [&](torch::nn::Module& replica, std::int64_t first, std::int64_t count) {
     auto& net = dynamic_cast<ScoreNetworkImpl&>(replica);

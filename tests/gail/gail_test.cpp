@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include "socnav/gail/samples.h"
 #include "socnav/learn/behavior_cloning.h"
 #include "socnav/learn/checkpoint.h"
+#include "socnav/learn/critic.h"
 #include "socnav/rollout/engine.h"
 #include "socnav/rollout/generator_policy.h"
 #include "socnav/rollout/policy.h"
@@ -365,6 +367,38 @@ TEST(Gail, TheStartingStdIsTheConfigs) {
   const GailSummary p =
       train_gail(small_gail(1, "paper"), small_inputs(), (small_world().root / "std_bc").string(), forced());
   EXPECT_NEAR(p.history[1].entropy, 2 * (-1.0 + 0.5 * std::log(2 * M_PI * M_E)), 1e-5);
+}
+
+// The policy's pairs of an iteration come from a few random scenario draws; a critic that
+// compares them with the expert's pairs of every scenario can tell them apart by the
+// scenario alone. With expert_pairs: same_scenario each pair meets the expert in its own.
+TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMissing) {
+  const learn::ExpertPairs expert = learn::load_expert_pairs(fixture().data);
+  ASSERT_EQ(expert.scenario_names, std::vector<std::string>{"walk"});
+  ASSERT_EQ(std::int64_t(expert.scenario.size()), expert.pairs.size());
+  EXPECT_EQ(std::count(expert.scenario.begin(), expert.scenario.end(), 0), expert.pairs.size());
+
+  GailConfig c = small_gail(1, "socnav");
+  std::string yaml = c.source;
+  const std::string critic_end = "warmup_steps: 12, chunk_size: 16}";
+  yaml.replace(yaml.find(critic_end), critic_end.size(),
+               "warmup_steps: 12, chunk_size: 16, expert_pairs: same_scenario}");
+  c = parse_gail_config(yaml, "same scenario");
+  ASSERT_TRUE(c.critic_same_scenario);
+  const GailSummary s = train_gail(c, small_inputs(), (small_world().root / "same_scenario").string(), forced());
+  EXPECT_TRUE(std::isfinite(s.history.back().wasserstein));
+
+  GailInputs two = small_inputs();
+  two.worlds.push_back(two.worlds.front());
+  two.worlds.back().scenario.name = "walk_far";
+  // by default a scenario the data set lacks meets the expert of the others
+  EXPECT_NO_THROW(train_gail(small_gail(1, "socnav"), two, (small_world().root / "any_two").string(), forced()));
+  EXPECT_NE(error_of([&] { train_gail(c, two, (small_world().root / "same_scenario_two").string(), forced()); })
+                .find("holds no expert pairs of scenario walk_far (it holds walk): critic.expert_pairs: "
+                      "same_scenario needs them"),
+            std::string::npos);
+  yaml.replace(yaml.find("same_scenario}"), 14, "scenario}");
+  EXPECT_NE(error_of([&] { parse_gail_config(yaml, "bad.yaml"); }).find("expert_pairs"), std::string::npos);
 }
 
 INSTANTIATE_TEST_SUITE_P(Gail, Recipe, ::testing::Values("paper", "socnav"),

@@ -59,6 +59,11 @@ struct GailConfig {
 
   CostConfig cost;
   learn::CriticConfig critic;
+  /// Each critic step compares every policy pair with an expert pair of the same scenario
+  /// (else with any expert pair of the scenarios sampled, or of all when the data set has
+  /// none of them): the policy's pairs come from a few random draws each iteration, whose
+  /// mix of scenarios differs from the expert's.
+  bool critic_same_scenario = false;
   learn::TrpoConfig trpo;
   learn::ValueConfig value;
 

@@ -25,6 +25,8 @@ struct Samples {
   /// every step still to come is a guess, and a slower policy looks no worse.
   torch::Tensor value_inputs;
   std::vector<bool> collision, episode_end;
+  /// The world (index into the run's worlds) each step was sampled in.
+  std::vector<std::size_t> world;
   /// Closest robot-pedestrian centre distance after each step (infinite without
   /// pedestrians), and how much closer to its goal each step brought the robot.
   std::vector<double> min_dist_m, progress_m;

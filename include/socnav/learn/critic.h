@@ -38,6 +38,10 @@ struct PairTensors {
 /// The training split of an expert data set (robot and pedestrian perspectives), in memory.
 struct ExpertPairs {
   PairTensors pairs;
+  /// Each pair's scenario: an index into `scenario_names` (the data set's), or -1 where the
+  /// data set names none.
+  std::vector<std::int32_t> scenario;
+  std::vector<std::string> scenario_names;
   std::string fingerprint;  ///< of the whole data set, to tie a run to it
   int height_px = 0, width_px = 0;
 };
