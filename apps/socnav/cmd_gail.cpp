@@ -127,8 +127,8 @@ void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
   warn_if_bound(global.ranks, config.threads, "train-gail");
   options.on_start = [&](const gail::GailStart& s) {
     if (s.iterations_done > 0) spdlog::info("train-gail: resuming after iteration {}", s.iterations_done);
-    spdlog::info("train-gail: {} expert pairs, {} scenarios, {} iterations of {} x {} episodes, {}{} thread{}",
-                 s.expert_pairs, inputs.worlds.size(), config.iterations, config.draws, config.episodes_per_draw,
+    spdlog::info("train-gail: {} expert pairs ({}), {} scenarios, {} iterations of {} x {} episodes, {}{} thread{}",
+                 s.expert_pairs, inputs.data, inputs.worlds.size(), config.iterations, config.draws, config.episodes_per_draw,
                  ranks > 1 ? fmt::format("{} ranks x ", ranks) : "", config.threads, config.threads == 1 ? "" : "s");
   };
   options.on_iteration = [&](const std::vector<IterationMetrics>& h, double seconds_left) {

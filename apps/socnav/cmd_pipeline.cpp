@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <utility>
 
 #include "commands.h"
@@ -19,6 +20,7 @@
 #include "interrupt.h"
 #include "socnav/core/clock.h"
 #include "socnav/core/config.h"
+#include "socnav/core/csv.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/json.h"
@@ -37,6 +39,8 @@ using nlohmann::json;
 /// configs/pipeline/*.yaml: which preset each stage uses.
 struct PipelinePreset {
   std::string collect, bc;
+  /// The collection of GAIL's expert demonstrations, the critic's (empty: BC's data set).
+  std::string gail_collect;
   /// One GAIL stage per preset, each into a folder named after it.
   std::vector<std::string> gail;
   int seeds = 10;  ///< randomized evaluation episodes per scenario besides the test seeds
@@ -55,6 +59,7 @@ PipelinePreset load_preset(const std::string& path) {
   p.collect = n.reference("collect");
   p.bc = n.reference("bc");
   p.gail = n.one_or_more_references("gail");
+  p.gail_collect = n.reference("gail_collect", "");
   const ConfigNode e = n.child("evaluate");
   p.seeds = int(e.integer("seeds", 0, 100000));
   p.scenarios = e.references("scenarios");
@@ -151,7 +156,8 @@ class StageLog {
     if (!log.is_object()) fail("the top level", "an object");
     if (log.contains("gail_stages")) {
       if (!log["gail_stages"].is_array()) fail("gail_stages", "a list of names");
-      for (const json& g : log["gail_stages"]) if (!g.is_string()) fail("gail_stages", "a list of names");
+      for (const json& g : log["gail_stages"])
+        if (!g.is_string()) fail("gail_stages", "a list of names");
     }
     if (!log.contains("stages")) return;
     if (!log["stages"].is_object()) fail("stages", "an object");
@@ -171,13 +177,6 @@ class StageLog {
 
 using Clock = SteadyClock;
 
-/// Runs a stage unless it already finished with the same fingerprint and its output is
-/// there; a stage that started with the same fingerprint but did not finish is resumed
-/// when `resume_from` (its checkpoint; empty: none) is there. Fingerprints cover the
-/// inputs (configs, the world's files, upstream stages), not the software version, which
-/// each stage records: a rebuilt socnav keeps finished stages. Returns what the stages
-/// after it fingerprint: a token that changes whenever the stage runs again, so that a
-/// rerun (say of a removed folder) reruns everything downstream.
 /// Why a stage's output (or its checkpoint to resume from) cannot be used, as its own
 /// loader says (a checkpoint of an earlier socnav, a damaged file), or "" when it can.
 std::string unusable(const std::string& path) {
@@ -185,6 +184,8 @@ std::string unusable(const std::string& path) {
     const std::string ext = fs::path(path).extension().string();
     if (ext == ".pt") learn::read_checkpoint_meta(path);
     if (ext == ".h5") (void)data::DatasetReader(path).size();
+    if (ext == ".csv") check_csv_table(path);
+    if (ext == ".png" && read_file(path).rfind("\x89PNG\r\n\x1a\n", 0) != 0) throw Error(path + ": not a PNG image");
     if (fs::path(path).filename() == "summary.json") eval::read_evaluation_summary(path);
   } catch (const Error& e) {
     return e.what();
@@ -202,30 +203,83 @@ std::string output_stamp(const std::string& path) {
   return ec ? "" : std::to_string(size) + " bytes, changed " + std::to_string(changed);
 }
 
-std::string run_stage(StageLog& log, const std::string& name, const std::string& fp, const std::string& output,
-                      const std::string& config_text, const std::string& resume_from,
-                      const std::function<void(bool resume)>& body) {
+/// The stamps of a stage's outputs, in order, as stages.json keeps them.
+std::string outputs_stamp(const std::vector<std::string>& outputs) {
+  std::string stamps;
+  for (const std::string& o : outputs) stamps += (stamps.empty() ? "" : "; ") + output_stamp(o);
+  return stamps;
+}
+
+/// What is wrong with a finished stage's outputs: the first one missing, the first that
+/// does not load (its loader's words), or the first replaced since the stage made it.
+struct OutputCheck {
+  std::string missing, broken, replaced;
+  bool usable() const { return missing.empty() && broken.empty() && replaced.empty(); }
+};
+
+OutputCheck check_outputs(const json& stage, const std::vector<std::string>& outputs) {
+  OutputCheck c;
+  for (const std::string& o : outputs) {
+    if (!fs::exists(o)) {
+      c.missing = o;
+      return c;
+    }
+  }
+  for (const std::string& o : outputs) {
+    c.broken = unusable(o);
+    if (!c.broken.empty()) return c;
+  }
+  // a log from before the stamps has none, and one from before a stage had several stamped
+  // only its first: the outputs it did not stamp are taken as they are
+  if (!stage.contains("output")) return c;
+  std::stringstream stored(stage["output"].get<std::string>());
+  std::string stamp;
+  for (std::size_t i = 0; i < outputs.size() && std::getline(stored, stamp, ';'); ++i) {
+    if (i > 0 && !stamp.empty() && stamp.front() == ' ') stamp.erase(0, 1);
+    if (stamp != output_stamp(outputs[i])) {
+      c.replaced = outputs[i];
+      return c;
+    }
+  }
+  return c;
+}
+
+/// A training stage's outputs: the best checkpoint first (what later stages read), the last
+/// one (to train on from), the metrics and their figure.
+std::vector<std::string> run_outputs(const std::string& dir, const std::string& figure) {
+  return {dir + "/best.pt", dir + "/last.pt", dir + "/metrics.csv", dir + "/" + figure};
+}
+
+/// Runs a stage unless it already finished with the same fingerprint and its outputs are
+/// there, load, and are the files it made; a stage that started with the same fingerprint
+/// but did not finish is resumed when `resume_from` (its checkpoint; empty: none) is there.
+/// Fingerprints cover the inputs (configs, the world's files, upstream stages), not the
+/// software version, which each stage records: a rebuilt socnav keeps finished stages.
+/// Returns what the stages after it fingerprint: a token that changes whenever the stage
+/// runs again, so that a rerun (say of a removed folder) reruns everything downstream.
+std::string run_stage(StageLog& log, const std::string& name, const std::string& fp,
+                      const std::vector<std::string>& outputs, const std::string& config_text,
+                      const std::string& resume_from, const std::function<void(bool resume)>& body) {
   json& s = log.stage(name);
   if (!s.is_object()) s = json::object();
   const bool same = s.value("fingerprint", "") == fp;
-  const bool finished = same && s.value("state", "") == "done" && fs::exists(output);
-  const std::string broken = finished ? unusable(output) : "";
-  // a log from before the stamps has none: its outputs are taken as they are
-  const bool replaced = finished && s.contains("output") && s["output"] != output_stamp(output);
-  if (finished && broken.empty() && !replaced) {
-    spdlog::info("pipeline: {:<8} skipped: made from the same inputs ({})", name, output);
+  const bool finished = same && s.value("state", "") == "done";
+  const OutputCheck found = finished ? check_outputs(s, outputs) : OutputCheck{};
+  if (finished && found.usable()) {
+    spdlog::info("pipeline: {:<8} skipped: made from the same inputs ({})", name, outputs.front());
     s["ran"] = false;
     log.save();
     return s.value("made", fp);  // a log from before the tokens: the fingerprint stood for the output
   }
   const bool resume = same && s.value("state", "") == "started" && !resume_from.empty() && fs::exists(resume_from) &&
-                     unusable(resume_from).empty();
+                      unusable(resume_from).empty();
   const std::string why = resume                       ? "resuming where it was interrupted"
                           : !s.contains("fingerprint") ? "no earlier output"
                           : !same                      ? "its inputs changed"
-                          : !broken.empty()            ? "its output does not load (" + broken + ")"
-                          : replaced                   ? "its output changed since it was made (" + output + ")"
-                                                       : "its output is missing";
+                          : !finished                  ? "it did not finish"
+                          : !found.missing.empty()     ? "its output " + found.missing + " is missing"
+                          : !found.broken.empty()      ? "its output does not load (" + found.broken + ")"
+                                                  : "its output changed since it was made (" + found.replaced + ")";
   spdlog::info("pipeline: {:<8} runs: {}", name, why);
   // a resumed stage's time includes the runs before its interruptions (a killed run's is lost)
   const double earlier_s = resume ? s.value("seconds", 0.0) : 0.0;
@@ -251,7 +305,7 @@ std::string run_stage(StageLog& log, const std::string& name, const std::string&
   done["seconds"] = earlier_s + seconds_since(t0);
   const auto made_ns = std::chrono::system_clock::now().time_since_epoch().count();
   done["made"] = fingerprint({fp, std::to_string(made_ns)});
-  done["output"] = output_stamp(output);
+  done["output"] = outputs_stamp(outputs);
   log.save();
   // a signal in the stage's last step: the stage finished, the pipeline still stops
   if (InterruptGuard::stop_requested()) {
@@ -273,7 +327,9 @@ std::vector<std::string> gail_stages(const json& log) {
 }
 
 std::vector<std::string> stage_names(const json& log) {
-  std::vector<std::string> names{"collect", "bc"};
+  std::vector<std::string> names{"collect"};
+  if (log.contains("stages") && log["stages"].contains("collect_gail")) names.push_back("collect_gail");
+  names.push_back("bc");
   for (const std::string& g : gail_stages(log)) names.push_back(g);
   names.push_back("evaluate");
   return names;
@@ -316,8 +372,9 @@ void add_evaluation(eval::RunReport& r, const std::string& eval, const std::vect
   if (!fs::exists(eval + "/summary.json")) return;
   const json summary = eval::read_evaluation_summary(eval + "/summary.json");
   const std::vector<std::string> platforms = evaluated_platforms(summary);
-  const std::string reference =
-      summary.contains("reference_policy") && summary["reference_policy"].is_string() ? summary["reference_policy"] : "";
+  const std::string reference = summary.contains("reference_policy") && summary["reference_policy"].is_string()
+                                    ? summary["reference_policy"]
+                                    : "";
   if (!platforms.empty()) r.facts.push_back({"platform", fmt::format("{}", fmt::join(platforms, ", "))});
   for (const auto& [summary, where] : {std::pair{eval + "/summary.json", "On the test seeds, "},
                                        {eval + "/random/summary.json", "On the randomized seeds, "}}) {
@@ -427,6 +484,8 @@ struct PipelineRun {
   std::string preset_path, out, data;
   PipelinePreset preset;
   std::string collect_path, bc_path;
+  /// GAIL's demonstrations: their collection preset (empty: GAIL reads BC's data set) and file.
+  std::string gail_collect_path, gail_data;
   std::vector<std::string> gail_paths, gail_names;
   std::string world;            ///< the text of every file of the configs folders the worlds are made of
   std::optional<StageLog> log;  ///< opened once the presets are checked: a bad one leaves no folder behind
@@ -440,6 +499,12 @@ struct PipelineRun {
     const sim::ConfigPaths paths{global.configs_dir};
     collect_path = paths.resolve("collect", preset.collect);
     bc_path = paths.resolve("train", preset.bc);
+    gail_data = data;
+    if (!preset.gail_collect.empty()) {
+      gail_collect_path = paths.resolve("collect", preset.gail_collect);
+      check_input_file(gail_collect_path, "the gail_collect preset of " + preset_path);
+      gail_data = out_dir + "/expert_gail.h5";
+    }
     for (const std::string& gail : preset.gail) gail_paths.push_back(paths.resolve("train", gail));
     for (const auto& [what, path] : {std::pair{"collect", collect_path}, {"bc", bc_path}}) {
       check_input_file(path, std::string("the ") + what + " preset of " + preset_path);
@@ -457,29 +522,38 @@ struct PipelineRun {
     log->root()["gail_stages"] = gail_names;
   }
 
-  std::string collect() {
-    return run_stage(*log, "collect", fingerprint({"collect", config_inputs_text(collect_path), world}), data,
-                     read_file(collect_path), data + ".partial", [&](bool resume) {
-                       collect_dataset(global, CollectRequest{collect_path, data, resume, !resume, 0});
+  std::string collect() { return collect_into("collect", collect_path, data); }
+
+  /// GAIL's own demonstrations, when the preset names a collection for them; else what
+  /// `collect` made.
+  std::string collect_gail(const std::string& made_collect) {
+    return gail_collect_path.empty() ? made_collect : collect_into("collect_gail", gail_collect_path, gail_data);
+  }
+
+  std::string collect_into(const std::string& stage, const std::string& config, const std::string& file) {
+    return run_stage(*log, stage, fingerprint({"collect", config_inputs_text(config), world}), {file},
+                     read_file(config), file + ".partial", [&](bool resume) {
+                       collect_dataset(global, CollectRequest{config, file, resume, !resume, 0});
                      });
   }
 
   std::string bc(const std::string& made_collect) {
     return run_stage(
-        *log, "bc", fingerprint({"bc", config_inputs_text(bc_path), made_collect}), out + "/bc/best.pt",
-        read_file(bc_path), out + "/bc/last.pt", [&](bool resume) {
+        *log, "bc", fingerprint({"bc", config_inputs_text(bc_path), made_collect}),
+        run_outputs(out + "/bc", "losses.png"), read_file(bc_path), out + "/bc/last.pt", [&](bool resume) {
           train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", resume, !resume, std::nullopt});
         });
   }
 
-  std::vector<std::string> gail(const std::string& made_collect, const std::string& made_bc) {
+  /// Each GAIL stage from the BC start, its critic on `made_demos` (GAIL's demonstrations).
+  std::vector<std::string> gail(const std::string& made_demos, const std::string& made_bc) {
     std::vector<std::string> made;
     for (std::size_t k = 0; k < gail_paths.size(); ++k) {
       const std::string dir = out + "/" + gail_names[k];
       made.push_back(run_stage(
-          *log, gail_names[k], fingerprint({"gail", config_inputs_text(gail_paths[k]), world, made_collect, made_bc}),
-          dir + "/best.pt", read_file(gail_paths[k]), dir + "/last.pt", [&](bool resume) {
-            train_gail(global, TrainGailRequest{{gail_paths[k], data, dir, resume, !resume, std::nullopt},
+          *log, gail_names[k], fingerprint({"gail", config_inputs_text(gail_paths[k]), world, made_demos, made_bc}),
+          run_outputs(dir, "curves.png"), read_file(gail_paths[k]), dir + "/last.pt", [&](bool resume) {
+            train_gail(global, TrainGailRequest{{gail_paths[k], gail_data, dir, resume, !resume, std::nullopt},
                                                 out + "/bc/best.pt"});
           }));
     }
@@ -504,7 +578,9 @@ struct PipelineRun {
                     fmt::join(preset.baselines, ", "), preset.seeds, scenarios_text);
     std::vector<std::string> inputs{"evaluate", text + referenced_text(preset_path), world, made_bc};
     inputs.insert(inputs.end(), made_gail.begin(), made_gail.end());
-    return run_stage(*log, "evaluate", fingerprint(inputs), e.out + "/summary.json", text, "",
+    std::vector<std::string> outputs{e.out + "/summary.json", e.out + "/episodes.csv"};
+    if (e.seeds > 0) outputs.insert(outputs.end(), {e.out + "/random/summary.json", e.out + "/random/episodes.csv"});
+    return run_stage(*log, "evaluate", fingerprint(inputs), outputs, text, "",
                      [&](bool) { evaluate_policies(global, e); });
   }
 
@@ -512,7 +588,7 @@ struct PipelineRun {
               const std::vector<std::string>& made_gail) {
     std::vector<std::string> inputs{"report", made_collect, made_bc, made_eval, preset.source};
     inputs.insert(inputs.end(), made_gail.begin(), made_gail.end());
-    run_stage(*log, "report", fingerprint(inputs), out + "/report.html", "", "", [&](bool) { build_report(out); });
+    run_stage(*log, "report", fingerprint(inputs), {out + "/report.html"}, "", "", [&](bool) { build_report(out); });
   }
 };
 
@@ -522,8 +598,9 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
   const auto start = Clock::now();
   PipelineRun run(global, preset_name, out);
   const std::string made_collect = run.collect();
+  const std::string made_demos = run.collect_gail(made_collect);
   const std::string made_bc = run.bc(made_collect);
-  const std::vector<std::string> made_gail = run.gail(made_collect, made_bc);
+  const std::vector<std::string> made_gail = run.gail(made_demos, made_bc);
   run.report(made_collect, made_bc, run.evaluate(made_bc, made_gail), made_gail);
   spdlog::info("pipeline: done in {} -> {}/report.html", seconds_text(seconds_since(start)), out);
 }

@@ -6,6 +6,9 @@
 collect: dart
 bc: bc_paper
 gail: [gail_paper, gail_socnav]   # both recipes, each into a folder of its name
+# GAIL's critic compares the policy with the expert's own episodes (configs/collect/
+# gail_demos.yaml, no noise), not with DART's: GAIL imitates the states it is shown
+gail_collect: gail_demos
 evaluate:
   seeds: 50
   scenarios: []

@@ -4,6 +4,7 @@
 collect: dart        # configs/collect/
 bc: bc_quick         # configs/train/
 gail: gail_quick     # configs/train/ (socnav's recipe, short); a list trains several
+gail_collect: gail_demos   # GAIL's critic learns the expert's own episodes, without DART's noise
 evaluate:
   seeds: 10          # randomized episodes per scenario, besides the 10 test seeds
   scenarios: []      # all six

@@ -341,7 +341,8 @@ DatasetWriter DatasetWriter::resume(const std::string& path, DatasetShape shape,
   std::error_code ec;
   if (!fs::exists(partial, ec)) fail(partial, "cannot resume: no such file (nothing to resume)");
   H5::Exception::dontPrint();
-  if (const auto recorded_bytes = recorded_size_of_truncated(partial)) Impl::rebuild_truncated(partial, *recorded_bytes);
+  if (const auto recorded_bytes = recorded_size_of_truncated(partial))
+    Impl::rebuild_truncated(partial, *recorded_bytes);
   impl->file = open_file(partial, H5F_ACC_RDWR);
   impl->open = true;
   try {

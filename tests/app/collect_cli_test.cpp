@@ -41,11 +41,11 @@ class CollectCli : public ::testing::Test {
   /// `record_every`th step, on `threads` threads.
   void write_preset(const std::string& name, const std::string& scenarios, int pairs, int record_every,
                     int threads) const {
-    socnav::write_file_atomically((dir_ / ("configs/collect/" + name + ".yaml")).string(),
-                                  "scenarios: " + scenarios + "\nseed: 3\npairs: " + std::to_string(pairs) +
-                                      "\neval_pairs: 10\neval_every_episodes: 2\nrecord_every_steps: " +
-                                      std::to_string(record_every) + "\npedestrian_perspectives: 1\nthreads: " +
-                                      std::to_string(threads) + "\n");
+    socnav::write_file_atomically(
+        (dir_ / ("configs/collect/" + name + ".yaml")).string(),
+        "scenarios: " + scenarios + "\nseed: 3\npairs: " + std::to_string(pairs) +
+            "\neval_pairs: 10\neval_every_episodes: 2\nrecord_every_steps: " + std::to_string(record_every) +
+            "\npedestrian_perspectives: 1\nthreads: " + std::to_string(threads) + "\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
 
@@ -137,7 +137,8 @@ TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndResumesToTheSameData)
   const CommandRun r = socnav::testing::socnav_under_file_size_limit(
       {"--configs", path("configs"), "collect", "--config", "big", "--out", out}, 600 * 1024);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("socnav: error: " + out + ".partial: cannot write pairs (File too large)\n"), std::string::npos)
+  EXPECT_NE(r.output.find("socnav: error: " + out + ".partial: cannot write pairs (File too large)\n"),
+            std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("H5"), std::string::npos) << "HDF5's own messages:\n" << r.output;
   const CommandRun short_file = run("dataset info " + out + ".partial");

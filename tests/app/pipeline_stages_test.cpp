@@ -107,6 +107,16 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
   ASSERT_EQ(second.exit_code, 0) << second.output;
   for (const std::string& s : kStages) EXPECT_TRUE(skipped(second, s)) << s << "\n" << second.output;
 
+  // demonstrations of GAIL's own (gail_collect): collected in a stage of their own, which
+  // GAIL's critic reads; BC and the collection before it stay as they were
+  write("demos.yaml", socnav::read_file(path("collect.yaml")) + "expert_noise_std: 0.0\n");
+  write("tiny.yaml", socnav::read_file(path("tiny.yaml")) + "gail_collect: " + path("demos.yaml") + "\n");
+  const CommandRun demos = pipeline(out);
+  ASSERT_EQ(demos.exit_code, 0) << demos.output;
+  for (const char* s : {"collect", "bc"}) EXPECT_TRUE(skipped(demos, s)) << s << "\n" << demos.output;
+  for (const char* s : {"collect_gail", "gail", "evaluate", "report"}) EXPECT_TRUE(ran(demos, s)) << s << "\n" << demos.output;
+  EXPECT_NE(demos.output.find("expert pairs (" + out + "/expert_gail.h5)"), std::string::npos) << demos.output;
+
   // a changed BC config: BC and everything after it rerun, collection does not
   write("bc.yaml", socnav::read_file(path("bc.yaml")) + "chunk_size: 16\n");
   const CommandRun third = pipeline(out);
@@ -127,8 +137,33 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
   const CommandRun fifth = pipeline(out);
   ASSERT_EQ(fifth.exit_code, 0) << fifth.output;
   EXPECT_TRUE(skipped(fifth, "collect") && skipped(fifth, "bc")) << fifth.output;
-  EXPECT_NE(fifth.output.find("pipeline: gail     runs: its output is missing"), std::string::npos) << fifth.output;
+  EXPECT_NE(fifth.output.find("pipeline: gail     runs: its output " + out + "/gail/best.pt is missing"),
+            std::string::npos)
+      << fifth.output;
   for (const char* s : {"evaluate", "report"}) EXPECT_TRUE(ran(fifth, s)) << s << "\n" << fifth.output;
+
+  // every output of a stage counts, not only the checkpoint the next stage reads: a removed
+  // metrics.csv is made again (and what followed from that run), and so is an evaluation
+  // table cut in the middle of a line
+  fs::remove(fs::path(out) / "bc" / "metrics.csv");
+  const CommandRun no_metrics = pipeline(out);
+  ASSERT_EQ(no_metrics.exit_code, 0) << no_metrics.output;
+  EXPECT_TRUE(skipped(no_metrics, "collect")) << no_metrics.output;
+  EXPECT_NE(no_metrics.output.find("pipeline: bc       runs: its output " + out + "/bc/metrics.csv is missing"),
+            std::string::npos)
+      << no_metrics.output;
+  for (const char* s : {"gail", "evaluate", "report"})
+    EXPECT_TRUE(ran(no_metrics, s)) << s << "\n" << no_metrics.output;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "bc" / "metrics.csv"));
+  const std::string table = socnav::read_file(out + "/eval/episodes.csv");
+  socnav::write_file_atomically(out + "/eval/episodes.csv", table.substr(0, table.rfind(',', table.size() - 2)));
+  const CommandRun cut = pipeline(out);
+  ASSERT_EQ(cut.exit_code, 0) << cut.output;
+  for (const char* s : {"collect", "bc", "gail"}) EXPECT_TRUE(skipped(cut, s)) << s << "\n" << cut.output;
+  EXPECT_NE(cut.output.find("pipeline: evaluate runs: its output does not load (" + out + "/eval/episodes.csv: line "),
+            std::string::npos)
+      << cut.output;
+  EXPECT_EQ(socnav::read_file(out + "/eval/episodes.csv"), table);
 
   // a scenario of the user's own, named by a path relative to the preset: an edit to that
   // file (not the preset) reruns the evaluation and the report, nothing before them
@@ -259,9 +294,9 @@ TEST_F(PipelineStages, ASignalAtTheEndOfAStageStopsThePipelineAndAnUnreadableLog
   socnav::write_file_atomically(out + "/expert.h5", socnav::read_file(out + "/expert.h5"));
   const CommandRun swapped = pipeline(out);
   ASSERT_EQ(swapped.exit_code, 0) << swapped.output;
-  EXPECT_NE(swapped.output.find("pipeline: collect  runs: its output changed since it was made (" + out +
-                                "/expert.h5)"),
-            std::string::npos)
+  EXPECT_NE(
+      swapped.output.find("pipeline: collect  runs: its output changed since it was made (" + out + "/expert.h5)"),
+      std::string::npos)
       << swapped.output;
   for (const std::string& s : kStages) EXPECT_TRUE(ran(swapped, s)) << s << "\n" << swapped.output;
 }

@@ -46,6 +46,22 @@ TEST(NumbersCsv, NineDigitsAndEmptyCellsForWhatIsNotFinite) {
   fs::remove_all(dir);
 }
 
+// what the pipeline asks of a stage's tables before it takes them as done
+TEST(CsvTable, EveryRowAsWideAsTheHeaderQuotedCommasInside) {
+  const fs::path dir = fs::temp_directory_path() / "socnav_csv_table_test";
+  fs::remove_all(dir);
+  const std::string path = (dir / "episodes.csv").string();
+  write_file_atomically(path, "policy,scenario,seed\n\"bc, v2\",passing,3\n\"say \"\"hi\"\"\",x,4\n");
+  EXPECT_NO_THROW(check_csv_table(path));
+  write_file_atomically(path, "policy,scenario,seed\nbc,passing,3\nbc,pass");
+  EXPECT_EQ(error_of([&] { check_csv_table(path); }), path + ": line 3 has 2 fields where the header has 3");
+  write_file_atomically(path, "policy,scenario,seed\n\"bc,passing,3\n");
+  EXPECT_EQ(error_of([&] { check_csv_table(path); }), path + ": line 2 has an unclosed quote where the header has 3");
+  write_file_atomically(path, "");
+  EXPECT_EQ(error_of([&] { check_csv_table(path); }), path + ": not a CSV table (no header line)");
+  fs::remove_all(dir);
+}
+
 TEST(AtomicWrite, FailedWriteKeepsTheOldFile) {
   const fs::path dir = fs::temp_directory_path() / "socnav_io_test2";
   fs::remove_all(dir);

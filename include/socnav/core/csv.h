@@ -13,4 +13,9 @@ namespace socnav {
 void write_numbers_csv(const std::string& path, const std::vector<std::string>& columns,
                        const std::vector<std::vector<double>>& rows);
 
+/// Checks that `path` is a CSV table: a header, then rows of as many fields each (a quoted
+/// field may hold commas). Throws socnav::Error naming the file and the first line that is
+/// not one.
+void check_csv_table(const std::string& path);
+
 }  // namespace socnav
