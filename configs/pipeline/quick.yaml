@@ -4,7 +4,9 @@
 collect: dart        # configs/collect/
 bc: bc_quick         # configs/train/
 gail: gail_quick     # configs/train/ (socnav's recipe, short); a list trains several
-gail_collect: gail_demos   # GAIL's critic learns the expert's own episodes, without DART's noise
+# GAIL's critic reads BC's DART set here: over these 60 iterations its held-out score was
+# 1.055 (min-dist x1.19, time x1.04 of BC's) against 1.028 (x1.06, x0.99) with the paper
+# preset's noise-free gail_demos, whose gain in distance takes longer (docs/results.md)
 evaluate:
   seeds: 10          # randomized episodes per scenario, besides the 10 test seeds
   scenarios: []      # all six

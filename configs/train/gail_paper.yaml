@@ -4,7 +4,8 @@
 # chosen here and explained in docs/gail.md: the cost's reference and the collision
 # cost's size (so that neither lingering nor crashing pays), the executed action for the
 # critic, the starting standard deviation and an entropy term, and how best.pt is picked.
-# Start it from a behavior-cloning checkpoint (--bc) trained on the same data set (--data).
+# Start it from a behavior-cloning checkpoint (--bc); --data gives the critic its demonstrations
+# (the pipeline: the noise-free configs/collect/gail_demos.yaml, docs/gail.md).
 iterations: 300
 seed: 1
 threads: 2

@@ -1,7 +1,8 @@
 # The main job's GAIL: gail_socnav (socnav's recipe, docs/gail.md) at a scale that runs in
 # a few minutes: 60 iterations of 6 x 3 episodes, a held-out evaluation every 10 on 5 seeds
 # per scenario.
-# Start it from a behavior-cloning checkpoint (--bc) trained on the same data set (--data).
+# Start it from a behavior-cloning checkpoint (--bc); --data gives the critic its demonstrations
+# (the pipeline: the noise-free configs/collect/gail_demos.yaml, docs/gail.md).
 iterations: 60
 seed: 1
 threads: 2

@@ -1,7 +1,8 @@
 # socnav's GAIL recipe at the paper's scale: Algorithm 1 with TRPO, and what made GAIL keep
 # more distance than BC here without getting much slower. Every choice and its measured
 # effect: docs/gail.md ("Two recipes", "Recipe log").
-# Start it from a behavior-cloning checkpoint (--bc) trained on the same data set (--data).
+# Start it from a behavior-cloning checkpoint (--bc); --data gives the critic its demonstrations
+# (the pipeline: the noise-free configs/collect/gail_demos.yaml, docs/gail.md).
 iterations: 300
 seed: 1
 threads: 2
