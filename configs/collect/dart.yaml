@@ -3,8 +3,8 @@
 # - DART (Laskey et al. 2017): the robot executes the expert's command plus Gaussian noise
 #   (20% of its top speed per axis), while the labels stay the noise-free expert's, so the
 #   data show the states small errors lead to and how the expert recovers from them;
-# - every 2nd control step instead of every one: twice the episodes (about 120 instead of
-#   59) for the same 10,000 pairs, and less correlated neighbouring frames.
+# - every 2nd control step instead of every one: more episodes (89 instead of 59; a noisy
+#   episode lasts longer) for the same 10,000 pairs, and less correlated neighbouring frames.
 # paper.yaml stays the paper's recipe.
 scenarios: [passing, overtaking, crossing, group_passing_out, group_passing_between, group_crossing]
 sim_config: paper
