@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -114,7 +115,8 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
   const CommandRun demos = pipeline(out);
   ASSERT_EQ(demos.exit_code, 0) << demos.output;
   for (const char* s : {"collect", "bc"}) EXPECT_TRUE(skipped(demos, s)) << s << "\n" << demos.output;
-  for (const char* s : {"collect_gail", "gail", "evaluate", "report"}) EXPECT_TRUE(ran(demos, s)) << s << "\n" << demos.output;
+  for (const char* s : {"collect_gail", "gail", "evaluate", "report"})
+    EXPECT_TRUE(ran(demos, s)) << s << "\n" << demos.output;
   EXPECT_NE(demos.output.find("expert pairs (" + out + "/expert_gail.h5)"), std::string::npos) << demos.output;
 
   // a changed BC config: BC and everything after it rerun, collection does not
@@ -180,6 +182,36 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
   ASSERT_EQ(sixth.exit_code, 0) << sixth.output;
   for (const char* s : {"collect", "bc", "gail"}) EXPECT_TRUE(skipped(sixth, s)) << s << "\n" << sixth.output;
   for (const char* s : {"evaluate", "report"}) EXPECT_TRUE(ran(sixth, s)) << s << "\n" << sixth.output;
+}
+
+// a full disk (a file size limit the process meets as EFBIG) while GAIL writes its first
+// checkpoint: one line naming the file and the cause, exit 2, the stages before it kept; run
+// again with room, the pipeline finishes with the evaluation an uninterrupted run gives
+TEST_F(PipelineStages, AFullDiskStopsThePipelineInOneLineAndARunWithRoomFinishesAsIfUninterrupted) {
+  const std::string whole = path("whole"), full = path("full");
+  ASSERT_EQ(pipeline(whole).exit_code, 0);
+  const std::uintmax_t gail_checkpoint = fs::file_size(whole + "/gail/last.pt");
+  std::uintmax_t before = fs::file_size(whole + "/expert.h5");  // every file written before that checkpoint
+  for (const char* folder : {"bc", "gail"}) {
+    for (const auto& f : fs::recursive_directory_iterator(fs::path(whole) / folder)) {
+      if (f.is_regular_file() && f.path() != fs::path(whole + "/gail/last.pt"))
+        before = std::max(before, f.file_size());
+    }
+  }
+  ASSERT_LT(before, gail_checkpoint) << "no file size limit stops GAIL's checkpoint alone";
+  const CommandRun stopped = socnav::testing::socnav_under_file_size_limit(
+      {"pipeline", "--preset", path("tiny.yaml"), "--out", full}, (before + gail_checkpoint) / 2);
+  EXPECT_EQ(stopped.exit_code, 2) << stopped.output;
+  EXPECT_NE(stopped.output.find("socnav: error: " + full + "/gail/last.pt: cannot write: File too large\n"),
+            std::string::npos)
+      << stopped.output;
+  const CommandRun again = pipeline(full);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_TRUE(skipped(again, "collect") && skipped(again, "bc")) << again.output;
+  EXPECT_TRUE(ran(again, "gail")) << again.output;
+  EXPECT_EQ(socnav::read_file(full + "/eval/episodes.csv"), socnav::read_file(whole + "/eval/episodes.csv"));
+  EXPECT_EQ(socnav::read_file(full + "/eval/random/episodes.csv"),
+            socnav::read_file(whole + "/eval/random/episodes.csv"));
 }
 
 TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {
