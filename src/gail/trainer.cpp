@@ -973,14 +973,14 @@ class RunFiles {
     summary.best_score = start.eval_score;
     meta_.best_eval = start.eval_score;
     if (!root_) return;
-    run_.save(out_dir_ + "/best.pt", meta_, false);
+    run_.save(out_dir_ + "/best.pt", with_history(meta_, summary.history, nullptr), false);
     metrics(summary);
   }
   /// Keeps every evaluated policy (to choose from by another rule than best.pt's) and a
   /// new best.
   void evaluated(int iteration, const IterationMetrics& m, GailSummary& summary) {
     if (root_) {
-      learn::CheckpointMeta at = meta_;
+      learn::CheckpointMeta at = with_history(meta_, summary.history, &m);
       at.epoch = iteration;
       fs::create_directories(out_dir_ + "/evaluated");
       run_.save(evaluated_checkpoint(out_dir_, iteration), at, false);
@@ -991,13 +991,23 @@ class RunFiles {
     meta_.best_eval = m.eval_score;
     meta_.best_epoch = iteration;
     meta_.epoch = iteration;
-    if (root_) run_.save(out_dir_ + "/best.pt", meta_, false);
+    if (root_) run_.save(out_dir_ + "/best.pt", with_history(meta_, summary.history, &m), false);
   }
   void metrics(const GailSummary& summary) {
     if (root_) write_gail_metrics_csv(out_dir_ + "/metrics.csv", summary.history);
   }
 
  private:
+  /// `meta` with the rows of `history` and of `last` (when given): a policy's checkpoint
+  /// carries the iterations up to its own, whenever last.pt was saved before it.
+  static learn::CheckpointMeta with_history(learn::CheckpointMeta meta, const std::vector<IterationMetrics>& history,
+                                            const IterationMetrics* last) {
+    meta.history.clear();
+    for (const IterationMetrics& h : history) meta.history.push_back(to_row(h));
+    if (last != nullptr) meta.history.push_back(to_row(*last));
+    return meta;
+  }
+
   std::string out_dir_;
   Run& run_;
   learn::CheckpointMeta& meta_;

@@ -311,6 +311,13 @@ TEST_P(Recipe, AResumedRunEqualsTheUninterruptedOneWhateverTheThreadCount) {
   EXPECT_EQ(parameters_of(folder("whole").string() + "/last.pt"), parameters_of(parts_dir + "/last.pt"));
   // the policy of every held-out evaluation is kept (here only the last iteration's)
   EXPECT_EQ(parameters_of(parts_dir + "/evaluated/iteration_0004.pt"), parameters_of(parts_dir + "/last.pt"));
+  // best.pt carries the iterations up to its own, whatever the run's checkpoints and stops
+  // (it held the rows of the last last.pt saved before it, and so none after a stop)
+  for (const std::string& dir : {folder("whole").string(), parts_dir}) {
+    const learn::CheckpointMeta best = learn::read_checkpoint_meta(dir + "/best.pt");
+    ASSERT_EQ(best.history.size(), std::size_t(best.best_epoch) + 1) << dir;
+    EXPECT_EQ(best.history.back()[0], double(best.best_epoch)) << dir;
+  }
   const learn::CheckpointMeta a = learn::read_checkpoint_meta(folder("whole").string() + "/last.pt");
   const learn::CheckpointMeta b = learn::read_checkpoint_meta(parts_dir + "/last.pt");
   // iteration 0 (the BC start's held-out evaluation) and the four
