@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# Each test's limit; `make sanitize` raises it, since AddressSanitizer runs the pipeline
+# tests about ten times slower.
+set(SOCNAV_TEST_TIMEOUT_S 300 CACHE STRING "seconds each test may take")
+
 # socnav_test(NAME SOURCES ... LIBS ...): one GoogleTest program per module folder.
 function(socnav_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -11,7 +15,7 @@ function(socnav_test name)
     SOCNAV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
     SOCNAV_BINARY="$<TARGET_FILE:socnav>")
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT ${SOCNAV_TEST_TIMEOUT_S})
 endfunction()
 
 socnav_test(core_test SOURCES core/config_test.cpp core/geometry_test.cpp core/io_test.cpp core/rng_test.cpp
@@ -66,7 +70,7 @@ endif()
 # the Python module's tests (python/tests, pytest), against the module just built
 if(SOCNAV_PYTHON_MODULE)
   add_test(NAME Python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(Python.pytest PROPERTIES TIMEOUT 300
+  set_tests_properties(Python.pytest PROPERTIES TIMEOUT ${SOCNAV_TEST_TIMEOUT_S}
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SOCNAV_BINARY=$<TARGET_FILE:socnav>")
 else()
   add_test(NAME Python.SkippedWithoutPybind11
@@ -89,7 +93,7 @@ if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/evaluate_ranks_test.sh $<TARGET_FILE:socnav> ${MPIEXEC_EXECUTABLE}
                    ${CMAKE_CURRENT_BINARY_DIR}/evaluate_ranks)
   set_tests_properties(Mpi.TwoRanksEqualOneProcess Mpi.EvaluateOnTwoRanksWritesTheSameFiles
-                       PROPERTIES TIMEOUT 300 ENVIRONMENT "${SOCNAV_MPI_TEST_ENV}")
+                       PROPERTIES TIMEOUT ${SOCNAV_TEST_TIMEOUT_S} ENVIRONMENT "${SOCNAV_MPI_TEST_ENV}")
 else()
   add_test(NAME Mpi.SkippedWithoutMpi
            COMMAND sh -c "echo 'skipped: OpenMPI is not installed (libopenmpi-dev, openmpi-bin: scripts/bootstrap installs them) or SOCNAV_BUILD_MPI is OFF'; exit 77")
@@ -112,7 +116,7 @@ if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE AND SOCNAV_H5PY_PYTHON)
            COMMAND ${SOCNAV_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/collect/mpi_collect_test.py $<TARGET_FILE:socnav>
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/collect/mpi_collect.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_collect_test)
-  set_tests_properties(Collect.MpiRanksWriteWhatOneProcessWrites PROPERTIES TIMEOUT 300)
+  set_tests_properties(Collect.MpiRanksWriteWhatOneProcessWrites PROPERTIES TIMEOUT ${SOCNAV_TEST_TIMEOUT_S})
 else()
   add_test(NAME Collect.MpiSkippedWithoutMpiOrH5py
            COMMAND sh -c "echo 'skipped: OpenMPI (libopenmpi-dev, openmpi-bin) or python3-h5py is not installed, or SOCNAV_BUILD_MPI is OFF'; exit 77")
