@@ -36,6 +36,7 @@ socnav_unity_group(learn_test training learn/behavior_cloning_test.cpp learn/chu
 socnav_test(app_test SOURCES app/cli_test.cpp app/collect_cli_test.cpp app/pipeline_test.cpp app/trajectory_test.cpp
                             app/scenarios_cli_test.cpp app/train_cli_test.cpp app/evaluate_cli_test.cpp
                             app/pipeline_stages_test.cpp app/export_cli_test.cpp app/platform_cli_test.cpp
+                            app/full_disk_resume_test.cpp
             LIBS socnav::eval socnav::expert socnav::data socnav::deploy socnav::learn socnav_front_end
                  nlohmann_json::nlohmann_json)
 target_compile_definitions(app_test PRIVATE SOCNAV_LEARN_BINARY="$<TARGET_FILE:socnav-learn>"
