@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <iostream>
 #include <limits>
-#include <sstream>
 
 #include "commands.h"
 #include "socnav/core/config.h"
@@ -14,13 +13,6 @@
 
 namespace socnav::app {
 namespace {
-
-std::vector<std::string> split_names(const std::string& joined) {
-  std::vector<std::string> names;
-  std::stringstream in(joined);
-  for (std::string name; std::getline(in, name, ',');) names.push_back(name);
-  return names;
-}
 
 struct Range {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0;
@@ -38,8 +30,7 @@ void print_info(const std::string& path) {
   const data::DatasetReader reader(path);
   const data::DatasetReader::Columns c = reader.columns();
   const auto& attrs = reader.attributes();
-  const auto it = attrs.find("scenario_names");
-  const std::vector<std::string> names = it == attrs.end() ? std::vector<std::string>{} : split_names(it->second);
+  const std::vector<std::string> names = reader.scenario_names();
   std::cout << fmt::format("{}: {} pairs, images {} x {}\n", path, reader.size(), reader.shape().width,
                            reader.shape().height);
   if (const auto sw = attrs.find("software"); sw != attrs.end()) std::cout << "made by " << sw->second << "\n";

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <sstream>
 
 #include "layout.h"
 #include "socnav/core/config.h"
@@ -72,12 +73,21 @@ float recorded_far_m(const Attributes& attributes, const std::string& path) {
   return float(sensors.child("camera").number("far_m", 0.1, 1000.0));
 }
 
+/// The `scenario_names` attribute's names (a comma-separated list), or none.
+std::vector<std::string> scenario_names_in(const Attributes& attributes) {
+  std::vector<std::string> names;
+  const auto it = attributes.find("scenario_names");
+  if (it == attributes.end()) return names;
+  std::stringstream list(it->second);
+  for (std::string name; std::getline(list, name, ',');) names.push_back(name);
+  return names;
+}
+
 /// The small columns, value by value: finite vectors within physical bounds, indices
 /// within their tables. No count or allocation anywhere is sized from a value unchecked.
 void check_columns(const DatasetReader::Columns& c, const Attributes& attributes, const std::string& path) {
-  const auto names = attributes.find("scenario_names");
-  std::int64_t scenarios = 10000;
-  if (names != attributes.end()) scenarios = 1 + std::count(names->second.begin(), names->second.end(), ',');
+  const std::int64_t named = std::int64_t(scenario_names_in(attributes).size());
+  const std::int64_t scenarios = named > 0 ? named : 10000;
   const auto vectors = [&](const std::vector<std::array<float, 2>>& v, const char* column, float bound,
                            const char* what) {
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -173,6 +183,8 @@ DatasetReader& DatasetReader::operator=(DatasetReader&&) noexcept = default;
 std::int64_t DatasetReader::size() const { return impl_->size; }
 DatasetShape DatasetReader::shape() const { return impl_->shape; }
 const Attributes& DatasetReader::attributes() const { return impl_->attributes; }
+
+std::vector<std::string> DatasetReader::scenario_names() const { return scenario_names_in(impl_->attributes); }
 
 bool DatasetReader::complete() const {
   const auto it = impl_->attributes.find("complete");

@@ -1,7 +1,6 @@
 #include "socnav/learn/critic.h"
 
 #include <limits>
-#include <sstream>
 
 #include "batch_stream.h"
 #include "socnav/core/error.h"
@@ -68,11 +67,7 @@ ExpertPairs load_expert_pairs(const std::string& path, bool held_out) {
   e.height_px = reader.shape().height;
   e.width_px = reader.shape().width;
   // the stream gave the split's pairs in file order
-  const auto names = reader.attributes().find("scenario_names");
-  if (names != reader.attributes().end()) {
-    std::stringstream list(names->second);
-    for (std::string name; std::getline(list, name, ',');) e.scenario_names.push_back(name);
-  }
+  e.scenario_names = reader.scenario_names();
   const data::DatasetReader::Columns columns = reader.columns();
   for (std::size_t i = 0; i < columns.split.size(); ++i) {
     if (columns.split[i] != std::int32_t(split)) continue;

@@ -109,6 +109,8 @@ class DatasetReader {
   std::int64_t size() const;
   DatasetShape shape() const;
   const Attributes& attributes() const;
+  /// The scenarios the `scenario` column indexes, in order; empty where the file names none.
+  std::vector<std::string> scenario_names() const;
   /// True when the collection that wrote the file finished; a `.partial` file of an
   /// interrupted collection reads fine but holds only the episodes done so far.
   bool complete() const;
