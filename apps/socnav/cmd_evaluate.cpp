@@ -14,6 +14,7 @@
 #include "interrupt.h"
 #include "socnav/core/clock.h"
 #include "socnav/core/error.h"
+#include "socnav/core/io.h"
 #include "socnav/core/output.h"
 #include "socnav/core/rng.h"
 #include "socnav/eval/figures.h"
@@ -103,17 +104,29 @@ std::vector<std::unique_ptr<rollout::Policy>> load_policies(const std::vector<Po
   return policies;
 }
 
+/// What an evaluation runs: the worlds, the camera (and its config's text, which the
+/// summary keeps for `socnav view`) and the policies with their names and sources.
+struct EvaluationSetup {
+  std::vector<sim::WorldSpec> worlds;
+  sensors::SensorConfig sensors;
+  std::string sensor_yaml;
+  std::vector<std::unique_ptr<rollout::Policy>> policies;
+  std::vector<std::string> names, sources;
+};
+
 /// Runs every policy on `requests` and writes the report, figures and trajectories to `folder`.
-void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>& worlds,
-                   const sensors::SensorConfig& sensors, const std::vector<std::unique_ptr<rollout::Policy>>& policies,
-                   const std::vector<std::string>& names, const std::vector<std::string>& sources,
+void evaluate_into(const std::string& folder, const EvaluationSetup& setup,
                    const std::vector<rollout::EpisodeRequest>& requests, const EvaluateRequest& o,
                    const InterruptGuard& interrupt, const dist::Communicator& ranks) {
+  const std::vector<sim::WorldSpec>& worlds = setup.worlds;
+  const std::vector<std::unique_ptr<rollout::Policy>>& policies = setup.policies;
+  const std::vector<std::string>& names = setup.names;
   // grid[w][p]: policy p's episodes on world w
   std::vector<std::vector<eval::EpisodeSet>> grid(worlds.size(), std::vector<eval::EpisodeSet>(policies.size()));
   for (std::size_t p = 0; p < policies.size(); ++p) {
     rollout::RolloutOptions ro;
     ro.threads = o.threads;
+    ro.record_actions = true;
     ro.should_stop = [&] { return interrupt.requested(); };
     // the episodes are shared among the ranks; rank 0 receives them all and writes
     ro.ranks = &ranks;
@@ -125,7 +138,7 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
       last = now;
       spdlog::info("evaluate: {:<12} {:>5}/{} episodes", names[p], done, total);
     };
-    std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds, sensors, *policies[p], requests, ro);
+    std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds, setup.sensors, *policies[p], requests, ro);
     // agreed by every rank, whichever of them the signal reached
     if (ranks.any(interrupt.requested())) throw Interrupted("evaluate stopped; nothing was written to " + folder);
     for (std::size_t w = 0; w < worlds.size(); ++w) grid[w][p] = {names[p], worlds[w].scenario.name, {}};
@@ -140,7 +153,9 @@ void evaluate_into(const std::string& folder, const std::vector<sim::WorldSpec>&
     }
   }
   eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim));
-  for (std::size_t p = 0; p < names.size(); ++p) ev.sources[names[p]] = sources.at(p);
+  for (std::size_t p = 0; p < names.size(); ++p) ev.sources[names[p]] = setup.sources.at(p);
+  ev.sensor_config = setup.sensor_yaml;
+  for (const sim::WorldSpec& w : worlds) ev.platform_specs[w.platform.name] = sim::platform_yaml(w.platform);
   eval::write_report(folder, ev);
   for (const char* ext : {".png", ".svg"}) {
     eval::write_ratio_boxplot(folder + "/fig7_min_dist" + ext, ev, eval::RatioMetric::MinDist);
@@ -189,36 +204,37 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   }
   std::vector<std::string> scenarios = o.scenarios.empty() ? paths.scenario_names() : o.scenarios;
   const std::vector<PolicySpec> specs = parse_policy_specs(o.policies);
-  std::vector<std::string> checkpoints, sources;
+  EvaluationSetup setup;
+  std::vector<std::string> checkpoints;
   for (const PolicySpec& p : specs) {
-    sources.push_back(p.source);
+    setup.sources.push_back(p.source);
     if (fs::is_regular_file(p.source)) checkpoints.push_back(p.source);
   }
   // every policy drives the platform the checkpoints were trained for, the baselines too
   const std::optional<sim::PlatformSpec> platform = platform_for(checkpoints, o.platform, paths);
-  std::vector<sim::WorldSpec> worlds;
+  std::vector<sim::WorldSpec>& worlds = setup.worlds;
   for (const std::string& s : scenarios) {
     worlds.push_back(sim::load_world_spec(paths, s, o.sim_config));
     if (platform) worlds.back().platform = *platform;
   }
   require_distinct_names(scenarios, worlds);
-  const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", o.sensor_config));
-  std::vector<std::string> names;
-  const auto policies = load_policies(specs, o.stochastic, sensors, names);
+  const std::string sensor_path = paths.resolve("sensors", o.sensor_config);
+  setup.sensors = sensors::load_sensor_config(sensor_path);
+  setup.sensor_yaml = read_file(sensor_path);
+  setup.policies = load_policies(specs, o.stochastic, setup.sensors, setup.names);
   warn_if_bound(ranks, o.threads, "evaluate");
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
   const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
   spdlog::info(
-      "evaluate: {} policies on {} scenarios ({}), {} test episodes per policy{}{}", policies.size(), worlds.size(),
+      "evaluate: {} policies on {} scenarios ({}), {} test episodes per policy{}{}", setup.policies.size(), worlds.size(),
       platform ? "platform " + platform->name + (o.platform.empty() ? ", the checkpoints'" : "")
                : "each scenario's platform",
       tests.size(), o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "",
       ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
-  evaluate_into(o.out, worlds, sensors, policies, names, sources, tests, o, interrupt, ranks);
+  evaluate_into(o.out, setup, tests, o, interrupt, ranks);
   if (o.seeds > 0) {
     if (ranks.is_root()) std::cout << "\nrandomized seeds:\n";
-    evaluate_into(o.out + "/random", worlds, sensors, policies, names, sources, randomized(worlds, o.seeds), o,
-                  interrupt, ranks);
+    evaluate_into(o.out + "/random", setup, randomized(worlds, o.seeds), o, interrupt, ranks);
   }
   const double seconds = seconds_since(start);
   spdlog::info("evaluate: done in {:.1f} s -> {}/summary.json, episodes.csv, fig7_*.png, fig8_trajectories.png",

@@ -30,40 +30,49 @@ void write_numbers_csv(const std::string& path, const std::vector<std::string>& 
 
 namespace {
 
-/// The fields of one CSV line ("" quotes a quote inside a quoted field), or -1 when a
-/// quoted field is not closed.
-long field_count(const std::string& line) {
-  long fields = 1;
+/// The fields of one CSV line ("" quotes a quote inside a quoted field, and the quotes
+/// around a field are not part of it); false when a quoted field is not closed.
+bool split_fields(const std::string& line, std::vector<std::string>& fields) {
+  fields.assign(1, "");
   bool quoted = false;
   for (std::size_t i = 0; i < line.size(); ++i) {
     if (line[i] == '"') {
       if (quoted && i + 1 < line.size() && line[i + 1] == '"') {
-        ++i;
+        fields.back() += line[++i];
       } else {
         quoted = !quoted;
       }
     } else if (line[i] == ',' && !quoted) {
-      ++fields;
+      fields.emplace_back();
+    } else {
+      fields.back() += line[i];
     }
   }
-  return quoted ? -1 : fields;
+  return !quoted;
 }
 
 }  // namespace
 
-void check_csv_table(const std::string& path) {
+std::vector<std::vector<std::string>> read_csv_table(const std::string& path) {
   std::istringstream in(read_file(path));
   std::string line;
   if (!std::getline(in, line) || line.empty()) throw Error(path + ": not a CSV table (no header line)");
-  const long columns = field_count(line);
+  std::vector<std::vector<std::string>> table(1);
+  split_fields(line, table.front());
+  const std::size_t columns = table.front().size();
+  std::vector<std::string> fields;
   for (long number = 2; std::getline(in, line); ++number) {
-    const long fields = field_count(line);
-    if (fields != columns) {
+    const bool closed = split_fields(line, fields);
+    if (!closed || fields.size() != columns) {
       throw Error(path + ": line " + std::to_string(number) + " has " +
-                  (fields < 0 ? std::string("an unclosed quote") : std::to_string(fields) + " fields") +
+                  (!closed ? std::string("an unclosed quote") : std::to_string(fields.size()) + " fields") +
                   " where the header has " + std::to_string(columns));
     }
+    table.push_back(fields);
   }
+  return table;
 }
+
+void check_csv_table(const std::string& path) { read_csv_table(path); }
 
 }  // namespace socnav

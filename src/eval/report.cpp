@@ -222,6 +222,9 @@ std::string summary_json(const Evaluation& ev) {
   j["scenarios"] = ev.scenarios;
   j["platforms"] = ev.platforms;
   j["sources"] = ev.sources;
+  if (!ev.sensor_config.empty()) {
+    j["rendering"] = {{"sensor_config", ev.sensor_config}, {"platforms", ev.platform_specs}};
+  }
   j["config"] = {{"intimate_m", ev.config.intimate_m},
                  {"personal_m", ev.config.personal_m},
                  {"k_soc", ev.config.k_soc},

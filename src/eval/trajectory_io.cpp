@@ -2,7 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+
+#include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/json.h"
+#include "socnav/core/text.h"
 
 namespace socnav::eval {
 
@@ -42,7 +48,7 @@ ordered_json state_list(const std::vector<sim::AgentState>& agents) {
 std::string trajectory_to_json(const sim::Trajectory& t) {
   ordered_json j;
   j["format"] = "socnav-trajectory";
-  j["version"] = 1;
+  j["version"] = 2;
   j["scenario"] = t.scenario;
   j["seed"] = t.seed;
   j["dt_s"] = t.dt_s;
@@ -53,7 +59,12 @@ std::string trajectory_to_json(const sim::Trajectory& t) {
   j["walls"] = walls;
   ordered_json steps = ordered_json::array();
   for (std::size_t k = 0; k < t.frames.size(); ++k) {
-    steps.push_back({{"t_s", t.t_s[k]}, {"states", state_list(t.frames[k])}});
+    ordered_json step = {{"t_s", t.t_s[k]}, {"states", state_list(t.frames[k])}};
+    if (k < t.actions.size()) {
+      step["action"] = t.actions[k];
+      step["expert_action"] = t.expert_actions.at(k);
+    }
+    steps.push_back(std::move(step));
   }
   j["steps"] = std::move(steps);
   const sim::EpisodeSummary& s = t.summary;
@@ -62,11 +73,177 @@ std::string trajectory_to_json(const sim::Trajectory& t) {
                   {"collisions", s.collisions},
                   {"travel_time_s", s.travel_time_s},
                   {"min_dist_m", s.min_dist_m}};
-  return j.dump(1) + "\n";
+  return j.dump() + "\n";
 }
 
 void write_trajectory(const std::string& path, const sim::Trajectory& trajectory) {
   write_file_atomically(path, trajectory_to_json(trajectory));
+}
+
+namespace {
+
+// bounds far above any recording (an hour of 0.1 s steps, a crowd of a thousand), so that
+// nothing is sized from an unchecked value
+constexpr std::size_t kMaxAgents = 1000;
+constexpr std::size_t kMaxSteps = 36000;
+constexpr std::uint64_t kMaxTrajectoryBytes = 512ull << 20;
+
+/// Reads the values of one trajectory file, each error naming where it is.
+class TrajectoryParser {
+ public:
+  explicit TrajectoryParser(const std::string& path) : path_(path) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw Error(path_ + ": " + where + ": " + what);
+  }
+
+  const nlohmann::json& member(const nlohmann::json& object, const char* key, const std::string& where) const {
+    if (!object.is_object()) fail(where, "is not an object");
+    const auto it = object.find(key);
+    if (it == object.end()) fail(where, std::string("has no '") + key + "'");
+    return *it;
+  }
+  double number(const nlohmann::json& object, const char* key, const std::string& where) const {
+    const nlohmann::json& v = member(object, key, where);
+    if (!v.is_number() || !std::isfinite(v.get<double>())) fail(where + "." + key, "is not a finite number");
+    return v.get<double>();
+  }
+  const nlohmann::json& list(const nlohmann::json& object, const char* key, const std::string& where,
+                             std::size_t max_items) const {
+    const nlohmann::json& v = member(object, key, where);
+    if (!v.is_array()) fail(where + "." + key, "is not a list");
+    if (v.size() > max_items) {
+      fail(where + "." + key, "has " + std::to_string(v.size()) + " items, more than " + std::to_string(max_items));
+    }
+    return v;
+  }
+  std::array<double, 2> pair(const nlohmann::json& object, const char* key, const std::string& where) const {
+    const nlohmann::json& v = list(object, key, where, 2);
+    if (v.size() != 2 || !v[0].is_number() || !v[1].is_number() || !std::isfinite(v[0].get<double>()) ||
+        !std::isfinite(v[1].get<double>())) {
+      fail(where + "." + key, "is not two finite numbers");
+    }
+    return {v[0].get<double>(), v[1].get<double>()};
+  }
+  std::string text(const nlohmann::json& object, const char* key, const std::string& where) const {
+    const nlohmann::json& v = member(object, key, where);
+    if (!v.is_string()) fail(where + "." + key, "is not a string");
+    return v.get<std::string>();
+  }
+
+ private:
+  std::string path_;
+};
+
+sim::AgentKind agent_kind(const TrajectoryParser& p, const std::string& kind, const std::string& where) {
+  for (const sim::AgentKind k : {sim::AgentKind::Robot, sim::AgentKind::Pedestrian}) {
+    if (kind == sim::to_string(k)) return k;
+  }
+  p.fail(where + ".kind", "'" + kind + "' is neither robot nor pedestrian");
+}
+
+sim::EpisodeOutcome episode_outcome(const TrajectoryParser& p, const std::string& result) {
+  for (const sim::EpisodeOutcome o : {sim::EpisodeOutcome::Running, sim::EpisodeOutcome::ReachedGoal,
+                                      sim::EpisodeOutcome::Timeout, sim::EpisodeOutcome::Collision,
+                                      sim::EpisodeOutcome::NumericalError}) {
+    if (result == sim::to_string(o)) return o;
+  }
+  p.fail("outcome.result", "'" + result + "' is not an outcome");
+}
+
+std::vector<sim::AgentState> agents_of(const TrajectoryParser& p, const nlohmann::json& j) {
+  std::vector<sim::AgentState> agents;
+  const nlohmann::json& list = p.list(j, "agents", "the file", kMaxAgents);
+  if (list.empty() || !list[0].is_object() || p.text(list[0], "kind", "agents[0]") != "robot") {
+    p.fail("agents", "does not start with the robot");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "agents[" + std::to_string(i) + "]";
+    sim::AgentState a;
+    a.id = int(p.number(list[i], "id", where));
+    if (a.id != int(i)) p.fail(where + ".id", "is " + std::to_string(a.id) + ", not its index");
+    a.kind = agent_kind(p, p.text(list[i], "kind", where), where);
+    a.radius_m = p.number(list[i], "radius_m", where);
+    a.preferred_speed_mps = p.number(list[i], "preferred_speed_mps", where);
+    const nlohmann::json& group = p.member(list[i], "group", where);
+    a.group = group.is_null() ? -1 : int(p.number(list[i], "group", where));
+    agents.push_back(a);
+  }
+  return agents;
+}
+
+/// Step `k`'s states into `frame` (a copy of the agents, positions and goals filled in).
+void read_states(const TrajectoryParser& p, const nlohmann::json& step, const std::string& where,
+                 std::vector<sim::AgentState>& frame) {
+  const nlohmann::json& states = p.list(step, "states", where, kMaxAgents);
+  if (states.size() != frame.size()) {
+    p.fail(where + ".states", "has " + std::to_string(states.size()) + " agents, the file " +
+                                  std::to_string(frame.size()));
+  }
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const std::string at = where + ".states[" + std::to_string(i) + "]";
+    sim::AgentState& a = frame[i];
+    if (p.number(states[i], "id", at) != a.id) p.fail(at + ".id", "is not agent " + std::to_string(a.id) + "'s");
+    a.position = {p.number(states[i], "x", at), p.number(states[i], "y", at)};
+    a.velocity = {p.number(states[i], "vx", at), p.number(states[i], "vy", at)};
+    a.heading = p.number(states[i], "heading", at);
+    a.goal = {p.number(states[i], "goal_x", at), p.number(states[i], "goal_y", at)};
+  }
+}
+
+}  // namespace
+
+sim::Trajectory trajectory_from_json(const std::string& text, const std::string& path) {
+  const nlohmann::json j = parse_json(text, path, "trajectory file");
+  const TrajectoryParser p(path);
+  if (!j.is_object() || j.value("format", "") != "socnav-trajectory") p.fail("the file", "is not a trajectory file");
+  const double version = p.number(j, "version", "the file");
+  if (version != 1 && version != 2) p.fail("version", "is " + exact_number(version) + "; this socnav reads 1 and 2");
+  sim::Trajectory t;
+  t.scenario = p.text(j, "scenario", "the file");
+  const nlohmann::json& seed = p.member(j, "seed", "the file");
+  if (!seed.is_number_unsigned()) p.fail("seed", "is not a whole number >= 0");
+  t.seed = seed.get<std::uint64_t>();
+  t.dt_s = p.number(j, "dt_s", "the file");
+  if (!(t.dt_s > 0)) p.fail("dt_s", "is not positive");
+  t.platform = p.text(j, "platform", "the file");
+  for (const nlohmann::json& w : p.list(j, "walls", "the file", 100000)) {
+    if (!w.is_array() || w.size() != 4 || !std::all_of(w.begin(), w.end(), [](const nlohmann::json& v) {
+          return v.is_number() && std::isfinite(v.get<double>());
+        })) {
+      p.fail("walls", "holds a wall that is not four finite numbers");
+    }
+    t.walls.push_back({{w[0].get<double>(), w[1].get<double>()}, {w[2].get<double>(), w[3].get<double>()}});
+  }
+  std::vector<sim::AgentState> frame = agents_of(p, j);
+  const nlohmann::json& steps = p.list(j, "steps", "the file", kMaxSteps + 1);
+  if (steps.empty()) p.fail("steps", "is empty");
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const std::string where = "steps[" + std::to_string(k) + "]";
+    t.t_s.push_back(p.number(steps[k], "t_s", where));
+    read_states(p, steps[k], where, frame);
+    t.frames.push_back(frame);
+    if (steps[k].contains("action")) {
+      if (t.actions.size() != k) p.fail(where, "has an action where the steps before it have none");
+      t.actions.push_back(p.pair(steps[k], "action", where));
+      t.expert_actions.push_back(p.pair(steps[k], "expert_action", where));
+    }
+  }
+  if (!t.actions.empty() && t.actions.size() + 1 != t.frames.size()) {
+    p.fail("steps", "has actions in " + std::to_string(t.actions.size()) + " of its " +
+                        std::to_string(t.frames.size() - 1) + " steps");
+  }
+  const nlohmann::json& outcome = p.member(j, "outcome", "the file");
+  t.summary.outcome = episode_outcome(p, p.text(outcome, "result", "outcome"));
+  t.summary.collisions = int(p.number(outcome, "collisions", "outcome"));
+  t.summary.travel_time_s = p.number(outcome, "travel_time_s", "outcome");
+  t.summary.min_dist_m = p.number(outcome, "min_dist_m", "outcome");
+  t.summary.steps = int(t.frames.size()) - 1;
+  return t;
+}
+
+sim::Trajectory read_trajectory(const std::string& path) {
+  return trajectory_from_json(read_file(path, kMaxTrajectoryBytes), path);
 }
 
 }  // namespace socnav::eval

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "socnav/core/error.h"
+#include "socnav/expert/social_force_expert.h"
 #include "ranks.h"
 
 namespace socnav::rollout {
@@ -26,12 +27,14 @@ double goal_distance_m(const sim::WorldState& state) { return (state.robot().goa
 class Worker {
  public:
   Worker(const std::vector<sim::WorldSpec>& specs, const sensors::SensorConfig& sensors, const Policy& policy)
-      : observer_(sensors), policy_(policy.clone()) {
+      : observer_(sensors),
+        perception_{sensors.camera.hfov_deg, sensors.camera.far_m},
+        policy_(policy.clone()) {
     policy_->prepare_thread();
     for (const sim::WorldSpec& spec : specs) worlds_.emplace_back(spec);
   }
 
-  EpisodeResult run(const EpisodeRequest& request, bool keep_steps) {
+  EpisodeResult run(const EpisodeRequest& request, bool keep_steps, bool record_actions) {
     sim::World& world = worlds_.at(request.world);
     EpisodeResult result{request, {}, {}};
     policy_->begin_episode(request.seed);
@@ -48,6 +51,7 @@ class Worker {
         seen_.desired_force = sensors::desired_force_in_frame(w.state().robot());
       }
       const Decision d = policy_->act(seen_, w);
+      if (record_actions) record_action(d, w, result.trajectory);
       if (keep_steps) {
         result.steps.push_back({seen_, d});
         result.steps.back().goal_distance_m = goal_distance_m(w.state());
@@ -60,6 +64,12 @@ class Worker {
   }
 
  private:
+  void record_action(const Decision& d, const sim::World& w, sim::Trajectory& trajectory) const {
+    trajectory.actions.push_back({d.action[0], d.action[1]});
+    const Vec2 label = expert_.label(w, 0, perception_).action;
+    trajectory.expert_actions.push_back({label.x(), label.y()});
+  }
+
   static void close_step(StepRecord& step, const sim::WorldState& after, int contacts_before) {
     step.min_dist_m = closest_pedestrian_m(after.agents);
     step.progress_m = step.goal_distance_m - goal_distance_m(after);
@@ -71,6 +81,8 @@ class Worker {
 
   std::vector<sim::World> worlds_;
   sensors::ObservationBuilder observer_;
+  expert::SocialForceExpert expert_;
+  expert::Perception perception_;
   std::unique_ptr<Policy> policy_;
   sensors::Observation seen_;
 };
@@ -99,7 +111,7 @@ std::vector<EpisodeResult> run_here(const std::vector<sim::WorldSpec>& worlds, c
     try {
       Worker worker(worlds, sensors, policy);
       for (std::size_t i = next++; i < requests.size() && !stop; i = next++) {
-        results[i] = worker.run(requests[i], options.keep_steps);
+        results[i] = worker.run(requests[i], options.keep_steps, options.record_actions);
         const std::lock_guard<std::mutex> lock(mutex);
         finished[i] = true;
         ++done;

@@ -24,8 +24,9 @@ CameraConfig parse_camera_config(const ConfigNode& n) {
   return c;
 }
 
-SensorConfig load_sensor_config(const std::string& path) {
-  const ConfigNode root = ConfigNode::load_file(path);
+SensorConfig load_sensor_config(const std::string& path) { return parse_sensor_config(ConfigNode::load_file(path)); }
+
+SensorConfig parse_sensor_config(const ConfigNode& root) {
   SensorConfig s;
   s.camera = parse_camera_config(root.child("camera"));
   const ConfigNode scene = root.child("scene");

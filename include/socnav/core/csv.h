@@ -18,4 +18,7 @@ void write_numbers_csv(const std::string& path, const std::vector<std::string>& 
 /// not one.
 void check_csv_table(const std::string& path);
 
+/// The table `check_csv_table` checks: the header's fields, then each row's (unquoted).
+std::vector<std::vector<std::string>> read_csv_table(const std::string& path);
+
 }  // namespace socnav

@@ -59,6 +59,10 @@ struct Evaluation {
   std::map<std::string, std::string> sources;
   /// Per scenario, the robot platforms its episodes ran on (one, unless the sets differ).
   std::map<std::string, std::vector<std::string>> platforms;
+  /// What renders the episodes again (`socnav view`): the sensor config's YAML and each
+  /// platform's (sim::platform_yaml) by name; empty when the caller does not say.
+  std::string sensor_config;
+  std::map<std::string, std::string> platform_specs;
   /// Every episode, in the order given.
   std::vector<EpisodeMetrics> episodes;
   /// One per (scenario, policy) that has episodes, scenario-major in the orders above.

@@ -51,6 +51,9 @@ struct RolloutOptions {
   int threads = 1;
   /// Keep every step's observation and decision (GAIL; the evaluation needs only trajectories).
   bool keep_steps = false;
+  /// Record every step's action and the expert's label in the same state into the
+  /// trajectory (the evaluation's, for `socnav view`).
+  bool record_actions = false;
   /// Called after every finished episode with (done, total) of this rank's share.
   std::function<void(std::size_t, std::size_t)> on_progress;
   /// Polled between episodes; true stops the run early (unstarted episodes are left out).

@@ -103,5 +103,7 @@ struct SensorConfig {
   sim::CameraMount pedestrian_mount;
 };
 SensorConfig load_sensor_config(const std::string& path);
+/// The same from a parsed file (a sensor config another file carries as text).
+SensorConfig parse_sensor_config(const ConfigNode& root);
 
 }  // namespace socnav::sensors

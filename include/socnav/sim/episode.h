@@ -3,6 +3,7 @@
 /// Running one episode and recording it: the one episode loop that the expert, the
 /// learned policies and the evaluation all use.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -32,6 +33,11 @@ struct Trajectory {
   std::vector<Segment> walls;
   std::vector<double> t_s;
   std::vector<std::vector<AgentState>> frames;
+  /// Where the driver recorded them (closed-loop rollouts), one per step, taken in
+  /// frames[k]: the robot's action and the social-force expert's label in the same state,
+  /// both in the robot's frame (x forward, y left) as fractions of its top speed (the data
+  /// set's `action`). Empty otherwise.
+  std::vector<std::array<double, 2>> actions, expert_actions;
   EpisodeSummary summary;
 };
 

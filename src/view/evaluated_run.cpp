@@ -1,0 +1,299 @@
+#include "socnav/view/evaluated_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <list>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "socnav/core/config.h"
+#include "socnav/core/csv.h"
+#include "socnav/core/json.h"
+#include "socnav/eval/trajectory_io.h"
+#include "socnav/sensors/camera.h"
+#include "socnav/sensors/scene.h"
+#include "socnav/sim/config.h"
+
+namespace socnav::view {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+namespace {
+
+/// The evaluation folder `dir` names: itself, or a run folder's eval/.
+std::string evaluation_folder(const std::string& dir) {
+  if (fs::is_regular_file(fs::path(dir) / "summary.json")) return dir;
+  if (fs::is_regular_file(fs::path(dir) / "eval" / "summary.json")) return (fs::path(dir) / "eval").string();
+  if (!fs::exists(dir)) throw Error(dir + ": no such folder");
+  throw Error(dir + ": neither an evaluation folder (no summary.json) nor a run folder with eval/summary.json");
+}
+
+/// What renders an episode again: the sensor config and the platforms the evaluation
+/// recorded, or (an evaluation made before it recorded them) the presets of those names.
+struct Rendering {
+  sensors::SensorConfig sensors;
+  std::map<std::string, sim::PlatformSpec> platforms;
+};
+
+Rendering rendering_of(const nlohmann::json& summary, const std::string& summary_path, const std::string& configs_dir) {
+  Rendering r;
+  const sim::ConfigPaths paths{configs_dir};
+  const auto recorded = summary.find("rendering");
+  if (recorded == summary.end()) {
+    r.sensors = sensors::load_sensor_config(paths.resolve("sensors", "paper"));
+    for (const auto& [scenario, names] : summary.at("platforms").items()) {
+      for (const auto& name : names) {
+        const std::string n = name.get<std::string>();
+        if (!r.platforms.count(n)) r.platforms[n] = sim::load_platform(paths.platform(n));
+      }
+    }
+    return r;
+  }
+  const std::string origin = summary_path + " (rendering.";
+  r.sensors = sensors::parse_sensor_config(
+      ConfigNode::parse(recorded->at("sensor_config").get<std::string>(), origin + "sensor_config)"));
+  for (const auto& [name, yaml] : recorded->at("platforms").items()) {
+    r.platforms[name] = sim::parse_platform(ConfigNode::parse(yaml.get<std::string>(), origin + "platforms." + name + ")"));
+  }
+  return r;
+}
+
+/// The episodes of one evaluated set (the test seeds, or random/) from its episodes.csv.
+std::vector<EpisodeEntry> episodes_of(const std::string& folder, const std::string& set) {
+  const std::string path = folder + "/episodes.csv";
+  const std::vector<std::vector<std::string>> table = read_csv_table(path);
+  const std::vector<std::string>& header = table.front();
+  const auto column = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw Error(path + ": has no column '" + std::string(name) + "'");
+    return std::size_t(it - header.begin());
+  };
+  const std::size_t policy = column("policy"), scenario = column("scenario"), seed = column("seed"),
+                    outcome = column("outcome"), collisions = column("collisions"), steps = column("steps"),
+                    min_dist = column("min_dist_m"), travel = column("travel_time_s");
+  std::vector<EpisodeEntry> entries;
+  for (std::size_t row = 1; row < table.size(); ++row) {
+    const std::vector<std::string>& f = table[row];
+    const auto number = [&](std::size_t c) {
+      char* end = nullptr;
+      const double v = std::strtod(f[c].c_str(), &end);
+      if (f[c].empty() || *end != '\0' || !std::isfinite(v)) {
+        throw Error(path + ": line " + std::to_string(row + 1) + ": " + header[c] + " '" + f[c] +
+                    "' is not a finite number");
+      }
+      return v;
+    };
+    EpisodeEntry e;
+    e.set = set;
+    e.policy = f[policy];
+    e.scenario = f[scenario];
+    e.seed = f[seed];
+    e.outcome = f[outcome];
+    e.collisions = int(number(collisions));
+    e.steps = int(number(steps));
+    e.min_dist_m = number(min_dist);
+    e.travel_time_s = f[travel].empty() ? -1.0 : number(travel);
+    e.id = set + "/" + e.policy + "/" + e.scenario + "/" + e.seed;
+    entries.push_back(std::move(e));
+  }
+  return entries;
+}
+
+ordered_json camera_json(const sensors::CameraConfig& c) {
+  return {{"width_px", c.width_px}, {"height_px", c.height_px}, {"hfov_deg", c.hfov_deg}, {"far_m", c.far_m}};
+}
+
+/// Closest robot-pedestrian centre distance in a frame, or null without pedestrians.
+ordered_json nearest_person_m(const std::vector<sim::AgentState>& agents) {
+  double d = INFINITY;
+  for (std::size_t i = 1; i < agents.size(); ++i) d = std::min(d, (agents[i].position - agents[0].position).norm());
+  return std::isfinite(d) ? ordered_json(d) : ordered_json(nullptr);
+}
+
+/// Keeps the trajectories of the episodes looked at last, parsed.
+class TrajectoryCache {
+ public:
+  std::shared_ptr<const sim::Trajectory> get(const std::string& path) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = recent_.begin(); it != recent_.end(); ++it) {
+      if (it->first != path) continue;
+      recent_.splice(recent_.begin(), recent_, it);
+      return it->second;
+    }
+    auto t = std::make_shared<const sim::Trajectory>(eval::read_trajectory(path));
+    recent_.emplace_front(path, t);
+    if (recent_.size() > kKept) recent_.pop_back();
+    return t;
+  }
+
+ private:
+  static constexpr std::size_t kKept = 32;
+  std::mutex mutex_;
+  std::list<std::pair<std::string, std::shared_ptr<const sim::Trajectory>>> recent_;
+};
+
+}  // namespace
+
+struct EvaluatedRun::Impl {
+  std::string dir;
+  Rendering rendering;
+  std::vector<EpisodeEntry> episodes;
+  std::map<std::string, std::size_t> by_id;
+  std::vector<std::string> policies, scenarios;
+  mutable TrajectoryCache trajectories;
+  // one camera and scene, for one frame at a time
+  mutable std::mutex camera_mutex;
+  mutable std::optional<sensors::DepthCamera> camera;
+  mutable sensors::Scene scene;
+  mutable std::vector<float> depth;
+  mutable std::vector<std::uint8_t> rgb;
+
+  std::string set_folder(const std::string& set) const { return set == "test" ? dir : dir + "/" + set; }
+  std::string trajectory_path(const EpisodeEntry& e) const {
+    return set_folder(e.set) + "/trajectories/" + e.policy + "/" + e.scenario + "_" + e.seed + ".json";
+  }
+  std::shared_ptr<const sim::Trajectory> trajectory(const EpisodeEntry& e) const {
+    return trajectories.get(trajectory_path(e));
+  }
+};
+
+EvaluatedRun::EvaluatedRun(const std::string& dir, const std::string& configs_dir) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.dir = evaluation_folder(dir);
+  const std::string summary_path = m.dir + "/summary.json";
+  const nlohmann::json summary = read_json_file(summary_path, "evaluation summary");
+  try {
+    m.rendering = rendering_of(summary, summary_path, configs_dir);
+    for (const auto& p : summary.at("policies")) m.policies.push_back(p.get<std::string>());
+    for (const auto& s : summary.at("scenarios")) m.scenarios.push_back(s.get<std::string>());
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(summary_path + ": not an evaluation summary socnav view can read (" + e.what() + ")");
+  }
+  m.episodes = episodes_of(m.dir, "test");
+  if (fs::is_regular_file(m.dir + "/random/episodes.csv")) {
+    std::vector<EpisodeEntry> random = episodes_of(m.dir + "/random", "random");
+    m.episodes.insert(m.episodes.end(), random.begin(), random.end());
+  }
+  for (std::size_t i = 0; i < m.episodes.size(); ++i) m.by_id[m.episodes[i].id] = i;
+  m.camera.emplace(m.rendering.sensors.camera);
+}
+
+EvaluatedRun::~EvaluatedRun() = default;
+EvaluatedRun::EvaluatedRun(EvaluatedRun&&) noexcept = default;
+
+const std::string& EvaluatedRun::dir() const { return impl_->dir; }
+const std::vector<EpisodeEntry>& EvaluatedRun::episodes() const { return impl_->episodes; }
+int EvaluatedRun::width_px() const { return impl_->rendering.sensors.camera.width_px; }
+int EvaluatedRun::height_px() const { return impl_->rendering.sensors.camera.height_px; }
+
+const EpisodeEntry& EvaluatedRun::episode(const std::string& id) const {
+  const auto it = impl_->by_id.find(id);
+  if (it == impl_->by_id.end()) throw NotFound("no episode '" + id + "' in " + impl_->dir);
+  return impl_->episodes[it->second];
+}
+
+const EpisodeEntry& EvaluatedRun::find(const std::string& name) const {
+  if (std::count(name.begin(), name.end(), '/') == 3) return episode(name);
+  for (const char* set : {"test", "random"}) {
+    const auto it = impl_->by_id.find(std::string(set) + "/" + name);
+    if (it != impl_->by_id.end()) return impl_->episodes[it->second];
+  }
+  throw NotFound("no episode '" + name + "' (POLICY/SCENARIO/SEED) in " + impl_->dir);
+}
+
+std::string EvaluatedRun::episodes_json() const {
+  const Impl& m = *impl_;
+  ordered_json list = ordered_json::array();
+  for (const EpisodeEntry& e : m.episodes) {
+    list.push_back({{"id", e.id},
+                    {"set", e.set},
+                    {"policy", e.policy},
+                    {"scenario", e.scenario},
+                    {"seed", e.seed},
+                    {"outcome", e.outcome},
+                    {"collisions", e.collisions},
+                    {"steps", e.steps},
+                    {"min_dist_m", e.min_dist_m},
+                    {"travel_time_s", e.travel_time_s < 0 ? ordered_json(nullptr) : ordered_json(e.travel_time_s)}});
+  }
+  std::vector<std::string> outcomes;
+  for (const EpisodeEntry& e : m.episodes) {
+    if (std::find(outcomes.begin(), outcomes.end(), e.outcome) == outcomes.end()) outcomes.push_back(e.outcome);
+  }
+  const ordered_json j = {{"run", m.dir},
+                          {"camera", camera_json(m.rendering.sensors.camera)},
+                          {"policies", m.policies},
+                          {"scenarios", m.scenarios},
+                          {"outcomes", outcomes},
+                          {"episodes", std::move(list)}};
+  return j.dump();
+}
+
+std::string EvaluatedRun::episode_json(const std::string& id) const {
+  const EpisodeEntry& e = episode(id);
+  const std::shared_ptr<const sim::Trajectory> t = impl_->trajectory(e);
+  ordered_json j = ordered_json::parse(eval::trajectory_to_json(*t));
+  ordered_json steps = std::move(j["steps"]);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    ordered_json& step = steps[k];
+    if (!step.contains("action")) {
+      step["action"] = nullptr;
+      step["expert_action"] = nullptr;
+    }
+    step["nearest_m"] = nearest_person_m(t->frames[k]);
+    step["speed_mps"] = t->frames[k].front().velocity.norm();
+  }
+  ordered_json out = {{"id", e.id},
+                      {"set", e.set},
+                      {"policy", e.policy},
+                      {"scenario", e.scenario},
+                      {"seed", e.seed},
+                      {"dt_s", t->dt_s},
+                      {"platform", t->platform},
+                      {"camera", camera_json(impl_->rendering.sensors.camera)},
+                      {"agents", std::move(j["agents"])},
+                      {"walls", std::move(j["walls"])},
+                      {"steps", std::move(steps)},
+                      {"outcome", std::move(j["outcome"])}};
+  out["outcome"]["result"] = e.outcome;
+  return out.dump();
+}
+
+std::string EvaluatedRun::frame(const std::string& id, int step, FrameKind kind) const {
+  const Impl& m = *impl_;
+  const EpisodeEntry& e = episode(id);
+  const std::shared_ptr<const sim::Trajectory> t = m.trajectory(e);
+  if (step < 0 || std::size_t(step) >= t->frames.size()) {
+    throw NotFound("step " + std::to_string(step) + " is outside episode '" + id + "' (steps 0 to " +
+                   std::to_string(t->frames.size() - 1) + ")");
+  }
+  const auto platform = m.rendering.platforms.find(t->platform);
+  if (platform == m.rendering.platforms.end()) {
+    throw Error(m.trajectory_path(e) + ": platform '" + t->platform + "' is not one the evaluation recorded");
+  }
+  // what ObservationBuilder::update and observe do in the rollout, from the recorded state
+  sim::WorldSpec spec;
+  spec.scenario.walls = t->walls;
+  spec.platform = platform->second;
+  sim::WorldState state;
+  state.t_s = t->t_s[std::size_t(step)];
+  state.agents = t->frames[std::size_t(step)];
+  const std::lock_guard<std::mutex> lock(m.camera_mutex);
+  sensors::build_scene(spec, state, m.rendering.sensors.style, m.scene);
+  const sensors::CameraPose pose = sensors::mounted_pose(state.agents.front(), spec.platform.camera);
+  if (kind == FrameKind::Depth) {
+    m.camera->render(m.scene, pose, m.depth);
+    std::string bytes(m.depth.size() * sizeof(float), '\0');
+    std::memcpy(bytes.data(), m.depth.data(), bytes.size());
+    return bytes;
+  }
+  m.camera->render(m.scene, pose, m.depth, &m.rgb);
+  return std::string(m.rgb.begin(), m.rgb.end());
+}
+
+}  // namespace socnav::view
