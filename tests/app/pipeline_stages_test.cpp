@@ -244,7 +244,8 @@ TEST_F(PipelineStages, ACtrlCNamesTheCommandThatContinuesThePipeline) {
   ASSERT_GT(pid, 0);
   ASSERT_TRUE(fs::exists(fs::path(out) / "gail" / "last.pt")) << socnav::read_file(path("stopped.log"));
   kill(pid, SIGINT);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  // it stops after the iteration under way: seconds here, a minute under the sanitizers
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(10);
   while (kill(pid, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

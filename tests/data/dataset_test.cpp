@@ -309,9 +309,10 @@ TEST_F(DatasetTest, ReaderRejectsValuesNoCollectionWrites) {
     cases[c].first(samples[57]);
     const std::string path = file("bad_" + std::to_string(c) + ".h5");
     DatasetWriter w(path, kShape, provenance());
-    for (const Sample& s : samples) {
-      w.append(s);
-      if (s.step + 1 == kEpisodeLengths[std::size_t(s.episode)]) w.end_episode();
+    // episodes end where the unchanged pairs' do (pair 57's episode may be the bad value)
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      w.append(samples[i]);
+      if (samples_[i].step + 1 == kEpisodeLengths[std::size_t(samples_[i].episode)]) w.end_episode();
     }
     w.finish({});
     EXPECT_ERROR(open_reader(path), path + ": " + cases[c].second);
