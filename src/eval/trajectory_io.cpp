@@ -93,9 +93,11 @@ class TrajectoryParser {
  public:
   explicit TrajectoryParser(const std::string& path) : path_(path) {}
 
+  /// `where` is a path into the file ("steps[3].states[1]"), empty for its top level.
   [[noreturn]] void fail(const std::string& where, const std::string& what) const {
-    throw Error(path_ + ": " + where + ": " + what);
+    throw Error(path_ + ": " + (where.empty() ? "" : where + ": ") + what);
   }
+  static std::string at(const std::string& where, const char* key) { return where.empty() ? key : where + "." + key; }
 
   const nlohmann::json& member(const nlohmann::json& object, const char* key, const std::string& where) const {
     if (!object.is_object()) fail(where, "is not an object");
@@ -105,15 +107,23 @@ class TrajectoryParser {
   }
   double number(const nlohmann::json& object, const char* key, const std::string& where) const {
     const nlohmann::json& v = member(object, key, where);
-    if (!v.is_number() || !std::isfinite(v.get<double>())) fail(where + "." + key, "is not a finite number");
+    if (!v.is_number() || !std::isfinite(v.get<double>())) fail(at(where, key), "is not a finite number");
     return v.get<double>();
+  }
+  /// A whole number in [lo, hi] (an id, an index, a count: no int is made from 1e300).
+  int whole(const nlohmann::json& object, const char* key, const std::string& where, int lo, int hi) const {
+    const double v = number(object, key, where);
+    if (v != std::floor(v) || v < lo || v > hi) {
+      fail(at(where, key), "is not a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return int(v);
   }
   const nlohmann::json& list(const nlohmann::json& object, const char* key, const std::string& where,
                              std::size_t max_items) const {
     const nlohmann::json& v = member(object, key, where);
-    if (!v.is_array()) fail(where + "." + key, "is not a list");
+    if (!v.is_array()) fail(at(where, key), "is not a list");
     if (v.size() > max_items) {
-      fail(where + "." + key, "has " + std::to_string(v.size()) + " items, more than " + std::to_string(max_items));
+      fail(at(where, key), "has " + std::to_string(v.size()) + " items, more than " + std::to_string(max_items));
     }
     return v;
   }
@@ -121,13 +131,13 @@ class TrajectoryParser {
     const nlohmann::json& v = list(object, key, where, 2);
     if (v.size() != 2 || !v[0].is_number() || !v[1].is_number() || !std::isfinite(v[0].get<double>()) ||
         !std::isfinite(v[1].get<double>())) {
-      fail(where + "." + key, "is not two finite numbers");
+      fail(at(where, key), "is not two finite numbers");
     }
     return {v[0].get<double>(), v[1].get<double>()};
   }
   std::string text(const nlohmann::json& object, const char* key, const std::string& where) const {
     const nlohmann::json& v = member(object, key, where);
-    if (!v.is_string()) fail(where + "." + key, "is not a string");
+    if (!v.is_string()) fail(at(where, key), "is not a string");
     return v.get<std::string>();
   }
 
@@ -153,20 +163,20 @@ sim::EpisodeOutcome episode_outcome(const TrajectoryParser& p, const std::string
 
 std::vector<sim::AgentState> agents_of(const TrajectoryParser& p, const nlohmann::json& j) {
   std::vector<sim::AgentState> agents;
-  const nlohmann::json& list = p.list(j, "agents", "the file", kMaxAgents);
+  const nlohmann::json& list = p.list(j, "agents", "", kMaxAgents);
   if (list.empty() || !list[0].is_object() || p.text(list[0], "kind", "agents[0]") != "robot") {
     p.fail("agents", "does not start with the robot");
   }
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string where = "agents[" + std::to_string(i) + "]";
     sim::AgentState a;
-    a.id = int(p.number(list[i], "id", where));
+    a.id = p.whole(list[i], "id", where, 0, int(kMaxAgents));
     if (a.id != int(i)) p.fail(where + ".id", "is " + std::to_string(a.id) + ", not its index");
     a.kind = agent_kind(p, p.text(list[i], "kind", where), where);
     a.radius_m = p.number(list[i], "radius_m", where);
     a.preferred_speed_mps = p.number(list[i], "preferred_speed_mps", where);
     const nlohmann::json& group = p.member(list[i], "group", where);
-    a.group = group.is_null() ? -1 : int(p.number(list[i], "group", where));
+    a.group = group.is_null() ? -1 : p.whole(list[i], "group", where, 0, int(kMaxAgents));
     agents.push_back(a);
   }
   return agents;
@@ -196,18 +206,19 @@ void read_states(const TrajectoryParser& p, const nlohmann::json& step, const st
 sim::Trajectory trajectory_from_json(const std::string& text, const std::string& path) {
   const nlohmann::json j = parse_json(text, path, "trajectory file");
   const TrajectoryParser p(path);
-  if (!j.is_object() || j.value("format", "") != "socnav-trajectory") p.fail("the file", "is not a trajectory file");
-  const double version = p.number(j, "version", "the file");
+  const auto format = j.is_object() ? j.find("format") : j.end();
+  if (!j.is_object() || format == j.end() || *format != "socnav-trajectory") p.fail("", "is not a trajectory file (format socnav-trajectory)");
+  const double version = p.number(j, "version", "");
   if (version != 1 && version != 2) p.fail("version", "is " + exact_number(version) + "; this socnav reads 1 and 2");
   sim::Trajectory t;
-  t.scenario = p.text(j, "scenario", "the file");
-  const nlohmann::json& seed = p.member(j, "seed", "the file");
+  t.scenario = p.text(j, "scenario", "");
+  const nlohmann::json& seed = p.member(j, "seed", "");
   if (!seed.is_number_unsigned()) p.fail("seed", "is not a whole number >= 0");
   t.seed = seed.get<std::uint64_t>();
-  t.dt_s = p.number(j, "dt_s", "the file");
+  t.dt_s = p.number(j, "dt_s", "");
   if (!(t.dt_s > 0)) p.fail("dt_s", "is not positive");
-  t.platform = p.text(j, "platform", "the file");
-  for (const nlohmann::json& w : p.list(j, "walls", "the file", 100000)) {
+  t.platform = p.text(j, "platform", "");
+  for (const nlohmann::json& w : p.list(j, "walls", "", 100000)) {
     if (!w.is_array() || w.size() != 4 || !std::all_of(w.begin(), w.end(), [](const nlohmann::json& v) {
           return v.is_number() && std::isfinite(v.get<double>());
         })) {
@@ -216,7 +227,7 @@ sim::Trajectory trajectory_from_json(const std::string& text, const std::string&
     t.walls.push_back({{w[0].get<double>(), w[1].get<double>()}, {w[2].get<double>(), w[3].get<double>()}});
   }
   std::vector<sim::AgentState> frame = agents_of(p, j);
-  const nlohmann::json& steps = p.list(j, "steps", "the file", kMaxSteps + 1);
+  const nlohmann::json& steps = p.list(j, "steps", "", kMaxSteps + 1);
   if (steps.empty()) p.fail("steps", "is empty");
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const std::string where = "steps[" + std::to_string(k) + "]";
@@ -233,9 +244,9 @@ sim::Trajectory trajectory_from_json(const std::string& text, const std::string&
     p.fail("steps", "has actions in " + std::to_string(t.actions.size()) + " of its " +
                         std::to_string(t.frames.size() - 1) + " steps");
   }
-  const nlohmann::json& outcome = p.member(j, "outcome", "the file");
+  const nlohmann::json& outcome = p.member(j, "outcome", "");
   t.summary.outcome = episode_outcome(p, p.text(outcome, "result", "outcome"));
-  t.summary.collisions = int(p.number(outcome, "collisions", "outcome"));
+  t.summary.collisions = p.whole(outcome, "collisions", "outcome", 0, int(kMaxSteps));
   t.summary.travel_time_s = p.number(outcome, "travel_time_s", "outcome");
   t.summary.min_dist_m = p.number(outcome, "min_dist_m", "outcome");
   t.summary.steps = int(t.frames.size()) - 1;

@@ -1,6 +1,5 @@
 # socnav view: the replay viewer (an evaluation's episodes, their camera frames rendered
 # again, served over HTTP by cpp-httplib or exported as one page).
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 set(view_assets ${CMAKE_CURRENT_SOURCE_DIR}/assets/index.html ${CMAKE_CURRENT_SOURCE_DIR}/assets/viewer.js
                 ${CMAKE_CURRENT_SOURCE_DIR}/assets/viewer.css)
 # the script takes the list joined by '|': a custom command's arguments split at ';'

@@ -1,0 +1,313 @@
+// `socnav view` against a real evaluation: the frame it serves is the depth the rollout's
+// policy saw, bit for bit; every route answers over loopback; bad requests get a 4xx and
+// a message, never a crash; only loopback is bound unless told otherwise; an exported page
+// holds every frame and needs no network; broken trajectory files are one-line errors.
+
+#include <gtest/gtest.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "error_of.h"
+#include "socnav/core/io.h"
+#include "socnav/eval/trajectory_io.h"
+#include "socnav/rollout/engine.h"
+#include "socnav/sim/config.h"
+#include "socnav/view/server.h"
+// last: it brings <resolv.h>, whose _res macro breaks Eigen's headers
+#include <httplib.h>
+
+namespace socnav::view {
+namespace {
+
+namespace fs = std::filesystem;
+using socnav::testing::error_of;
+
+const sim::ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
+
+/// An evaluation of an untrained generator (it sees the depth), `straight` (it collides)
+/// and the expert on passing: ten test seeds and two randomized ones each.
+class View : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = (fs::temp_directory_path() / ("socnav_view_" + std::to_string(getpid()))).string();
+    fs::remove_all(dir_);
+    const std::string command = std::string(SOCNAV_BINARY) +
+                                " evaluate --policy untrained --policy straight --policy expert --scenario passing "
+                                "--seeds 2 --threads 2 --out " +
+                                dir_ + "/eval > " + dir_ + ".log 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir_ + ".log");
+    run_ = new EvaluatedRun(dir_, SOCNAV_CONFIGS_DIR);
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    fs::remove_all(dir_);
+    fs::remove(dir_ + ".log");
+  }
+  static std::string dir_;
+  static EvaluatedRun* run_;
+};
+
+std::string View::dir_;
+EvaluatedRun* View::run_ = nullptr;
+
+/// The server on a free loopback port for the test's lifetime.
+class RunningServer {
+ public:
+  explicit RunningServer(const EvaluatedRun& run, const std::string& host = "127.0.0.1") {
+    thread_ = std::thread([&, host] {
+      serve(run, {host, 0}, [&](int port) { port_ = port; }, [&] { return stop_.load(); });
+    });
+    while (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ~RunningServer() {
+    stop_ = true;
+    thread_.join();
+  }
+  int port() const { return port_; }
+  httplib::Result get(const std::string& path) const {
+    httplib::Client client("127.0.0.1", port_);
+    return client.Get(path.c_str());
+  }
+
+ private:
+  std::atomic<int> port_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+TEST_F(View, ListsEveryEpisodeOfBothSeedSetsWithTheEvaluationsOutcomes) {
+  // 3 policies x (10 test + 2 randomized seeds)
+  EXPECT_EQ(run_->episodes().size(), 36u);
+  const EpisodeEntry& collided = run_->find("straight/passing/1004");
+  EXPECT_EQ(collided.id, "test/straight/passing/1004");
+  EXPECT_EQ(collided.outcome, "collision_pedestrian");
+  EXPECT_LT(collided.travel_time_s, 0);
+  EXPECT_EQ(run_->find("expert/passing/1004").outcome, "reached_goal");
+  std::size_t randomized = 0;
+  for (const EpisodeEntry& e : run_->episodes()) randomized += e.set == "random";
+  EXPECT_EQ(randomized, 6u);
+  EXPECT_EQ(error_of([&] { run_->find("bc/passing/1004"); }), "no episode 'bc/passing/1004' (POLICY/SCENARIO/SEED) in " +
+                                                                 dir_ + "/eval");
+}
+
+// the frame is rendered again from the recorded poses: it must be what the policy saw
+TEST_F(View, TheServedFrameIsTheDepthTheRolloutSawBitForBit) {
+  const sensors::SensorConfig sensors = sensors::load_sensor_config(kPaths.resolve("sensors", "paper"));
+  const std::unique_ptr<rollout::Policy> policy = rollout::make_policy("untrained");
+  rollout::RolloutOptions options;
+  options.keep_steps = true;
+  options.record_actions = true;
+  const std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(
+      {sim::load_world_spec(kPaths, "passing")}, sensors, *policy, {{0, 1003}, {0, 1007}}, options);
+  for (const rollout::EpisodeResult& r : results) {
+    const std::string id = "test/untrained/passing/" + std::to_string(r.request.seed);
+    ASSERT_EQ(run_->episode(id).steps, int(r.steps.size()));
+    for (std::size_t k = 0; k < r.steps.size(); ++k) {
+      const std::vector<float>& seen = r.steps[k].observation.depth;
+      const std::string served = run_->frame(id, int(k), FrameKind::Depth);
+      ASSERT_EQ(served.size(), seen.size() * sizeof(float));
+      ASSERT_EQ(std::memcmp(served.data(), seen.data(), served.size()), 0) << id << " step " << k;
+    }
+    // the recorded actions are the policy's decisions
+    const nlohmann::json episode = nlohmann::json::parse(run_->episode_json(id));
+    for (std::size_t k = 0; k < r.steps.size(); ++k) {
+      EXPECT_EQ(episode["steps"][k]["action"][0].get<double>(), double(r.steps[k].decision.action[0]));
+      EXPECT_EQ(episode["steps"][k]["action"][1].get<double>(), double(r.steps[k].decision.action[1]));
+    }
+    EXPECT_TRUE(episode["steps"].back()["action"].is_null());
+  }
+}
+
+// the expert's label beside the action: for the expert itself they are the same command
+TEST_F(View, TheExpertsLabelIsWhatTheExpertDoesInTheSameState) {
+  const nlohmann::json episode = nlohmann::json::parse(run_->episode_json("test/expert/passing/1002"));
+  const nlohmann::json& steps = episode.at("steps");
+  ASSERT_GT(steps.size(), 10u);
+  for (std::size_t k = 0; k + 1 < steps.size(); ++k) {
+    EXPECT_NEAR(steps[k]["action"][0].get<double>(), steps[k]["expert_action"][0].get<double>(), 1e-6) << k;
+    EXPECT_NEAR(steps[k]["action"][1].get<double>(), steps[k]["expert_action"][1].get<double>(), 1e-6) << k;
+  }
+  // the nearest person and the speed from the recorded states
+  const nlohmann::json& s = steps[5]["states"];
+  const double dx = s[1]["x"].get<double>() - s[0]["x"].get<double>(), dy = s[1]["y"].get<double>() - s[0]["y"].get<double>();
+  EXPECT_DOUBLE_EQ(steps[5]["nearest_m"].get<double>(), std::hypot(dx, dy));
+  EXPECT_DOUBLE_EQ(steps[5]["speed_mps"].get<double>(), std::hypot(s[0]["vx"].get<double>(), s[0]["vy"].get<double>()));
+}
+
+TEST_F(View, EveryRouteAnswersOverLoopback) {
+  const RunningServer server(*run_);
+  for (const char* page : {"/", "/viewer.js", "/viewer.css"}) {
+    const httplib::Result r = server.get(page);
+    ASSERT_TRUE(r) << page;
+    EXPECT_EQ(r->status, 200) << page;
+    EXPECT_GT(r->body.size(), 500u) << page;
+  }
+  const httplib::Result list = server.get("/api/episodes");
+  ASSERT_TRUE(list && list->status == 200);
+  const nlohmann::json episodes = nlohmann::json::parse(list->body);
+  EXPECT_EQ(episodes.at("episodes").size(), 36u);
+  EXPECT_EQ(episodes.at("camera").at("width_px"), 80);
+  // a randomized seed beyond 2^53 stays exact: it is text
+  for (const nlohmann::json& e : episodes.at("episodes")) EXPECT_TRUE(e.at("seed").is_string());
+
+  const std::string id = "test/straight/passing/1004";
+  const httplib::Result episode = server.get("/api/episode?id=" + id);
+  ASSERT_TRUE(episode && episode->status == 200);
+  const nlohmann::json e = nlohmann::json::parse(episode->body);
+  EXPECT_EQ(e.at("steps").size(), std::size_t(run_->episode(id).steps) + 1);
+  EXPECT_EQ(e.at("outcome").at("result"), "collision_pedestrian");
+  for (const auto& [kind, bytes, name] : {std::tuple{FrameKind::Depth, 4, "depth"}, std::tuple{FrameKind::Rgb, 3, "rgb"}}) {
+    const httplib::Result frame = server.get("/api/frame?id=" + id + "&step=7&kind=" + name);
+    ASSERT_TRUE(frame && frame->status == 200) << name;
+    EXPECT_EQ(frame->body.size(), std::size_t(80 * 50 * bytes)) << name;
+    EXPECT_EQ(frame->body, run_->frame(id, 7, kind)) << name;
+  }
+}
+
+TEST_F(View, BadRequestsGetAFourHundredAndAMessageAndTheServerGoesOn) {
+  const RunningServer server(*run_);
+  const std::string frame = "/api/frame?id=test/straight/passing/1004";
+  const std::vector<std::tuple<std::string, int, std::string>> cases{
+      {"/api/episode?id=test/bc/passing/1004", 404, "no episode 'test/bc/passing/1004'"},
+      {"/api/episode", 400, "missing parameter 'id'"},
+      {frame + "&step=41&kind=depth", 404, "step 41 is outside episode 'test/straight/passing/1004' (steps 0 to 40)"},
+      {frame + "&step=-1&kind=depth", 400, "step '-1' is not a whole number"},
+      {frame + "&step=1e3&kind=depth", 400, "step '1e3' is not a whole number"},
+      {frame + "&step=99999999999999999999&kind=depth", 400, "is not a whole number of at most 9 digits"},
+      {frame + "&step=3&kind=ir", 400, "kind 'ir' is neither depth nor rgb"},
+      {frame + "&kind=depth", 400, "missing parameter 'step'"},
+      {"/api/frame?id=%ZZ%00&step=1&kind=depth", 404, "no episode"},
+      {"/../../etc/passwd", 404, "no such page"},
+      {"/api/../../../etc/passwd", 404, "no such page"},
+      {"/api/episode?id=" + std::string(20000, 'a'), 414, "request refused (HTTP 414)"},
+  };
+  for (const auto& [path, status, message] : cases) {
+    const httplib::Result r = server.get(path);
+    ASSERT_TRUE(r) << path.substr(0, 80) << ": no answer";
+    EXPECT_EQ(r->status, status) << path.substr(0, 80) << "\n" << r->body;
+    EXPECT_NE(r->body.find(message), std::string::npos) << path.substr(0, 80) << "\n" << r->body;
+    EXPECT_EQ(r->body.find("root:"), std::string::npos) << "a file outside the run was served";
+  }
+  const httplib::Result after = server.get("/api/episodes");
+  ASSERT_TRUE(after);
+  EXPECT_EQ(after->status, 200);
+}
+
+/// An IPv4 address of this machine other than loopback, or "" when it has none.
+std::string non_loopback_address() {
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return "";
+  std::string found;
+  for (ifaddrs* a = list; a && found.empty(); a = a->ifa_next) {
+    if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET) continue;
+    const auto* in = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+    if ((ntohl(in->sin_addr.s_addr) >> 24) == 127) continue;
+    char text[INET_ADDRSTRLEN];
+    inet_ntop(AF_INET, &in->sin_addr, text, sizeof text);
+    found = text;
+  }
+  freeifaddrs(list);
+  return found;
+}
+
+TEST_F(View, OnlyLoopbackIsBoundUnlessTheHostIsGiven) {
+  EXPECT_EQ(ServeOptions{}.host, "127.0.0.1");
+  const std::string other = non_loopback_address();
+  if (other.empty()) GTEST_SKIP() << "this machine has no address but loopback to try";
+  const RunningServer loopback(*run_);
+  httplib::Client outside(other, loopback.port());
+  outside.set_connection_timeout(2);
+  EXPECT_FALSE(outside.Get("/api/episodes")) << "reachable on " << other;
+  const RunningServer everywhere(*run_, "0.0.0.0");
+  httplib::Client reached(other, everywhere.port());
+  const httplib::Result r = reached.Get("/api/episodes");
+  ASSERT_TRUE(r) << other;
+  EXPECT_EQ(r->status, 200);
+}
+
+TEST_F(View, AnExportedPageHoldsEveryFrameOfItsEpisodesAndNeedsNoNetwork) {
+  const std::string page = export_page(*run_, {"straight/passing/1004", "expert/passing/1004"});
+  const std::string marker = "window.SOCNAV_DATA = ";
+  const std::size_t at = page.find(marker);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = page.find(";</script>", at);
+  const nlohmann::json data = nlohmann::json::parse(page.substr(at + marker.size(), end - at - marker.size()));
+  EXPECT_EQ(data.at("episodes").at("episodes").size(), 2u);
+  const nlohmann::json& frames = data.at("frames").at("test/straight/passing/1004");
+  EXPECT_EQ(frames.at("depth").size(), 41u);
+  EXPECT_EQ(frames.at("rgb").size(), 41u);
+  // 80 x 50 float32 in base64
+  EXPECT_EQ(frames.at("depth")[0].get<std::string>().size(), std::size_t((80 * 50 * 4 + 2) / 3 * 4));
+  EXPECT_EQ(page.find("src=\"viewer.js\""), std::string::npos) << "the script is not inline";
+  EXPECT_EQ(page.find("href=\"viewer.css\""), std::string::npos) << "the styles are not inline";
+  for (const char* remote : {"http://", "https://", "//cdn"}) EXPECT_EQ(page.find(remote), std::string::npos) << remote;
+  EXPECT_EQ(error_of([&] { export_page(*run_, {"straight/passing/9999"}); }),
+            "no episode 'straight/passing/9999' (POLICY/SCENARIO/SEED) in " + dir_ + "/eval");
+}
+
+TEST(TrajectoryFile, WhatIsWrittenReadsBackExactly) {
+  sim::Trajectory t;
+  t.scenario = "passing";
+  t.seed = 18446744073709551615ull;
+  t.dt_s = 0.1;
+  t.platform = "sim_agent";
+  t.walls = {{{-1.0, 2.0}, {3.0, 2.0}}};
+  sim::AgentState robot, walker;
+  robot.kind = sim::AgentKind::Robot;
+  walker.id = 1;
+  walker.group = 0;
+  walker.position = {0.1 + 0.2, 1.0 / 3.0};
+  t.frames = {{robot, walker}, {robot, walker}};
+  t.t_s = {0.0, 0.1};
+  t.actions = {{0.5, -1.0 / 7.0}};
+  t.expert_actions = {{0.25, 0.125}};
+  t.summary.outcome = sim::EpisodeOutcome::Timeout;
+  const sim::Trajectory back = eval::trajectory_from_json(eval::trajectory_to_json(t), "t.json");
+  EXPECT_EQ(back.seed, t.seed);
+  EXPECT_EQ(back.frames[1][1].position, walker.position);
+  EXPECT_EQ(back.frames[1][1].group, 0);
+  EXPECT_EQ(back.actions, t.actions);
+  EXPECT_EQ(back.expert_actions, t.expert_actions);
+  EXPECT_EQ(back.summary.outcome, sim::EpisodeOutcome::Timeout);
+  EXPECT_EQ(eval::trajectory_to_json(back), eval::trajectory_to_json(t));
+}
+
+TEST(TrajectoryFile, BrokenFilesAreOneLineErrorsNamingTheFileAndThePlace) {
+  const std::string good =
+      R"({"format":"socnav-trajectory","version":2,"scenario":"s","seed":1,"dt_s":0.1,"platform":"p",)"
+      R"("agents":[{"id":0,"kind":"robot","radius_m":0.25,"preferred_speed_mps":1.2,"group":null}],"walls":[],)"
+      R"("steps":[{"t_s":0,"states":[{"id":0,"x":0,"y":0,"vx":0,"vy":0,"heading":0,"goal_x":1,"goal_y":0}]}],)"
+      R"("outcome":{"result":"timeout","reached_goal":false,"collisions":0,"travel_time_s":0,"min_dist_m":1}})";
+  EXPECT_NO_THROW(eval::trajectory_from_json(good, "f.json"));
+  const auto broken = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return error_of([&] { eval::trajectory_from_json(text, "f.json"); });
+  };
+  EXPECT_EQ(broken("\"version\":2", "\"version\":3"), "f.json: version: is 3; this socnav reads 1 and 2");
+  EXPECT_EQ(broken("socnav-trajectory", "socnav-evaluation-summary"), "f.json: is not a trajectory file (format socnav-trajectory)");
+  EXPECT_EQ(broken("\"x\":0", "\"x\":\"0\""), "f.json: steps[0].states[0].x: is not a finite number");
+  EXPECT_EQ(broken("\"x\":0", "\"x\":1e400"),
+            "f.json: not a readable trajectory file ([json.exception.out_of_range.406] number overflow parsing "
+            "'1e400')");
+  EXPECT_EQ(broken("\"states\":[{", "\"states\":[{\"id\":0},{"), "f.json: steps[0].states: has 2 agents, the file 1");
+  EXPECT_EQ(broken("\"kind\":\"robot\"", "\"kind\":\"pedestrian\""), "f.json: agents: does not start with the robot");
+  EXPECT_EQ(broken("\"seed\":1", "\"seed\":-1"), "f.json: seed: is not a whole number >= 0");
+  EXPECT_EQ(broken("\"walls\":[]", "\"walls\":{}"), "f.json: walls: is not a list");
+  EXPECT_EQ(broken("\"collisions\":0", "\"collisions\":1e300"), "f.json: outcome.collisions: is not a whole number in [0, 36000]");
+  EXPECT_EQ(broken("\"timeout\"", "\"lost\""), "f.json: outcome.result: 'lost' is not an outcome");
+  EXPECT_EQ(broken("\"t_s\":0,", "\"t_s\":0,\"action\":[1],"), "f.json: steps[0].action: is not two finite numbers");
+  const std::string message = error_of([&] { eval::trajectory_from_json(good.substr(0, 100), "f.json"); });
+  EXPECT_EQ(message.rfind("f.json: ", 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace socnav::view
