@@ -82,6 +82,10 @@ else()
   set_tests_properties(Python.SkippedWithoutPybind11 PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# under `make sanitize` the MPI tests look for memory errors but not leaks: OpenMPI leaves
+# about 120 kB at MPI_Finalize in components it has already unloaded (open-mpi/ompi#12584),
+# which LeakSanitizer cannot name and so no suppression can match
+set(SOCNAV_MPI_SANITIZER_ENV ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
 # across MPI ranks: 2 ranks on this machine (loopback), when CMake found OpenMPI and mpiexec
 if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE)
   add_executable(ranks_test mpi/ranks_test.cpp)
@@ -90,7 +94,8 @@ if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(ranks_test PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
   target_include_directories(ranks_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # as root (containers, CI) OpenMPI wants both of these; 2 ranks may exceed the cores
-  set(SOCNAV_MPI_TEST_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  set(SOCNAV_MPI_TEST_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+                          ${SOCNAV_MPI_SANITIZER_ENV})
   add_test(NAME Mpi.TwoRanksEqualOneProcess
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:ranks_test>)
   add_test(NAME Mpi.EvaluateOnTwoRanksWritesTheSameFiles
@@ -120,7 +125,8 @@ if(SOCNAV_MPI AND MPIEXEC_EXECUTABLE AND SOCNAV_H5PY_PYTHON)
            COMMAND ${SOCNAV_H5PY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/collect/mpi_collect_test.py $<TARGET_FILE:socnav>
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/collect/mpi_collect.yaml
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_collect_test)
-  set_tests_properties(Collect.MpiRanksWriteWhatOneProcessWrites PROPERTIES TIMEOUT ${SOCNAV_TEST_TIMEOUT_S})
+  set_tests_properties(Collect.MpiRanksWriteWhatOneProcessWrites PROPERTIES TIMEOUT ${SOCNAV_TEST_TIMEOUT_S}
+                       ENVIRONMENT "${SOCNAV_MPI_SANITIZER_ENV}")
 else()
   add_test(NAME Collect.MpiSkippedWithoutMpiOrH5py
            COMMAND sh -c "echo 'skipped: OpenMPI (libopenmpi-dev, openmpi-bin) or python3-h5py is not installed, or SOCNAV_BUILD_MPI is OFF'; exit 77")
