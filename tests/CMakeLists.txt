@@ -49,6 +49,8 @@ socnav_test(eval_test SOURCES eval/metrics_test.cpp eval/statistics_test.cpp eva
             LIBS socnav::eval nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 socnav_test(view_test SOURCES view/view_test.cpp
             LIBS socnav::view socnav::rollout socnav::eval socnav::sim nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
+target_compile_definitions(view_test PRIVATE SOCNAV_BROWSER_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/browser"
+                                             SOCNAV_SCREENSHOT_DIR="${CMAKE_CURRENT_BINARY_DIR}/view_screenshots")
 add_dependencies(view_test socnav socnav-learn)
 socnav_test(gail_test SOURCES gail/gail_test.cpp
             LIBS socnav::gail socnav::rollout socnav::collect socnav::learn socnav::data)

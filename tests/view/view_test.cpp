@@ -4,7 +4,11 @@
 // holds every frame and needs no network; broken trajectory files are one-line errors.
 
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <fcntl.h>
 #include <ifaddrs.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <netinet/in.h>
 #include <unistd.h>
 
@@ -250,6 +254,76 @@ TEST_F(View, AnExportedPageHoldsEveryFrameOfItsEpisodesAndNeedsNoNetwork) {
   for (const char* remote : {"http://", "https://", "//cdn"}) EXPECT_EQ(page.find(remote), std::string::npos) << remote;
   EXPECT_EQ(error_of([&] { export_page(*run_, {"straight/passing/9999"}); }),
             "no episode 'straight/passing/9999' (POLICY/SCENARIO/SEED) in " + dir_ + "/eval");
+}
+
+/// `command`'s output and exit code.
+std::pair<std::string, int> output_of(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  return {out, WEXITSTATUS(pclose(pipe))};
+}
+
+/// The "pixels sha256 ..." the browser test prints for the depth canvas at step 0.
+std::string depth_hash(const std::string& output) {
+  const std::size_t at = output.find("pixels sha256 ");
+  return at == std::string::npos ? "" : output.substr(at + 14, 64);
+}
+
+// the page as a person uses it, in headless Chromium: tests/browser/view_test.mjs picks a
+// collision from the table, plays it, seeks, compares, and fails on any console error;
+// then the exported page of that episode, from file:// with no server, shows the same
+// first depth frame
+TEST_F(View, InHeadlessChromiumACollisionPlaysSeeksAndItsExportShowsTheSameFirstFrame) {
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "chromium is not installed (scripts/bootstrap installs it)";
+  }
+  const std::string script = std::string(SOCNAV_BROWSER_TEST_DIR) + "/view_test.mjs";
+  ASSERT_TRUE(fs::exists(std::string(SOCNAV_BROWSER_TEST_DIR) + "/node_modules/playwright-core"))
+      << "playwright-core is not installed in tests/browser: scripts/bootstrap installs it (npm ci)";
+  const std::string shots = SOCNAV_SCREENSHOT_DIR;
+  fs::create_directories(shots);
+  const std::string log = dir_ + "/view.log";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, STDOUT_FILENO);
+    dup2(out, STDERR_FILENO);
+    execl(SOCNAV_BINARY, SOCNAV_BINARY, "view", (dir_ + "/eval").c_str(), "--port", "0", nullptr);
+    _exit(127);
+  }
+  std::string address;
+  for (int i = 0; i < 300 && address.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string printed = fs::exists(log) ? read_file(log) : "";
+    const std::size_t at = printed.find("http://127.0.0.1:");
+    if (at != std::string::npos && printed.find(' ', at) != std::string::npos) {
+      address = printed.substr(at, printed.find(' ', at) - at);
+    }
+  }
+  ASSERT_FALSE(address.empty()) << read_file(log);
+  const auto [served, served_code] = output_of("node " + script + " " + address + " " + shots);
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_EQ(served_code, 0) << served;
+  // the episode the test played, as the page's table named it
+  const std::size_t first = served.find("(first: ");
+  ASSERT_NE(first, std::string::npos) << served;
+  const std::string played = served.substr(first + 8, served.find(',', first) - first - 8);
+  EXPECT_EQ(run_->episode(played).outcome.rfind("collision", 0), 0u) << played;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "socnav view after Ctrl-C:\n" << read_file(log);
+  for (const char* shot : {"view_table.png", "view_player.png"}) EXPECT_TRUE(fs::exists(shots + "/" + shot)) << shot;
+
+  const std::string page = dir_ + "/collision.html";  // SET/POLICY/SCENARIO/SEED names it too
+  const auto [exported, export_code] = output_of(std::string(SOCNAV_BINARY) + " view " + dir_ +
+                                                 " --export " + page + " --episode " + played);
+  ASSERT_EQ(export_code, 0) << exported;
+  const auto [offline, offline_code] = output_of("node " + script + " --file " + page + " " + shots);
+  EXPECT_EQ(offline_code, 0) << offline;
+  EXPECT_EQ(depth_hash(offline), depth_hash(served)) << served << "\n" << offline;
+  EXPECT_EQ(depth_hash(served).size(), 64u) << served;
 }
 
 TEST(TrajectoryFile, WhatIsWrittenReadsBackExactly) {
