@@ -121,7 +121,7 @@ void VectorEnv::begin_episode(std::size_t i, std::optional<std::uint64_t> given_
   const sim::WorldSpec& spec = e.world.spec();
   e.trajectory =
       sim::Trajectory{spec.scenario.name, seed, spec.sim.control_dt_s, spec.platform.name, spec.scenario.walls, {s.t_s},
-                      {s.agents},         {}};
+                      {s.agents},         {},     {}, {}};
   e.needs_reset = false;
   episode_seed_[i] = seed;
   scenario_index_[i] = std::int64_t(e.scenario);

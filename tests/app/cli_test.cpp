@@ -171,7 +171,7 @@ std::string listed_description(const std::string& help, const std::string& comma
 
 // written out here, apart from front_end's list, so that a command dropped from it shows
 const char* const kAllCommands[] = {"scenarios", "simulate", "demo",     "render",   "collect", "dataset", "train-bc",
-                                    "train-gail", "pipeline", "report", "model",    "evaluate", "export"};
+                                    "train-gail", "pipeline", "report", "model",    "evaluate", "export",  "view"};
 
 TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
   const CommandRun r = socnav("--help");
