@@ -34,6 +34,7 @@ bench: build
 	@$(BUILD)/bench/rollout_bench
 	@$(BUILD)/bench/trpo_bench
 	@taskset -c 0 $(BUILD)/bench/deploy_bench
+	@$(BUILD)/bench/view_bench
 
 # libFuzzer with ASan and UBSan (Debian's clang), FUZZ_SECONDS per target (docs/benchmarks.md)
 fuzz:

@@ -24,6 +24,12 @@ add_executable(deploy_bench deploy_bench.cpp)
 target_link_libraries(deploy_bench PRIVATE socnav::deploy socnav::learn benchmark::benchmark socnav_warnings)
 target_compile_definitions(deploy_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs")
 
+add_executable(view_bench view_bench.cpp)
+target_link_libraries(view_bench PRIVATE socnav::view benchmark::benchmark PkgConfig::HTTPLIB Threads::Threads socnav_warnings)
+target_compile_definitions(view_bench PRIVATE SOCNAV_CONFIGS_DIR="${PROJECT_SOURCE_DIR}/configs"
+                                              SOCNAV_BINARY="$<TARGET_FILE:socnav>")
+add_dependencies(view_bench socnav socnav-learn)
+
 # end-to-end over ROS 1 (bench/ros_latency.sh runs it)
 if(ROSCPP_FOUND)
   add_executable(ros_latency ros_latency.cpp)
@@ -32,7 +38,7 @@ if(ROSCPP_FOUND)
 endif()
 
 # built by `make bench`, not by `make build` (the tests and the main job do not need them)
-set(SOCNAV_BENCHMARKS sim_bench sensor_bench collect_bench learn_bench rollout_bench trpo_bench deploy_bench)
+set(SOCNAV_BENCHMARKS sim_bench sensor_bench collect_bench learn_bench rollout_bench trpo_bench deploy_bench view_bench)
 if(ROSCPP_FOUND)
   list(APPEND SOCNAV_BENCHMARKS ros_latency)
 endif()

@@ -58,7 +58,8 @@ socnav_test(deploy_test SOURCES deploy/depth_preprocessor_test.cpp deploy/naviga
             LIBS socnav::deploy socnav::learn socnav::sensors Threads::Threads)
 # seeded mutants of every file kind, through the loaders the commands use
 socnav_test(robustness_test SOURCES robustness/mutation_test.cpp
-            LIBS socnav::deploy socnav::gail socnav::collect socnav::learn socnav::data socnav::sim socnav::sensors)
+            LIBS socnav::deploy socnav::gail socnav::collect socnav::learn socnav::data socnav::sim socnav::sensors
+                 socnav::eval)
 # over real ROS 1: built when roscpp and rosmaster are installed, skipped (with the reason) otherwise
 find_program(SOCNAV_ROSMASTER rosmaster)
 if(ROSCPP_FOUND AND SOCNAV_ROSMASTER)

@@ -366,6 +366,19 @@ std::vector<std::string> evaluated_platforms(const json& summary) {
   return platforms;
 }
 
+/// Fig. 8's panels into the viewer: a row per policy, a column per scenario, in the
+/// summary's orders (as `eval::write_policy_trajectories` lays them out), the test seeds.
+std::vector<std::vector<std::string>> trajectory_panel_links(const json& summary) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& policy : summary.at("policies")) {
+    rows.emplace_back();
+    for (const auto& scenario : summary.at("scenarios")) {
+      rows.back().push_back(eval::viewer_fragment(scenario.get<std::string>(), policy.get<std::string>(), "test"));
+    }
+  }
+  return rows;
+}
+
 /// What an evaluation folder adds to a page: the platform, the outcome of `stated`
 /// policies in words, the tables and the figures of the test and the randomized seeds.
 void add_evaluation(eval::RunReport& r, const std::string& eval, const std::vector<std::string>& stated) {
@@ -381,17 +394,21 @@ void add_evaluation(eval::RunReport& r, const std::string& eval, const std::vect
     if (!fs::exists(summary)) continue;
     for (const std::string& sentence : eval::outcome_sentences(summary, stated, where)) r.outcome.push_back(sentence);
   }
-  r.evaluations.push_back({"Test seeds", eval + "/summary.json"});
+  r.evaluations.push_back({"Test seeds", eval + "/summary.json", "test"});
   if (fs::exists(eval + "/random/summary.json")) {
-    r.evaluations.push_back({"Randomized seeds", eval + "/random/summary.json"});
+    r.evaluations.push_back({"Randomized seeds", eval + "/random/summary.json", "random"});
   }
+  r.viewer_url = "http://127.0.0.1:8470/";
+  r.viewer_command = "socnav view " + eval;
   const std::vector<eval::ReportFigure> figures{
-      {"Min-dist ratio over " + reference + " (the paper's Fig. 7)", "test seeds", eval + "/fig7_min_dist.png"},
-      {"Travel-time ratio over " + reference + " (the paper's Fig. 7)", "test seeds", eval + "/fig7_travel_time.png"},
-      {"Trajectories (the paper's Fig. 8)", "robot red, pedestrians blue, lines thickening with time",
-       eval + "/fig8_trajectories.png"},
-      {"Min-dist ratio over " + reference + ", randomized seeds", "", eval + "/random/fig7_min_dist.png"},
-      {"Travel-time ratio over " + reference + ", randomized seeds", "", eval + "/random/fig7_travel_time.png"},
+      {"Min-dist ratio over " + reference + " (the paper's Fig. 7)", "test seeds", eval + "/fig7_min_dist.png", {}},
+      {"Travel-time ratio over " + reference + " (the paper's Fig. 7)", "test seeds", eval + "/fig7_travel_time.png",
+       {}},
+      {"Trajectories (the paper's Fig. 8)",
+       "robot red, pedestrians blue, lines thickening with time; a panel opens its episodes in the viewer",
+       eval + "/fig8_trajectories.png", trajectory_panel_links(summary)},
+      {"Min-dist ratio over " + reference + ", randomized seeds", "", eval + "/random/fig7_min_dist.png", {}},
+      {"Travel-time ratio over " + reference + ", randomized seeds", "", eval + "/random/fig7_travel_time.png", {}},
   };
   for (const eval::ReportFigure& f : figures) {
     if (fs::exists(f.png_path) || f.png_path.find("/random/") == std::string::npos) r.figures.push_back(f);
@@ -417,12 +434,12 @@ void build_pipeline_report(const std::string& run_dir) {
   r.facts.push_back({"stages in all", seconds_text(total)});
   const std::vector<std::string> gails = gail_stages(log.data());
   r.figures = {{"Behavior cloning losses (the paper's Fig. 6)",
-                "mean +- one standard deviation over batches, per task and split", run_dir + "/bc/losses.png"}};
+                "mean +- one standard deviation over batches, per task and split", run_dir + "/bc/losses.png", {}}};
   for (const std::string& g : gails) {
     r.figures.push_back({"GAIL training curves: " + g,
                          "the critic (its Wasserstein estimate, what it tells apart and what it sees), sampled and "
                          "held-out episodes, the TRPO step",
-                         run_dir + "/" + g + "/curves.png"});
+                         run_dir + "/" + g + "/curves.png", {}});
   }
   add_evaluation(r, run_dir + "/eval", gails);
   for (const std::string& g : gails) {

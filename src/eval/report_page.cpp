@@ -1,5 +1,6 @@
 #include "socnav/eval/report_page.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -90,8 +91,25 @@ auto from_summary(const std::string& path, Read&& read) {
   }
 }
 
-/// One row per (scenario, policy): outcomes, the two metrics and the paper's ratios.
-std::string evaluation_table(const ReportEvaluation& e) {
+/// `text` as it may stand in an address fragment.
+std::string fragment_escaped(const std::string& text) {
+  static const char* const kHex = "0123456789ABCDEF";
+  std::string out;
+  for (const unsigned char c : text) {
+    if (std::isalnum(c) || c == '_' || c == '-' || c == '.' || c == '/') {
+      out += char(c);
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
+/// One row per (scenario, policy): outcomes, the two metrics and the paper's ratios; with
+/// a viewer, each policy's name links to its episodes there.
+std::string evaluation_table(const ReportEvaluation& e, const std::string& viewer_url) {
   return from_summary(e.summary_json_path, [&](const nlohmann::json& s) {
     std::ostringstream h;
     h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
@@ -105,8 +123,13 @@ std::string evaluation_table(const ReportEvaluation& e) {
         if (!s.at("results").contains(name) || !s.at("results").at(name).contains(p)) continue;
         const auto& r = s.at("results").at(name).at(p);
         const auto& m = r.at("metrics");
+        const std::string policy_cell =
+            viewer_url.empty() || e.viewer_set.empty()
+                ? escaped(p)
+                : "<a href=\"" + escaped(viewer_url + "#" + viewer_fragment(name, p, e.viewer_set)) + "\">" +
+                      escaped(p) + "</a>";
         h << "<tr" << (first ? " class=\"first\"" : "") << "><td>" << (first ? escaped(name) : "") << "</td><td>"
-          << escaped(p) << "</td><td>" << r.at("episodes").get<int>() << "</td><td>"
+          << policy_cell << "</td><td>" << r.at("episodes").get<int>() << "</td><td>"
           << number(r.at("rates").at("success"), "%.2f") << "</td><td>"
           << number(r.at("rates").at("collision"), "%.2f") << "</td><td>"
           << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>"
@@ -131,7 +154,9 @@ td, th { padding: .25em .7em; text-align: right; border-bottom: 1px solid #eee; 
 td:first-child, th:first-child, td:nth-child(2), th:nth-child(2) { text-align: left; }
 tr.first td { border-top: 1px solid #bbb; }
 table.facts td { text-align: left; }
-figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figure { margin: 1em 0; } figure img { display: block; max-width: 100%; border: 1px solid #ddd; }
+.panels { position: relative; display: inline-block; max-width: 100%; }
+.panels a.panel { position: absolute; } .panels a.panel:hover { outline: 3px solid #36c; outline-offset: -3px; }
 figcaption { font-size: .9em; color: #555; }
 pre { background: #f6f6f6; padding: .7em; overflow-x: auto; font-size: .8em; }
 .note { font-size: .85em; color: #555; } .missing { color: #a00; }
@@ -205,6 +230,32 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
   });
 }
 
+namespace {
+
+/// Links laid over a figure's panels (each its share of the image, so they follow its size).
+std::string panel_links(const ReportFigure& f, const std::string& viewer_url) {
+  std::ostringstream h;
+  const std::size_t rows = f.panel_links.size();
+  for (std::size_t row = 0; row < rows; ++row) {
+    const std::size_t columns = f.panel_links[row].size();
+    for (std::size_t column = 0; column < columns; ++column) {
+      h << "<a class=\"panel\" href=\"" << escaped(viewer_url + "#" + f.panel_links[row][column])
+        << "\" style=\"left:" << format("%.4f", 100.0 * double(column) / double(columns))
+        << "%;top:" << format("%.4f", 100.0 * double(row) / double(rows))
+        << "%;width:" << format("%.4f", 100.0 / double(columns)) << "%;height:" << format("%.4f", 100.0 / double(rows))
+        << "%\"></a>";
+    }
+  }
+  return h.str();
+}
+
+}  // namespace
+
+std::string viewer_fragment(const std::string& scenario, const std::string& policy, const std::string& set) {
+  return "scenario=" + fragment_escaped(scenario) + "&policy=" + fragment_escaped(policy) +
+         "&set=" + fragment_escaped(set);
+}
+
 std::string report_html(const RunReport& r) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escaped(r.title)
@@ -218,7 +269,12 @@ std::string report_html(const RunReport& r) {
   }
   if (!r.evaluations.empty()) {
     h << "<h2>Results</h2>\n";
-    for (const ReportEvaluation& e : r.evaluations) h << evaluation_table(e);
+    if (!r.viewer_url.empty()) {
+      h << "<p class=\"note\">Each policy's name and each trajectory panel open those episodes in the viewer: start "
+        << "<code>" << escaped(r.viewer_command) << "</code>, which serves them at " << escaped(r.viewer_url)
+        << ".</p>\n";
+    }
+    for (const ReportEvaluation& e : r.evaluations) h << evaluation_table(e, r.viewer_url);
   }
   if (!r.figures.empty()) h << "<h2>Figures</h2>\n";
   for (const ReportFigure& f : r.figures) {
@@ -227,9 +283,10 @@ std::string report_html(const RunReport& r) {
       h << "<p class=\"missing\">missing: " << escaped(f.png_path) << "</p>\n";
       continue;
     }
-    h << "<figure><img data-name=\"" << escaped(std::filesystem::path(f.png_path).stem().string())
-      << "\" alt=\"" << escaped(f.title) << "\" src=\"data:image/png;base64," << base64(read_file(f.png_path))
-      << "\"><figcaption>" << escaped(f.caption) << "</figcaption></figure>\n";
+    h << "<figure><div class=\"panels\"><img data-name=\"" << escaped(std::filesystem::path(f.png_path).stem().string())
+      << "\" alt=\"" << escaped(f.title) << "\" src=\"data:image/png;base64," << base64(read_file(f.png_path)) << "\">"
+      << (r.viewer_url.empty() ? "" : panel_links(f, r.viewer_url)) << "</div><figcaption>" << escaped(f.caption)
+      << "</figcaption></figure>\n";
   }
   if (!r.texts.empty()) h << "<h2>Configuration</h2>\n";
   for (const ReportText& t : r.texts) h << "<h3>" << escaped(t.title) << "</h3>\n<pre>" << escaped(t.text) << "</pre>\n";

@@ -54,6 +54,8 @@ void put(dist::ByteWriter& w, const sim::Trajectory& t) {
     w.put<std::uint64_t>(frame.size());
     for (const sim::AgentState& a : frame) put(w, a);
   }
+  w.put_vector(t.actions);
+  w.put_vector(t.expert_actions);
   w.put(t.summary);
 }
 sim::Trajectory get_trajectory(dist::ByteReader& r) {
@@ -70,6 +72,8 @@ sim::Trajectory get_trajectory(dist::ByteReader& r) {
     frame.resize(r.get<std::uint64_t>());
     for (sim::AgentState& a : frame) a = get_agent(r);
   }
+  t.actions = r.get_vector<std::array<double, 2>>();
+  t.expert_actions = r.get_vector<std::array<double, 2>>();
   t.summary = r.get<sim::EpisodeSummary>();
   return t;
 }

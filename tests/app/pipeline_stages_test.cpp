@@ -343,8 +343,21 @@ TEST_F(PipelineStages, TheReportRendersInHeadlessChromiumWithEveryFigureVisible)
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string page = (fs::path(out) / "report.html").string();
   const std::string html = socnav::read_file(page);
-  EXPECT_EQ(html.find("http://"), std::string::npos) << "the page must need no network";
-  EXPECT_EQ(html.find("https://"), std::string::npos);
+  // it loads nothing from the network: its only addresses are links into the viewer
+  for (const char* load : {"src=\"http", "src=\"//", "url(http", "https://"}) {
+    EXPECT_EQ(html.find(load), std::string::npos) << load;
+  }
+  const std::string viewer = "href=\"http://127.0.0.1:8470/#scenario=passing&amp;policy=";
+  EXPECT_NE(html.find("<td>passing</td><td><a " + viewer + "bc&amp;set=test\">bc</a>"), std::string::npos)
+      << "a results row opens its episodes in the viewer";
+  const nlohmann::json summary = nlohmann::json::parse(socnav::read_file(out + "/eval/summary.json"));
+  std::size_t panels = 0;
+  for (std::size_t at = html.find("<a class=\"panel\" " + viewer); at != std::string::npos;
+       at = html.find("<a class=\"panel\" " + viewer, at + 1)) {
+    ++panels;
+  }
+  EXPECT_EQ(panels, summary.at("policies").size()) << "one link per Fig. 8 panel (a policy on passing)";
+  EXPECT_NE(html.find("start <code>socnav view " + out + "/eval</code>"), std::string::npos);
   // the DOM after the page's load handler has measured every figure
   const std::string dom_path = path("dom.html");
   const std::string cmd =

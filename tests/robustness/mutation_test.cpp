@@ -21,6 +21,7 @@
 #include "socnav/core/sectioned_file.h"
 #include "socnav/data/dataset.h"
 #include "socnav/deploy/policy_file.h"
+#include "socnav/eval/trajectory_io.h"
 #include "socnav/gail/gail.h"
 #include "socnav/learn/behavior_cloning.h"
 #include "socnav/learn/checkpoint.h"
@@ -189,6 +190,37 @@ TEST(Mutants, RunLogsAndSummariesAreReadOrRefusedClearly) {
   accepted_mutants(log, mutant, true, 300, 21, [&] { read_json_file(mutant, "pipeline log"); });
   write_file_atomically(mutant, std::string(1000000, '[') + std::string(1000000, ']'));
   EXPECT_THROW(read_json_file(mutant, "pipeline log"), Error);
+}
+
+// what `socnav view` reads of every episode: parsed or refused, never trusted half-way
+TEST(Mutants, TrajectoryFilesAreReadOrRefusedClearly) {
+  sim::Trajectory t;
+  t.scenario = "passing";
+  t.seed = 1001;
+  t.dt_s = 0.1;
+  t.platform = "sim_agent";
+  t.walls = {{{-9.0, -2.0}, {9.0, -2.0}}};
+  sim::AgentState robot, walker;
+  robot.kind = sim::AgentKind::Robot;
+  walker.id = 1;
+  walker.group = 0;
+  for (int k = 0; k < 4; ++k) {
+    robot.position = {0.1 * k, 0.0};
+    walker.position = {3.0 - 0.1 * k, 0.2};
+    t.frames.push_back({robot, walker});
+    t.t_s.push_back(0.1 * k);
+  }
+  t.actions = {{1.0, 0.0}, {0.9, 0.1}, {0.8, 0.2}};
+  t.expert_actions = t.actions;
+  const std::string mutant = scratch("trajectory.json");
+  const int accepted = accepted_mutants(eval::trajectory_to_json(t), mutant, true, 300, 23, [&] {
+    const sim::Trajectory back = eval::read_trajectory(mutant);
+    // what it accepts is whole: every step has its agents, and actions all but the last
+    EXPECT_EQ(back.frames.size(), back.t_s.size());
+    for (const auto& frame : back.frames) EXPECT_EQ(frame.size(), back.frames.front().size());
+    EXPECT_TRUE(back.actions.empty() || back.actions.size() + 1 == back.frames.size());
+  });
+  EXPECT_LT(accepted, 300);
 }
 
 }  // namespace

@@ -17,12 +17,23 @@ namespace socnav::eval {
 struct ReportFigure {
   std::string title, caption;
   std::string png_path;  ///< embedded; a missing file is listed as missing, not an error
+  /// A figure of equal panels (rows, then columns: the paper's Fig. 8): each panel's link
+  /// into the viewer, an address fragment (`scenario=...&policy=...&set=test`) per panel,
+  /// row by row. Empty: the figure links nowhere.
+  std::vector<std::vector<std::string>> panel_links;
 };
 
 struct ReportEvaluation {
   std::string title;
   std::string summary_json_path;  ///< an evaluation's summary.json (docs/evaluation.md)
+  /// The viewer's name of these episodes (`test`, `random`): each row links to its own;
+  /// empty: no links.
+  std::string viewer_set;
 };
+
+/// The viewer's address fragment that lists `policy`'s episodes of `scenario` in `set`
+/// (`test`, `random`), e.g. `scenario=passing&policy=bc&set=test` (names escaped).
+std::string viewer_fragment(const std::string& scenario, const std::string& policy, const std::string& set);
 
 struct ReportText {
   std::string title, text;
@@ -38,6 +49,9 @@ struct RunReport {
   std::vector<ReportEvaluation> evaluations;
   std::vector<ReportFigure> figures;
   std::vector<ReportText> texts;
+  /// Where `viewer_command` (`socnav view RUN`) serves the run's episodes: rows and panels
+  /// link there. Empty: nothing links to the viewer.
+  std::string viewer_url, viewer_command;
 };
 
 /// One sentence per policy of `policies` stating its outcome against the summary's

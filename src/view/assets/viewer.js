@@ -876,10 +876,28 @@ function onKeyUp(e) {
 
 // ---------- deep links ----------
 
+// The report links a results row or a Fig. 8 panel here as #scenario=...&policy=...&set=...
+const FILTER_KEYS = ['scenario', 'policy', 'outcome', 'set'];
+
 function readHash() {
   const p = new URLSearchParams(location.hash.slice(1));
   const step = parseInt(p.get('step'), 10);
-  return { episode: p.get('episode'), compare: p.get('compare') || '', step: Number.isFinite(step) ? step : 0 };
+  const filters = {};
+  for (const key of FILTER_KEYS) if (p.has(key)) filters[key] = p.get(key);
+  return { episode: p.get('episode'), compare: p.get('compare') || '', step: Number.isFinite(step) ? step : 0, filters };
+}
+
+// Sets the table's filters the address names (a value the table does not offer is left alone).
+function applyFilters(filters) {
+  let changed = false;
+  for (const [key, value] of Object.entries(filters)) {
+    const select = $(`#f-${key}`);
+    if ([...select.options].some((o) => o.value === value) && select.value !== value) {
+      select.value = value;
+      changed = true;
+    }
+  }
+  return changed;
 }
 
 function writeHash() {
@@ -900,6 +918,7 @@ function scheduleHash() {
 // The user edited the address: go where it points.
 function onHashChange() {
   const want = readHash();
+  if (applyFilters(want.filters)) renderTable();
   if (!want.episode) return;
   if (!app.row || want.episode !== app.row.id) {
     openEpisode(want.episode, { compare: want.compare, step: want.step }).catch(reportError);
@@ -966,8 +985,9 @@ async function start() {
   // "collision" matches every collision_* outcome; the specific kinds present are offered after the fixed list.
   const fixed = [...$('#f-outcome').options].map((o) => o.value);
   fillSelect($('#f-outcome'), uniqueValues(app.index.episodes, 'outcome').filter((o) => !fixed.includes(o)));
-  renderTable();
   const want = readHash();
+  applyFilters(want.filters);
+  renderTable();
   if (want.episode) {
     await openEpisode(want.episode, { compare: want.compare, step: want.step });
   } else if (app.exported && app.index.episodes.length > 0) {
