@@ -43,8 +43,6 @@ void FrameRendered(benchmark::State& state) {
     benchmark::DoNotOptimize(run.frame(kEpisode, k, view::FrameKind::Depth));
     k = (k + 1) % (steps + 1);
   }
-  state.counters["ms_per_frame"] = benchmark::Counter(double(state.iterations()) / 1000.0,
-                                                       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(FrameRendered)->Unit(benchmark::kMicrosecond);
 
@@ -57,14 +55,13 @@ void FrameRequestedOverLoopback(benchmark::State& state) {
   while (port == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   httplib::Client client("127.0.0.1", port);
   client.set_keep_alive(true);
+  client.set_tcp_nodelay(true);
   int k = 0;
   for (auto _ : state) {
     const auto r = client.Get(("/api/frame?id=" + kEpisode + "&step=" + std::to_string(k) + "&kind=depth").c_str());
     if (!r || r->status != 200) state.SkipWithError("the frame request failed");
     k = (k + 1) % (steps + 1);
   }
-  state.counters["ms_per_request"] = benchmark::Counter(double(state.iterations()) / 1000.0,
-                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   stop = true;
   server.join();
 }

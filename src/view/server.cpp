@@ -101,6 +101,9 @@ void serve(const EvaluatedRun& run, const ServeOptions& options, const std::func
   add_routes(server, run);
   server.set_payload_max_length(64 * 1024);
   server.set_read_timeout(5, 0);
+  // a frame's headers and body go out as two writes: with Nagle's algorithm the second
+  // waits for the client's delayed acknowledgement, 20-40 ms a frame
+  server.set_tcp_nodelay(true);
   int port = options.port;
   if (port == 0) {
     port = server.bind_to_any_port(options.host);
