@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <list>
@@ -248,6 +249,14 @@ std::string EvaluatedRun::episode_json(const std::string& id) const {
     step["nearest_m"] = nearest_person_m(t->frames[k]);
     step["speed_mps"] = t->frames[k].front().velocity.norm();
   }
+  ordered_json agents = std::move(j["agents"]);
+  for (ordered_json& a : agents) {
+    if (a["kind"] != "pedestrian") continue;
+    const sensors::Colour c = sensors::pedestrian_colour(a["id"].get<int>());
+    char hex[8];
+    std::snprintf(hex, sizeof hex, "#%02x%02x%02x", c.r, c.g, c.b);
+    a["colour"] = hex;
+  }
   ordered_json out = {{"id", e.id},
                       {"set", e.set},
                       {"policy", e.policy},
@@ -256,7 +265,7 @@ std::string EvaluatedRun::episode_json(const std::string& id) const {
                       {"dt_s", t->dt_s},
                       {"platform", t->platform},
                       {"camera", camera_json(impl_->rendering.sensors.camera)},
-                      {"agents", std::move(j["agents"])},
+                      {"agents", std::move(agents)},
                       {"walls", std::move(j["walls"])},
                       {"steps", std::move(steps)},
                       {"outcome", std::move(j["outcome"])}};

@@ -224,8 +224,10 @@ function groupMembers(agents) {
   return [...groups.values()].filter((m) => m.length > 1);
 }
 
-function agentColour(index) {
-  return index === 0 ? ROBOT_COLOUR : PEDESTRIAN_COLOURS[(index - 1) % PEDESTRIAN_COLOURS.length];
+// A pedestrian wears on the map the colour the camera renders it in (the server says it).
+function agentColour(agent, index) {
+  if (index === 0) return ROBOT_COLOUR;
+  return agent.colour || PEDESTRIAN_COLOURS[(index - 1) % PEDESTRIAN_COLOURS.length];
 }
 
 function drawMap(canvas, view, step) {
@@ -254,7 +256,7 @@ function drawMap(canvas, view, step) {
   drawGroupLinks(ctx, view.groups, states, px);
   if (robot) drawFieldOfView(ctx, robot, view.camera(), px);
   if (robot && isNumber(robot.goal_x) && isNumber(robot.goal_y)) drawGoal(ctx, robot.goal_x, robot.goal_y, px);
-  ep.agents.forEach((agent, i) => drawAgent(ctx, agent, states[i], agentColour(i), px, i === 0));
+  ep.agents.forEach((agent, i) => drawAgent(ctx, agent, states[i], agentColour(agent, i), px, i === 0));
   if (robot && view.collisionAt(step)) {
     ctx.strokeStyle = COLLISION_COLOUR;
     ctx.lineWidth = 3 * px;
@@ -281,8 +283,8 @@ function drawTrails(ctx, ep, step, px) {
   ctx.globalAlpha = 0.35;
   ctx.lineWidth = 2 * px;
   ctx.lineJoin = 'round';
-  ep.agents.forEach((_, i) => {
-    ctx.strokeStyle = agentColour(i);
+  ep.agents.forEach((agent, i) => {
+    ctx.strokeStyle = agentColour(agent, i);
     ctx.beginPath();
     for (let k = 0; k <= step; k++) {
       const st = ep.steps[k].states[i];
