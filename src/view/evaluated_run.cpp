@@ -89,14 +89,23 @@ std::vector<EpisodeEntry> episodes_of(const std::string& folder, const std::stri
       }
       return v;
     };
+    // a count: whole, and small enough for an int
+    const auto count = [&](std::size_t c) {
+      const double v = number(c);
+      if (v < 0 || v > 1e9 || v != std::floor(v)) {
+        throw Error(path + ": line " + std::to_string(row + 1) + ": " + header[c] + " '" + f[c] +
+                    "' is not a count in [0, 1000000000]");
+      }
+      return int(v);
+    };
     EpisodeEntry e;
     e.set = set;
     e.policy = f[policy];
     e.scenario = f[scenario];
     e.seed = f[seed];
     e.outcome = f[outcome];
-    e.collisions = int(number(collisions));
-    e.steps = int(number(steps));
+    e.collisions = count(collisions);
+    e.steps = count(steps);
     e.min_dist_m = number(min_dist);
     e.travel_time_s = f[travel].empty() ? -1.0 : number(travel);
     e.id = set + "/" + e.policy + "/" + e.scenario + "/" + e.seed;

@@ -204,6 +204,30 @@ TEST_F(View, BadRequestsGetAFourHundredAndAMessageAndTheServerGoesOn) {
   EXPECT_EQ(after->status, 200);
 }
 
+TEST_F(View, ABrokenEvaluationFolderIsOneLineNamingTheFileAndTheLine) {
+  const std::string broken = dir_ + "/broken";
+  fs::create_directories(broken);
+  EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }),
+            broken + ": neither an evaluation folder (no summary.json) nor a run folder with eval/summary.json");
+  fs::copy_file(dir_ + "/eval/summary.json", broken + "/summary.json");
+  std::string table = read_file(dir_ + "/eval/episodes.csv");
+  const std::size_t row = table.find('\n') + 1;
+  // the second row's steps (its sixth field) made absurd
+  std::size_t field = row;
+  for (int i = 0; i < 5; ++i) field = table.find(',', field) + 1;
+  table.replace(field, table.find(',', field) - field, "1e300");
+  write_file_atomically(broken + "/episodes.csv", table);
+  EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }),
+            broken + "/episodes.csv: line 2: steps '1e300' is not a count in [0, 1000000000]");
+  write_file_atomically(broken + "/episodes.csv", "policy,scenario,seed\nbc,passing,1\n");
+  EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }),
+            broken + "/episodes.csv: has no column 'outcome'");
+  write_file_atomically(broken + "/summary.json", "{\"format\": \"socnav-evaluation-summary\"}");
+  const std::string message = error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); });
+  EXPECT_EQ(message.rfind(broken + "/summary.json: ", 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
 /// An IPv4 address of this machine other than loopback, or "" when it has none.
 std::string non_loopback_address() {
   ifaddrs* list = nullptr;
