@@ -155,6 +155,7 @@ struct EvaluatedRun::Impl {
   std::vector<EpisodeEntry> episodes;
   std::map<std::string, std::size_t> by_id;
   std::vector<std::string> policies, scenarios;
+  std::string episodes_json;
   mutable TrajectoryCache trajectories;
   // one camera and scene, for one frame at a time
   mutable std::mutex camera_mutex;
@@ -169,6 +170,33 @@ struct EvaluatedRun::Impl {
   }
   std::shared_ptr<const sim::Trajectory> trajectory(const EpisodeEntry& e) const {
     return trajectories.get(trajectory_path(e));
+  }
+  /// The episode table as `/api/episodes` serves it (made once: the run does not change).
+  std::string table_json() const {
+    ordered_json list = ordered_json::array();
+    for (const EpisodeEntry& e : episodes) {
+      list.push_back({{"id", e.id},
+                      {"set", e.set},
+                      {"policy", e.policy},
+                      {"scenario", e.scenario},
+                      {"seed", e.seed},
+                      {"outcome", e.outcome},
+                      {"collisions", e.collisions},
+                      {"steps", e.steps},
+                      {"min_dist_m", e.min_dist_m},
+                      {"travel_time_s", e.travel_time_s < 0 ? ordered_json(nullptr) : ordered_json(e.travel_time_s)}});
+    }
+    std::vector<std::string> outcomes;
+    for (const EpisodeEntry& e : episodes) {
+      if (std::find(outcomes.begin(), outcomes.end(), e.outcome) == outcomes.end()) outcomes.push_back(e.outcome);
+    }
+    const ordered_json j = {{"run", dir},
+                            {"camera", camera_json(rendering.sensors.camera)},
+                            {"policies", policies},
+                            {"scenarios", scenarios},
+                            {"outcomes", outcomes},
+                            {"episodes", std::move(list)}};
+    return j.dump();
   }
 };
 
@@ -190,6 +218,7 @@ EvaluatedRun::EvaluatedRun(const std::string& dir, const std::string& configs_di
     m.episodes.insert(m.episodes.end(), random.begin(), random.end());
   }
   for (std::size_t i = 0; i < m.episodes.size(); ++i) m.by_id[m.episodes[i].id] = i;
+  m.episodes_json = m.table_json();
   m.camera.emplace(m.rendering.sensors.camera);
 }
 
@@ -216,33 +245,7 @@ const EpisodeEntry& EvaluatedRun::find(const std::string& name) const {
   throw NotFound("no episode '" + name + "' (POLICY/SCENARIO/SEED) in " + impl_->dir);
 }
 
-std::string EvaluatedRun::episodes_json() const {
-  const Impl& m = *impl_;
-  ordered_json list = ordered_json::array();
-  for (const EpisodeEntry& e : m.episodes) {
-    list.push_back({{"id", e.id},
-                    {"set", e.set},
-                    {"policy", e.policy},
-                    {"scenario", e.scenario},
-                    {"seed", e.seed},
-                    {"outcome", e.outcome},
-                    {"collisions", e.collisions},
-                    {"steps", e.steps},
-                    {"min_dist_m", e.min_dist_m},
-                    {"travel_time_s", e.travel_time_s < 0 ? ordered_json(nullptr) : ordered_json(e.travel_time_s)}});
-  }
-  std::vector<std::string> outcomes;
-  for (const EpisodeEntry& e : m.episodes) {
-    if (std::find(outcomes.begin(), outcomes.end(), e.outcome) == outcomes.end()) outcomes.push_back(e.outcome);
-  }
-  const ordered_json j = {{"run", m.dir},
-                          {"camera", camera_json(m.rendering.sensors.camera)},
-                          {"policies", m.policies},
-                          {"scenarios", m.scenarios},
-                          {"outcomes", outcomes},
-                          {"episodes", std::move(list)}};
-  return j.dump();
-}
+const std::string& EvaluatedRun::episodes_json() const { return impl_->episodes_json; }
 
 std::string EvaluatedRun::episode_json(const std::string& id) const {
   const EpisodeEntry& e = episode(id);

@@ -50,7 +50,7 @@ class EvaluatedRun {
   const EpisodeEntry& find(const std::string& name) const;
 
   /// The episode table: what `/api/episodes` serves (format in docs/view.md).
-  std::string episodes_json() const;
+  const std::string& episodes_json() const;
   /// One episode's states, actions and outcome: what `/api/episode` serves.
   std::string episode_json(const std::string& id) const;
   /// The robot's camera frame before step `step` of episode `id`: width * height float32
