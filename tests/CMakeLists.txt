@@ -20,7 +20,7 @@ endfunction()
 
 socnav_test(core_test SOURCES core/config_test.cpp core/geometry_test.cpp core/io_test.cpp core/rng_test.cpp
             LIBS socnav::core)
-socnav_test(sim_test SOURCES sim/social_force_test.cpp sim/world_test.cpp sim/pedestrian_test.cpp
+socnav_test(sim_test SOURCES sim/social_force_test.cpp sim/world_test.cpp sim/pedestrian_test.cpp sim/obstacle_test.cpp
                              sim/scenario_test.cpp
             LIBS socnav::sim socnav::expert nlohmann_json::nlohmann_json Threads::Threads)
 socnav_test(sensors_test SOURCES sensors/camera_test.cpp sensors/scene_test.cpp

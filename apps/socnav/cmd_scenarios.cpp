@@ -92,8 +92,21 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
 
   const expert::SocialForceExpert expert;
   std::map<sim::EpisodeOutcome, int> outcomes;
+  std::string failed;
   for (const std::uint64_t seed : spec.test_seeds) {
-    ++outcomes[sim::run_episode(world, seed, [&](const sim::World& w) { return expert.command(w); }).outcome];
+    const sim::EpisodeOutcome outcome =
+        sim::run_episode(world, seed, [&](const sim::World& w) { return expert.command(w); }).outcome;
+    ++outcomes[outcome];
+    if (outcome != sim::EpisodeOutcome::ReachedGoal) {
+      failed += fmt::format("{}seed {} ({})", failed.empty() ? "" : ", ", seed, sim::to_string(outcome));
+    }
+  }
+  // the expert is the data set's teacher and the evaluation's reference: a scenario it
+  // cannot finish teaches failure and measures nothing
+  if (!failed.empty()) {
+    throw Error(fmt::format("{}: the social-force expert does not reach the goal in test {}; move the obstacles, "
+                            "starts or goals, or lengthen timeout_s",
+                            path, failed));
   }
   std::cout << spec.name << " (" << path << "): valid: " << spec.test_seeds.size() << " test seeds and "
             << kRandomStarts << " random starts; expert on " << world.spec().platform.name << " (timeout " << std::fixed
@@ -101,6 +114,7 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
             << " s): " << outcomes[sim::EpisodeOutcome::ReachedGoal] << " reached, "
             << outcomes[sim::EpisodeOutcome::Collision] << " collision, " << outcomes[sim::EpisodeOutcome::Timeout]
             << " timeout";
+  if (!spec.obstacles.empty()) std::cout << ", " << spec.obstacles.size() << " obstacles";
   if (outcomes[sim::EpisodeOutcome::NumericalError] > 0) {
     std::cout << ", " << outcomes[sim::EpisodeOutcome::NumericalError] << " numerical error";
   }

@@ -11,6 +11,6 @@ gail: [gail_paper, gail_socnav]   # both recipes, each into a folder of its name
 gail_collect: gail_demos
 evaluate:
   seeds: 50
-  scenarios: []
+  scenarios: [passing, overtaking, crossing, group_passing_out, group_passing_between, group_crossing]
   baselines: [expert, straight]
   threads: 2

@@ -9,6 +9,6 @@ gail: gail_quick     # configs/train/ (socnav's recipe, short); a list trains se
 # preset's noise-free gail_demos, whose gain in distance takes longer (docs/results.md)
 evaluate:
   seeds: 10          # randomized episodes per scenario, besides the 10 test seeds
-  scenarios: []      # all six
+  scenarios: [passing, overtaking, crossing, group_passing_out, group_passing_between, group_crossing]
   baselines: [expert, straight, untrained]   # besides BC and GAIL
   threads: 2

@@ -37,6 +37,25 @@ dynamics:
   max_turn_rate_dps: 100.0
   target_switch_radius_m: 0.7
 
+obstacles:
+  # Static obstacles (pillars, boxes, door frames): the walls' exponential force from
+  # the nearest obstacle's outline, with a factor of its own so that walls stay as the
+  # paper has them. Chosen with the expert on 100 randomized seeds of each obstacle
+  # scenario (docs/scenarios.md, "Obstacles"): k = 6 is 2.5 times the strongest
+  # desired force (k_des * 1.2 m/s), so a walker heading straight at an obstacle stops
+  # 0.23 m short of touching it; sigma 0.25 m and a 1 m range keep the push local
+  # (sigma 0.3 m with k 10 swung the robot into the corridor's wall in a quarter of
+  # the pillar episodes).
+  k: 6.0
+  sigma_m: 0.25
+  range_m: 1.0
+  # The sideways push along the outline, as strong as the normal push when the walker
+  # heads squarely in: without it a walker meeting a box face square on stands still.
+  k_tangential: 1.0
+  # The sideways push leans to the walker's right (dodge_right) by this much, so that
+  # people meeting at a pillar take opposite sides.
+  keep_right: 0.2
+
 groups:
   # Moussaid et al. 2010 cohesion as in pedsim, with the formation's own spacing as the
   # threshold; weaker than the social force so that a group still yields to a robot.

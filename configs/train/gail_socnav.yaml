@@ -7,7 +7,7 @@ iterations: 300
 seed: 1
 threads: 2
 world:
-  scenarios: []        # all six
+  scenarios: [passing, overtaking, crossing, group_passing_out, group_passing_between, group_crossing]
   sim: paper
   sensors: paper       # must match the data set and the BC checkpoint
   platform: ""         # the BC start's (recorded from its data set); another is refused

@@ -119,9 +119,9 @@ void VectorEnv::begin_episode(std::size_t i, std::optional<std::uint64_t> given_
   const sim::WorldState& s = e.world.reset(seed);
   sim::require_valid_start(e.world, seed);
   const sim::WorldSpec& spec = e.world.spec();
-  e.trajectory =
-      sim::Trajectory{spec.scenario.name, seed, spec.sim.control_dt_s, spec.platform.name, spec.scenario.walls, {s.t_s},
-                      {s.agents},         {},     {}, {}};
+  e.trajectory = sim::Trajectory{spec.scenario.name, seed,       spec.sim.control_dt_s, spec.platform.name,
+                                 spec.scenario.walls, s.obstacles, {s.t_s},             {s.agents},
+                                 {},                  {},          {}};
   e.needs_reset = false;
   episode_seed_[i] = seed;
   scenario_index_[i] = std::int64_t(e.scenario);

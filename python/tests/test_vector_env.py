@@ -156,6 +156,57 @@ def test_the_expert_reaches_the_goal_of_a_passing_test_seed():
     assert total == pytest.approx(start_m - end_m + 1.0, abs=1e-9)
 
 
+# a pillar of radius 0.3 m standing 1.5 m ahead of the robot, nobody else
+PILLAR_AHEAD = """
+name: pillar_ahead
+description: "The robot alone, a pillar between it and its goal."
+timeout_s: 10
+layout:
+  walls:
+    - [-9, -2, 9, -2]
+    - [-9, 2, 9, 2]
+obstacles:
+  - {shape: cylinder, centre: {x: -0.5, y: 0.0}, radius_m: 0.3, height_m: 2.5}
+robot:
+  platform: sim_agent
+  start: {x: -2.0, y: 0.0, heading_deg: 0}
+  goal: {x: 2.0, y: 0.0}
+test_seeds: [1]
+"""
+
+
+def test_an_obstacle_scenario_loads_and_its_expert_reaches_the_goal():
+    env = socnav.VectorEnv("pillar_corridor", num_envs=1)
+    assert env.test_seeds[0][0] == 7001
+    obs, info = env.reset(options={"episode_seeds": [7001]})
+    for step in range(1, 400):
+        obs, reward, terminated, truncated, info = env.step(info["expert_action"].copy())
+        if terminated[0] or truncated[0]:
+            break
+    m = info["metrics"]
+    assert m["outcome"][0] == "reached_goal" and m["collisions"][0] == 0
+    # `socnav simulate --scenario pillar_corridor --seed 7001`: reached_goal after 9.9 s, min-dist 1.48 m
+    assert m["travel_time_s"][0] == pytest.approx(9.9)
+    assert m["min_dist_m"][0] == pytest.approx(1.48, abs=0.005)
+
+
+def test_driving_into_a_pillar_ends_in_an_obstacle_collision(tmp_path):
+    path = tmp_path / "pillar_ahead.yaml"
+    path.write_text(PILLAR_AHEAD)
+    env = socnav.VectorEnv(str(path), num_envs=1)
+    obs, info = env.reset(seed=0)
+    h, w = env.depth_shape
+    # the camera sees the pillar's front, 1.5 - 0.3 = 1.2 m ahead, in the middle of the frame
+    assert obs["depth"][0, h // 2, w // 2 - 1 : w // 2 + 1].mean() == pytest.approx(1.2, abs=0.01)
+    for step in range(1, 100):
+        obs, reward, terminated, truncated, info = env.step(np.array([[1.0, 0.0]]))
+        if terminated[0] or truncated[0]:
+            break
+    assert terminated[0] and not truncated[0]
+    assert info["metrics"]["outcome"][0] == "obstacle_collision"
+    assert info["metrics"]["collisions"][0] == 1
+
+
 def test_driving_straight_in_an_empty_corridor_terminates_at_the_goal(corridor):
     env = socnav.VectorEnv(corridor, num_envs=1)
     rewards, (obs, terminated, truncated, info), steps = run_until_done(env, lambda obs, info: obs["desired_force"].copy())

@@ -146,6 +146,8 @@ const char* to_string(Outcome outcome) {
       return "collision_pedestrian";
     case Outcome::WallCollision:
       return "collision_wall";
+    case Outcome::ObstacleCollision:
+      return "obstacle_collision";
     case Outcome::Timeout:
       return "timeout";
     case Outcome::NumericalError:
@@ -187,6 +189,8 @@ Outcome classify_outcome(const sim::Trajectory& t) {
       return Outcome::Timeout;
     case sim::EpisodeOutcome::NumericalError:
       return Outcome::NumericalError;
+    case sim::EpisodeOutcome::ObstacleCollision:
+      return Outcome::ObstacleCollision;
     default:
       break;
   }

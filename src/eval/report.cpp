@@ -49,6 +49,9 @@ PolicySummary summarise_cell(const std::string& scenario, const std::string& pol
       case Outcome::WallCollision:
         ++s.wall_collisions;
         break;
+      case Outcome::ObstacleCollision:
+        ++s.obstacle_collisions;
+        break;
       case Outcome::Timeout:
         ++s.timeouts;
         break;
@@ -65,6 +68,7 @@ PolicySummary summarise_cell(const std::string& scenario, const std::string& pol
   const double n = std::max(1, s.episodes);
   s.success_rate = s.reached_goal / n;
   s.collision_rate = (s.pedestrian_collisions + s.wall_collisions) / n;
+  s.obstacle_collision_rate = s.obstacle_collisions / n;
   s.timeout_rate = s.timeouts / n;
   s.travel_time_s = describe(travel);
   s.path_length_m = describe(path);
@@ -103,9 +107,13 @@ ordered_json summary_entry(const PolicySummary& s) {
   j["counts"] = {{"reached_goal", s.reached_goal},
                  {"collision_pedestrian", s.pedestrian_collisions},
                  {"collision_wall", s.wall_collisions},
+                 {"obstacle_collision", s.obstacle_collisions},
                  {"timeout", s.timeouts},
                  {"numerical_error", s.numerical_errors}};
-  j["rates"] = {{"success", s.success_rate}, {"collision", s.collision_rate}, {"timeout", s.timeout_rate}};
+  j["rates"] = {{"success", s.success_rate},
+                {"collision", s.collision_rate},
+                {"obstacle_collision", s.obstacle_collision_rate},
+                {"timeout", s.timeout_rate}};
   j["metrics"] = {{"min_dist_m", stats_json(s.min_dist_m)},
                   {"travel_time_s", stats_json(s.travel_time_s)},
                   {"path_length_m", stats_json(s.path_length_m)},
@@ -236,12 +244,13 @@ std::string summary_json(const Evaluation& ev) {
 }
 
 std::string summary_table(const Evaluation& ev) {
-  std::vector<std::vector<std::string>> rows = {{"scenario", "policy", "n", "success", "collision", "timeout",
+  std::vector<std::vector<std::string>> rows = {{"scenario", "policy", "n", "success", "collision", "obstacle", "timeout",
                                                  "min-dist m", "travel s", "min-dist ratio", "travel ratio",
                                                  "intimate s", "personal s", "social m/s"}};
   for (const PolicySummary& s : ev.summaries) {
     rows.push_back({s.scenario, s.policy, std::to_string(s.episodes), number(s.success_rate, "%.2f"),
-                    number(s.collision_rate, "%.2f"), number(s.timeout_rate, "%.2f"), mean_ci(s.min_dist_m),
+                    number(s.collision_rate, "%.2f"), number(s.obstacle_collision_rate, "%.2f"),
+                    number(s.timeout_rate, "%.2f"), mean_ci(s.min_dist_m),
                     mean_ci(s.travel_time_s), optional_text(s.min_dist_ratio), optional_text(s.travel_time_ratio),
                     mean_ci(s.intimate_time_s), mean_ci(s.personal_time_s), mean_ci(s.social_impulse_mps)});
   }

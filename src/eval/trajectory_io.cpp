@@ -43,6 +43,23 @@ ordered_json state_list(const std::vector<sim::AgentState>& agents) {
   return list;
 }
 
+ordered_json obstacle_list(const std::vector<sim::Obstacle>& obstacles) {
+  ordered_json list = ordered_json::array();
+  for (const sim::Obstacle& o : obstacles) {
+    ordered_json j = {{"shape", sim::to_string(o.shape)}, {"x", o.centre.x()}, {"y", o.centre.y()}};
+    if (o.shape == sim::ObstacleShape::Box) {
+      j["half_x_m"] = o.half_size_m.x();
+      j["half_y_m"] = o.half_size_m.y();
+      j["yaw_rad"] = o.yaw_rad;
+    } else {
+      j["radius_m"] = o.radius_m;
+    }
+    j["height_m"] = o.height_m;
+    list.push_back(std::move(j));
+  }
+  return list;
+}
+
 }  // namespace
 
 std::string trajectory_to_json(const sim::Trajectory& t) {
@@ -57,6 +74,7 @@ std::string trajectory_to_json(const sim::Trajectory& t) {
   ordered_json walls = ordered_json::array();
   for (const Segment& w : t.walls) walls.push_back({w.a.x(), w.a.y(), w.b.x(), w.b.y()});
   j["walls"] = walls;
+  if (!t.obstacles.empty()) j["obstacles"] = obstacle_list(t.obstacles);
   ordered_json steps = ordered_json::array();
   for (std::size_t k = 0; k < t.frames.size(); ++k) {
     ordered_json step = {{"t_s", t.t_s[k]}, {"states", state_list(t.frames[k])}};
@@ -155,7 +173,7 @@ sim::AgentKind agent_kind(const TrajectoryParser& p, const std::string& kind, co
 sim::EpisodeOutcome episode_outcome(const TrajectoryParser& p, const std::string& result) {
   for (const sim::EpisodeOutcome o : {sim::EpisodeOutcome::Running, sim::EpisodeOutcome::ReachedGoal,
                                       sim::EpisodeOutcome::Timeout, sim::EpisodeOutcome::Collision,
-                                      sim::EpisodeOutcome::NumericalError}) {
+                                      sim::EpisodeOutcome::ObstacleCollision, sim::EpisodeOutcome::NumericalError}) {
     if (result == sim::to_string(o)) return o;
   }
   p.fail("outcome.result", "'" + result + "' is not an outcome");
@@ -180,6 +198,33 @@ std::vector<sim::AgentState> agents_of(const TrajectoryParser& p, const nlohmann
     agents.push_back(a);
   }
   return agents;
+}
+
+std::vector<sim::Obstacle> obstacles_of(const TrajectoryParser& p, const nlohmann::json& j) {
+  std::vector<sim::Obstacle> obstacles;
+  const nlohmann::json& list = p.list(j, "obstacles", "", 100000);
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string at = "obstacles[" + std::to_string(k) + "]";
+    sim::Obstacle o;
+    const std::string shape = p.text(list[k], "shape", at);
+    if (shape != "box" && shape != "cylinder") p.fail(at + ".shape", "'" + shape + "' is neither box nor cylinder");
+    o.shape = shape == "box" ? sim::ObstacleShape::Box : sim::ObstacleShape::Cylinder;
+    o.centre = {p.number(list[k], "x", at), p.number(list[k], "y", at)};
+    const auto positive = [&](const char* key) {
+      const double v = p.number(list[k], key, at);
+      if (!(v > 0.0)) p.fail(at + "." + key, "is not positive");
+      return v;
+    };
+    if (o.shape == sim::ObstacleShape::Box) {
+      o.half_size_m = {positive("half_x_m"), positive("half_y_m")};
+      o.yaw_rad = p.number(list[k], "yaw_rad", at);
+    } else {
+      o.radius_m = positive("radius_m");
+    }
+    o.height_m = positive("height_m");
+    obstacles.push_back(o);
+  }
+  return obstacles;
 }
 
 /// Step `k`'s states into `frame` (a copy of the agents, positions and goals filled in).
@@ -226,6 +271,7 @@ sim::Trajectory trajectory_from_json(const std::string& text, const std::string&
     }
     t.walls.push_back({{w[0].get<double>(), w[1].get<double>()}, {w[2].get<double>(), w[3].get<double>()}});
   }
+  if (j.contains("obstacles")) t.obstacles = obstacles_of(p, j);
   std::vector<sim::AgentState> frame = agents_of(p, j);
   const nlohmann::json& steps = p.list(j, "steps", "", kMaxSteps + 1);
   if (steps.empty()) p.fail("steps", "is empty");

@@ -164,7 +164,7 @@ struct EpisodeCounts {
   void add(const sim::EpisodeSummary& s) {
     ++episodes;
     successes += s.outcome == sim::EpisodeOutcome::ReachedGoal;
-    collisions += s.outcome == sim::EpisodeOutcome::Collision;
+    collisions += sim::is_collision(s.outcome);
     timeouts += s.outcome == sim::EpisodeOutcome::Timeout;
     if (std::isfinite(s.min_dist_m)) min_dist_sum += s.min_dist_m, ++min_dist_count;
     if (s.outcome == sim::EpisodeOutcome::ReachedGoal) travel_sum_s += s.travel_time_s, ++travel_count;

@@ -75,8 +75,7 @@ class Worker {
     step.progress_m = step.goal_distance_m - goal_distance_m(after);
     step.collision = after.collisions > contacts_before || after.in_contact;
     step.done = after.done();
-    step.absorbing =
-        after.outcome == sim::EpisodeOutcome::ReachedGoal || after.outcome == sim::EpisodeOutcome::Collision;
+    step.absorbing = after.outcome == sim::EpisodeOutcome::ReachedGoal || sim::is_collision(after.outcome);
   }
 
   std::vector<sim::World> worlds_;

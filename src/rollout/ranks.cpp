@@ -48,6 +48,12 @@ void put(dist::ByteWriter& w, const sim::Trajectory& t) {
   w.put_string(t.platform);
   w.put<std::uint64_t>(t.walls.size());
   for (const Segment& s : t.walls) put(w, s.a), put(w, s.b);
+  w.put<std::uint64_t>(t.obstacles.size());
+  for (const sim::Obstacle& o : t.obstacles) {
+    w.put(o.shape);
+    put(w, o.centre), put(w, o.half_size_m);
+    w.put(o.radius_m), w.put(o.yaw_rad), w.put(o.height_m);
+  }
   w.put_vector(t.t_s);
   w.put<std::uint64_t>(t.frames.size());
   for (const auto& frame : t.frames) {
@@ -66,6 +72,12 @@ sim::Trajectory get_trajectory(dist::ByteReader& r) {
   t.platform = r.get_string();
   t.walls.resize(r.get<std::uint64_t>());
   for (Segment& s : t.walls) s.a = get_vec2(r), s.b = get_vec2(r);
+  t.obstacles.resize(r.get<std::uint64_t>());
+  for (sim::Obstacle& o : t.obstacles) {
+    o.shape = r.get<sim::ObstacleShape>();
+    o.centre = get_vec2(r), o.half_size_m = get_vec2(r);
+    o.radius_m = r.get<double>(), o.yaw_rad = r.get<double>(), o.height_m = r.get<double>();
+  }
   t.t_s = r.get_vector<double>();
   t.frames.resize(r.get<std::uint64_t>());
   for (auto& frame : t.frames) {

@@ -47,6 +47,25 @@ void add_walls(const sim::WorldSpec& spec, const SceneStyle& style, Scene& scene
   }
 }
 
+void add_obstacles(const std::vector<sim::Obstacle>& obstacles, const SceneStyle& style, Scene& scene) {
+  for (const sim::Obstacle& o : obstacles) {
+    Primitive p;
+    p.colour = style.obstacle;
+    if (o.shape == sim::ObstacleShape::Box) {
+      p.kind = PrimitiveKind::Box;
+      p.a = Vec3(o.centre.x(), o.centre.y(), 0.5 * o.height_m);
+      p.b = Vec3(o.half_size_m.x(), o.half_size_m.y(), 0.5 * o.height_m);
+      p.yaw = o.yaw_rad;
+    } else {
+      p.kind = PrimitiveKind::Cylinder;
+      p.a = Vec3(o.centre.x(), o.centre.y(), 0.0);
+      p.b = Vec3(o.centre.x(), o.centre.y(), o.height_m);
+      p.radius = o.radius_m;
+    }
+    scene.add(p);
+  }
+}
+
 void add_part(Scene& scene, PrimitiveKind kind, const Vec3& a, const Vec3& b, double radius, Colour colour, int owner) {
   Primitive p;
   p.kind = kind;
@@ -107,6 +126,7 @@ void build_scene(const sim::WorldSpec& spec, const sim::WorldState& state, const
   scene.clear();
   scene.floor_colour = style.floor;
   add_walls(spec, style, scene);
+  add_obstacles(state.obstacles, style, scene);
   for (const sim::AgentState& a : state.agents) {
     if (a.kind == sim::AgentKind::Robot) {
       add_robot(a, spec.platform, style, scene);

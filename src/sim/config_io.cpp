@@ -38,6 +38,20 @@ PedestrianDynamics parse_dynamics(const ConfigNode& n) {
   return d;
 }
 
+// optional, so that sim configs written before obstacles existed still load
+StaticObstacleForceParams parse_static_obstacles(const ConfigNode& root) {
+  StaticObstacleForceParams o;
+  if (!root.has("obstacles")) return o;
+  const ConfigNode n = root.child("obstacles");
+  o.k = n.number("k", 0.0, 1000.0);
+  o.sigma_m = n.number("sigma_m", 1e-3, 10.0);
+  o.range_m = n.number("range_m", 0.0, 100.0);
+  o.k_tangential = n.number("k_tangential", 0.0, 100.0);
+  o.keep_right = n.number("keep_right", 0.0, 10.0);
+  n.reject_unknown_keys();
+  return o;
+}
+
 GroupDynamics parse_groups(const ConfigNode& n) {
   GroupDynamics g;
   g.k_coherence = n.number("k_coherence", 0.0, 1000.0);
@@ -77,6 +91,24 @@ PointSampler parse_point(const ConfigNode& n) {
   return p;
 }
 
+ObstacleSpawn parse_obstacle(const ConfigNode& n) {
+  ObstacleSpawn o;
+  o.shape = n.choice("shape", {"box", "cylinder"}) == "box" ? ObstacleShape::Box : ObstacleShape::Cylinder;
+  o.centre = parse_point(n.child("centre"));
+  if (o.shape == ObstacleShape::Box) {
+    const ConfigNode size = n.child("size_m");
+    o.size_x_m = size.interval("x", 0.01, 1000.0);
+    o.size_y_m = size.interval("y", 0.01, 1000.0);
+    size.reject_unknown_keys();
+    o.yaw_deg = angle_interval(n, "yaw_deg");
+  } else {
+    o.radius_m = n.interval("radius_m", 0.01, 100.0);
+  }
+  o.height_m = n.number("height_m", 0.01, 100.0, o.height_m);
+  n.reject_unknown_keys();
+  return o;
+}
+
 Segment parse_wall(const ConfigNode& layout, std::size_t i, const std::vector<double>& xy) {
   Segment s{Vec2(xy[0], xy[1]), Vec2(xy[2], xy[3])};
   if ((s.b - s.a).norm() < 1e-9) layout.fail("walls[" + std::to_string(i) + "]", "has zero length");
@@ -89,6 +121,7 @@ SimConfig parse_sim_config(const ConfigNode& root) {
   SimConfig c;
   c.social_force = parse_social_force(root.child("social_force"));
   c.dynamics = parse_dynamics(root.child("dynamics"));
+  c.dynamics.static_obstacles = parse_static_obstacles(root);
   c.groups = parse_groups(root.child("groups"));
   c.episode = parse_episode(root.child("episode"));
   const ConfigNode timing = root.child("timing");
@@ -185,6 +218,7 @@ ScenarioSpec parse_scenario(const ConfigNode& root) {
     g.reject_unknown_keys();
     s.groups.push_back(spawn);
   }
+  for (const ConfigNode& o : root.children("obstacles")) s.obstacles.push_back(parse_obstacle(o));
   for (const auto seed : root.integers("test_seeds", 0, std::int64_t(1) << 62)) {
     s.test_seeds.push_back(static_cast<std::uint64_t>(seed));
   }

@@ -32,6 +32,29 @@ std::string spawn_key(const ScenarioSpec& sc, int id) {
   return "pedestrians";
 }
 
+/// Which agent's start or goal an obstacle covers: within the agent's radius of its
+/// outline, where the robot would start in contact or could never reach its goal, and a
+/// pedestrian would start inside it or push against it forever.
+std::string obstacle_problem(const WorldState& s, const ScenarioSpec& sc) {
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    const Obstacle& o = s.obstacles[k];
+    for (const AgentState& a : s.agents) {
+      const bool robot = a.kind == AgentKind::Robot;
+      const std::string who = robot ? "the robot's" : "pedestrian " + std::to_string(a.id) + "'s";
+      const std::string key = robot ? "robot" : spawn_key(sc, a.id);
+      const std::pair<Vec2, const char*> places[] = {{a.position, "start"}, {a.goal, "goal"}};
+      for (const auto& [point, what] : places) {
+        const double d = nearest_surface(o, point).distance_m;
+        if (d >= a.radius_m) continue;
+        return "obstacles[" + std::to_string(k) + "] (a " + to_string(o.shape) + ") covers " + who + " " + what +
+               " (" + metres(d) + " m from its outline, radius " + metres(a.radius_m) + " m); check obstacles[" +
+               std::to_string(k) + "] and " + key + "." + what + " in the scenario";
+      }
+    }
+  }
+  return "";
+}
+
 /// Why the start would end the episode at step 0 ("reason; check keys"), or "" when it would not.
 /// The tests mirror `World`'s own episode rules: contact below the sum of radii, goal within its radius.
 std::string start_problem(const World& world) {
@@ -60,6 +83,8 @@ std::string start_problem(const World& world) {
              metres(r.radius_m) + " m); check robot.start and layout.walls[" + std::to_string(w) + "] in the scenario";
     }
   }
+  const std::string obstacle = obstacle_problem(s, sc);
+  if (!obstacle.empty()) return obstacle;
   const double to_goal = (r.goal - r.position).norm();
   const double goal_radius = world.spec().sim.episode.goal_radius_m;
   if (to_goal <= goal_radius) {
@@ -93,6 +118,7 @@ EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& c
     trajectory->dt_s = world.spec().sim.control_dt_s;
     trajectory->platform = world.spec().platform.name;
     trajectory->walls = world.spec().scenario.walls;
+    trajectory->obstacles = s->obstacles;
     trajectory->t_s.push_back(s->t_s);
     trajectory->frames.push_back(s->agents);
   }

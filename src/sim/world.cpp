@@ -121,6 +121,11 @@ struct World::Impl {
     Vec2 acc = d.k_soc * social_force_on(i) +
                d.k_des * SocialForceModel::desired_force(a.position, a.goal, a.preferred_speed_mps);
     if (d.k_obs > 0.0) acc += d.k_obs * obstacle_force(a.position, a.radius_m, spec.scenario.walls, d.obstacle);
+    if (!state.obstacles.empty() && d.static_obstacles.k > 0.0) {
+      acc += d.static_obstacles.k * static_obstacle_force(a.position, a.radius_m, unit_or_zero(a.goal - a.position),
+                                                          state.obstacles, d.static_obstacles,
+                                                          spec.sim.social_force.dodge_right);
+    }
     return acc + group_force_on(i);
   }
 
@@ -173,6 +178,11 @@ struct World::Impl {
       contact = contact || d < r.radius_m + s.agents[i].radius_m;
     }
     for (const Segment& w : spec.scenario.walls) contact = contact || distance_to(w, r.position) < r.radius_m;
+    bool obstacle_contact = false;
+    for (const Obstacle& o : s.obstacles) {
+      obstacle_contact = obstacle_contact || nearest_surface(o, r.position).distance_m < r.radius_m;
+    }
+    contact = contact || obstacle_contact;
     if (contact && !s.in_contact) ++s.collisions;
     s.in_contact = contact;
 
@@ -183,13 +193,14 @@ struct World::Impl {
       }
     }
     if (contact && spec.sim.episode.on_collision == CollisionPolicy::EndEpisode) {
-      s.outcome = EpisodeOutcome::Collision;
+      s.outcome = obstacle_contact ? EpisodeOutcome::ObstacleCollision : EpisodeOutcome::Collision;
     } else if ((r.goal - r.position).norm() <= spec.sim.episode.goal_radius_m) {
       s.outcome = EpisodeOutcome::ReachedGoal;
     }
   }
 
   void place_agents(Rng& rng);
+  void place_obstacles(Rng& rng);
   void initialise_episode();
 };
 
@@ -240,6 +251,24 @@ void World::Impl::place_agents(Rng& rng) {
   assert(next == agent_count());
 }
 
+void World::Impl::place_obstacles(Rng& rng) {
+  const std::vector<ObstacleSpawn>& spawns = spec.scenario.obstacles;
+  for (std::size_t k = 0; k < spawns.size(); ++k) {
+    const ObstacleSpawn& spawn = spawns[k];
+    Obstacle& o = state.obstacles[k];
+    o.shape = spawn.shape;
+    o.centre = sample_point(rng, spawn.centre);
+    o.height_m = spawn.height_m;
+    if (spawn.shape == ObstacleShape::Box) {
+      const double size_x = sample(rng, spawn.size_x_m);
+      o.half_size_m = 0.5 * Vec2(size_x, sample(rng, spawn.size_y_m));
+      o.yaw_rad = wrap_angle(deg_to_rad(sample(rng, spawn.yaw_deg)));
+    } else {
+      o.radius_m = sample(rng, spawn.radius_m);
+    }
+  }
+}
+
 void World::Impl::initialise_episode() {
   state.t_s = 0.0;
   state.step = 0;
@@ -261,6 +290,7 @@ World::World(WorldSpec spec) : impl_(std::make_unique<Impl>(std::move(spec))) {
     for (int m = 0; m < sc.groups[g].size; ++m) impl_->groups[g].members.push_back(int(count++));
   }
   impl_->state.agents.resize(count);
+  impl_->state.obstacles.resize(sc.obstacles.size());
   impl_->bodies.resize(count);
   impl_->accelerations.resize(count);
   reset(sc.test_seeds.empty() ? 0 : sc.test_seeds.front());
@@ -273,6 +303,7 @@ World& World::operator=(World&&) noexcept = default;
 const WorldState& World::reset(std::uint64_t seed) {
   Rng rng(seed);
   impl_->place_agents(rng);
+  impl_->place_obstacles(rng);
   impl_->refresh_bodies(true);
   impl_->initialise_episode();
   return impl_->state;
@@ -362,6 +393,8 @@ const char* to_string(EpisodeOutcome outcome) {
       return "timeout";
     case EpisodeOutcome::Collision:
       return "collision";
+    case EpisodeOutcome::ObstacleCollision:
+      return "obstacle_collision";
     case EpisodeOutcome::NumericalError:
       return "numerical_error";
   }

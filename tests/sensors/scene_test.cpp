@@ -138,6 +138,135 @@ TEST(Scene, WallsStandOnTheFloorSegments) {
   EXPECT_EQ(scene.primitives()[0].radius, 2.5);
 }
 
+// Obstacles through build_scene, seen by the camera of a robot standing at (1, -0.5) and
+// facing 20 degrees left of +x. Expected depths come from the footprint's geometry in the
+// camera's frame: the ray of pixel (u, v) runs along (1, a, b) in (forward, left, up), so
+// the hit's forward distance is its z-depth.
+struct TurnedRobotView {
+  const Vec2 robot_position{1.0, -0.5};
+  const double heading = deg_to_rad(20.0);
+  DepthCamera cam{CameraConfig{81, 51, 70.0, 0.05, 10.0, {}}};
+  std::vector<float> depth;
+  std::vector<std::uint8_t> rgb;
+
+  void render(const sim::Obstacle& o) {
+    sim::WorldState state;
+    sim::AgentState r = robot_at(robot_position);
+    r.heading = heading;
+    state.agents = {r};
+    state.obstacles = {o};
+    Scene scene;
+    build_scene(sim::WorldSpec{}, state, SceneStyle{}, scene);
+    CameraPose pose;
+    pose.position = Vec3(robot_position.x(), robot_position.y(), 1.0);
+    pose.yaw = heading;
+    pose.owner = 0;
+    cam.render(scene, pose, depth, &rgb);
+  }
+  /// A world point in the camera's floor plane: (forward, left).
+  Vec2 local(const Vec2& p) const { return world_to_body(p - robot_position, heading); }
+  double a(int u) const { return -(u + 0.5 - 0.5 * cam.width()) / cam.focal_px(); }
+  double b(int v) const { return -(v + 0.5 - 0.5 * cam.height()) / cam.focal_px(); }
+  float at(int u, int v) const { return depth[std::size_t(v) * cam.width() + u]; }
+};
+
+/// The forward distance s at which the floor-plane ray (1, a) first meets a circle, or -1.
+double ray_circle(double a, const Vec2& c, double r) {
+  const double k = c.x() + a * c.y();
+  const double disc = k * k - (1 + a * a) * (c.squaredNorm() - r * r);
+  return disc < 0 ? -1.0 : (k - std::sqrt(disc)) / (1 + a * a);
+}
+
+/// The same for a rectangle (centre c, half sizes h, turned by yaw), by the slab method in
+/// the rectangle's own frame.
+double ray_rectangle(double a, const Vec2& c, const Vec2& h, double yaw) {
+  const Vec2 origin = rotate(-c, -yaw), dir = rotate(Vec2(1.0, a), -yaw);
+  double lo = -1e9, hi = 1e9;
+  for (int i = 0; i < 2; ++i) {
+    if (std::abs(dir[i]) < 1e-15) {
+      if (std::abs(origin[i]) > h[i]) return -1.0;
+      continue;
+    }
+    double t0 = (-h[i] - origin[i]) / dir[i], t1 = (h[i] - origin[i]) / dir[i];
+    if (t0 > t1) std::swap(t0, t1);
+    lo = std::max(lo, t0);
+    hi = std::min(hi, t1);
+  }
+  return lo <= hi && lo > 0 ? lo : -1.0;
+}
+
+/// Compares every pixel whose ray meets the footprint at a height inside (0, height) with
+/// `expected(a)`, away from silhouettes and the top edge; returns how many it compared.
+template <typename Expected>
+int compare_depths(const TurnedRobotView& view, double height_m, Expected expected) {
+  int compared = 0;
+  for (int v = 0; v < view.cam.height(); ++v) {
+    for (int u = 0; u < view.cam.width(); ++u) {
+      const double s = expected(view.a(u));
+      const double z = 1.0 + view.b(v) * s;  // the hit's height
+      const bool near_edge = std::abs(expected(view.a(u) + 0.6 / view.cam.focal_px()) - s) > 0.05 ||
+                             std::abs(expected(view.a(u) - 0.6 / view.cam.focal_px()) - s) > 0.05;
+      if (s <= 0 || near_edge || z < 0.02 || z > height_m - 0.02) continue;
+      EXPECT_NEAR(view.at(u, v), s, 1e-3) << "pixel " << u << ", " << v;
+      ++compared;
+    }
+  }
+  return compared;
+}
+
+TEST(Scene, CylinderObstacleDepthToTheMillimetre) {
+  sim::Obstacle pillar;
+  pillar.shape = sim::ObstacleShape::Cylinder;
+  pillar.centre = {3.5, 0.6};
+  pillar.radius_m = 0.35;
+  pillar.height_m = 1.6;
+  TurnedRobotView view;
+  view.render(pillar);
+  const Vec2 c = view.local(pillar.centre);
+  const int compared = compare_depths(view, pillar.height_m, [&](double a) { return ray_circle(a, c, 0.35); });
+  EXPECT_GT(compared, 100);
+}
+
+TEST(Scene, RotatedBoxObstacleDepthToTheMillimetre) {
+  sim::Obstacle crate;
+  crate.shape = sim::ObstacleShape::Box;
+  crate.centre = {3.0, 0.2};
+  crate.half_size_m = {0.6, 0.25};
+  crate.yaw_rad = deg_to_rad(55.0);
+  crate.height_m = 0.8;  // below the camera: the top is seen from above
+  TurnedRobotView view;
+  view.render(crate);
+  const Vec2 c = view.local(crate.centre);
+  const double yaw = crate.yaw_rad - view.heading;
+  const int compared = compare_depths(view, crate.height_m,
+                                      [&](double a) { return ray_rectangle(a, c, crate.half_size_m, yaw); });
+  EXPECT_GT(compared, 50);
+}
+
+TEST(Scene, ObstaclesHaveTheirOwnColour) {
+  sim::Obstacle pillar;
+  pillar.centre = {3.5, 0.6};
+  pillar.radius_m = 0.35;
+  pillar.height_m = 2.5;
+  TurnedRobotView view;
+  view.render(pillar);
+  const Vec2 c = view.local(pillar.centre);
+  // the pixel on the pillar's axis, at the horizon
+  const int u = int(std::lround(40.5 - view.cam.focal_px() * c.y() / c.x() - 0.5));
+  const std::size_t i = std::size_t(25) * 81 + u;
+  const Colour want = SceneStyle{}.obstacle;
+  const double shade = double(view.rgb[3 * i]) / want.r;
+  EXPECT_GT(shade, 0.35);
+  EXPECT_NEAR(view.rgb[3 * i + 1], want.g * shade, 2.0);
+  EXPECT_NEAR(view.rgb[3 * i + 2], want.b * shade, 2.0);
+  // no pedestrian wears it: each of theirs has a channel at 255
+  for (int id = 1; id <= 50; ++id) {
+    const Colour p = pedestrian_colour(id);
+    EXPECT_EQ(std::max({p.r, p.g, p.b}), 255) << id;
+  }
+  EXPECT_LT(std::max({want.r, want.g, want.b}), 200);
+}
+
 TEST(ImageFiles, DepthPngIsSixteenBitMillimetres) {
   const std::string path = (std::filesystem::temp_directory_path() / "socnav_depth_test.png").string();
   const std::vector<float> depth{0.0f, 1.2344f, 3.5f, 0.0504f, 2.0f, 1.0f};

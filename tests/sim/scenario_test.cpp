@@ -15,9 +15,10 @@ namespace {
 
 const ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
 
-TEST(Scenarios, SixInThePapersOrderWithTenTestSeeds) {
-  const std::vector<std::string> expected{
-      "passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing"};
+TEST(Scenarios, ThePapersSixInOrderThenTheObstacleScenariosWithTenTestSeeds) {
+  const std::vector<std::string> expected{"passing",        "overtaking",      "crossing",
+                                          "group_passing_out", "group_passing_between", "group_crossing",
+                                          "pillar_corridor", "doorway",         "hall_boxes"};
   ASSERT_EQ(kPaths.scenario_names(), expected);
   for (const auto& name : expected) {
     const ScenarioSpec s = load_scenario(kPaths.scenario(name));

@@ -18,9 +18,10 @@
 namespace socnav::eval {
 
 /// How an episode ended; `sim::EpisodeOutcome::Collision` split by what the robot touched.
-enum class Outcome { ReachedGoal, PedestrianCollision, WallCollision, Timeout, NumericalError };
+enum class Outcome { ReachedGoal, PedestrianCollision, WallCollision, ObstacleCollision, Timeout, NumericalError };
 
-/// "reached_goal", "collision_pedestrian", "collision_wall", "timeout", "numerical_error".
+/// "reached_goal", "collision_pedestrian", "collision_wall", "obstacle_collision", "timeout",
+/// "numerical_error".
 const char* to_string(Outcome outcome);
 
 struct MetricsConfig {
@@ -46,7 +47,7 @@ struct EpisodeMetrics {
   std::string scenario;
   std::uint64_t seed = 0;
   Outcome outcome = Outcome::Timeout;
-  /// Contacts begun (robot-pedestrian and robot-wall), from the trajectory's summary.
+  /// Contacts begun (robot-pedestrian, robot-wall and robot-obstacle), from the trajectory's summary.
   int collisions = 0;
   /// Control steps recorded (frames - 1).
   int steps = 0;

@@ -34,9 +34,11 @@ struct PolicySummary {
   std::string policy;
   int episodes = 0;
   /// Episodes per outcome.
-  int reached_goal = 0, pedestrian_collisions = 0, wall_collisions = 0, timeouts = 0, numerical_errors = 0;
-  /// Fractions of `episodes`; collision_rate counts pedestrian and wall collisions.
-  double success_rate = 0.0, collision_rate = 0.0, timeout_rate = 0.0;
+  int reached_goal = 0, pedestrian_collisions = 0, wall_collisions = 0, obstacle_collisions = 0, timeouts = 0,
+      numerical_errors = 0;
+  /// Fractions of `episodes`; collision_rate counts pedestrian and wall collisions,
+  /// obstacle_collision_rate those with static obstacles.
+  double success_rate = 0.0, collision_rate = 0.0, obstacle_collision_rate = 0.0, timeout_rate = 0.0;
   /// Over episodes that reached the goal only.
   Stats travel_time_s, path_length_m;
   /// Over all episodes (min-dist over those with a pedestrian).

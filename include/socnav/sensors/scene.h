@@ -62,6 +62,9 @@ struct SceneStyle {
   Colour floor{105, 105, 115};
   Colour wall{205, 195, 175};
   Colour robot{60, 60, 70};
+  /// Static obstacles: a muted brown, darker than the walls and unlike any pedestrian
+  /// (whose colours always have a channel at 255).
+  Colour obstacle{150, 110, 70};
 };
 
 /// The clothes colour of pedestrian `id`: distinct, saturated, never grey.
@@ -78,9 +81,9 @@ class Scene {
   std::vector<Primitive> primitives_;
 };
 
-/// Fills `scene` (cleared first; its storage is reused) with the walls, every pedestrian's
-/// body (legs and arms swinging with its speed) and the robot as a box of its footprint
-/// and height.
+/// Fills `scene` (cleared first; its storage is reused) with the walls, the obstacles
+/// (upright cylinders and boxes of their height), every pedestrian's body (legs and arms
+/// swinging with its speed) and the robot as a box of its footprint and height.
 void build_scene(const sim::WorldSpec& spec, const sim::WorldState& state, const SceneStyle& style, Scene& scene);
 
 }  // namespace socnav::sensors

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "socnav/core/config.h"
+#include "socnav/sim/obstacle.h"
 #include "socnav/sim/social_force.h"
 
 namespace socnav::sim {
@@ -18,7 +19,11 @@ struct PedestrianDynamics {
   double k_soc = 6.0;
   double k_des = 2.0;
   double k_obs = 0.0;
+  /// Walls' force (k_obs, with `obstacle`'s sigma and range).
   ObstacleForceParams obstacle;
+  /// Static obstacles' force, with its own factor: off for walls in the paper preset, it
+  /// must be on for obstacles or people walk through them.
+  StaticObstacleForceParams static_obstacles;
   /// v <- v * velocity_retention + a * dt, per integration substep.
   double velocity_retention = 0.8;
   /// The heading turns toward the velocity by at most this rate, degrees per second.
@@ -107,6 +112,19 @@ struct GroupSpawn {
   double radius_m = 0.25;
 };
 
+/// A box or a cylinder, each number fixed or drawn per seed from an interval.
+struct ObstacleSpawn {
+  ObstacleShape shape = ObstacleShape::Cylinder;
+  PointSampler centre;
+  /// Box: full side lengths along its own x and y axes.
+  Interval size_x_m, size_y_m;
+  /// Cylinder radius.
+  Interval radius_m;
+  /// Box orientation, degrees counter-clockwise.
+  Interval yaw_deg{0.0, 0.0};
+  double height_m = 1.0;
+};
+
 struct RobotSpawn {
   std::string platform = "sim_agent";
   PoseSampler start;
@@ -120,6 +138,8 @@ struct ScenarioSpec {
   RobotSpawn robot;
   std::vector<PedestrianSpawn> pedestrians;
   std::vector<GroupSpawn> groups;
+  /// Drawn after the agents, in this order.
+  std::vector<ObstacleSpawn> obstacles;
   /// Time limit, seconds, for a robot whose top speed is `timeout_reference_speed_mps`;
   /// `episode_timeout_s` stretches it for slower platforms.
   double timeout_s = 30.0;

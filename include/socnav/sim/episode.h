@@ -31,6 +31,8 @@ struct Trajectory {
   double dt_s = 0.0;
   std::string platform;
   std::vector<Segment> walls;
+  /// The obstacles as the episode's seed placed them.
+  std::vector<Obstacle> obstacles;
   std::vector<double> t_s;
   std::vector<std::vector<AgentState>> frames;
   /// Where the driver recorded them (closed-loop rollouts), one per step, taken in

@@ -38,12 +38,20 @@ enum class EpisodeOutcome {
   Running,
   ReachedGoal,
   Timeout,
+  /// The robot touched a pedestrian or a wall.
   Collision,
+  /// The robot touched a static obstacle ("obstacle_collision").
+  ObstacleCollision,
   /// A state went non-finite (NaN or inf); the episode stops instead of propagating it.
   NumericalError,
 };
 
 const char* to_string(EpisodeOutcome outcome);
+
+/// True for both kinds of collision: with a pedestrian or wall, and with an obstacle.
+inline bool is_collision(EpisodeOutcome outcome) {
+  return outcome == EpisodeOutcome::Collision || outcome == EpisodeOutcome::ObstacleCollision;
+}
 const char* to_string(AgentKind kind);
 
 }  // namespace socnav::sim

@@ -20,14 +20,16 @@ struct WorldState {
   int step = 0;
   /// agents[0] is the robot; pedestrians follow, with ids 1..N.
   std::vector<AgentState> agents;
+  /// The scenario's obstacles as `reset` drew them; they do not move.
+  std::vector<Obstacle> obstacles;
   /// Robot's current forward speed and turn rate (the unicycle's state).
   double robot_speed_mps = 0.0;
   double robot_turn_rate_rps = 0.0;
 
   EpisodeOutcome outcome = EpisodeOutcome::Running;
-  /// Contacts begun so far (robot-pedestrian and robot-wall).
+  /// Contacts begun so far (robot-pedestrian, robot-wall and robot-obstacle).
   int collisions = 0;
-  /// True while the robot touches a pedestrian or a wall.
+  /// True while the robot touches a pedestrian, a wall or an obstacle.
   bool in_contact = false;
   /// Closest centre-to-centre robot-pedestrian distance so far, metres.
   double min_dist_m = 0.0;
@@ -84,7 +86,8 @@ class World {
   Vec2 social_force_velocity(std::size_t index) const;
 
   /// Places agents by hand (tests, tools); sizes and kinds must match the scenario. The
-  /// robot keeps |velocity| as its speed along its heading; the episode restarts.
+  /// robot keeps |velocity| as its speed along its heading; the episode restarts with the
+  /// obstacles where they stand.
   void set_agents(const std::vector<AgentState>& agents);
 
  private:

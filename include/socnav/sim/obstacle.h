@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// Static obstacles: boxes and cylinders standing on the floor (pillars, benches, carts,
+/// door frames). A scenario describes them with intervals (`ObstacleSpawn`, in
+/// config.h); `World::reset` draws one `Obstacle` of each per seed, and they stay put for
+/// the episode. World frame, metres, radians.
+
+#include <vector>
+
+#include "socnav/core/geometry.h"
+
+namespace socnav::sim {
+
+enum class ObstacleShape { Box, Cylinder };
+
+/// "box" or "cylinder".
+const char* to_string(ObstacleShape shape);
+
+/// One obstacle as it stands in an episode.
+struct Obstacle {
+  ObstacleShape shape = ObstacleShape::Cylinder;
+  Vec2 centre = Vec2::Zero();
+  /// Box: half its side lengths along its own x and y axes. Unused for a cylinder.
+  Vec2 half_size_m = Vec2::Zero();
+  /// Cylinder radius. Unused for a box.
+  double radius_m = 0.0;
+  /// Box: its own x axis, counter-clockwise from the world's. Unused for a cylinder.
+  double yaw_rad = 0.0;
+  /// How tall the camera sees it.
+  double height_m = 1.0;
+};
+
+/// The obstacle's outline nearest to a point.
+struct SurfacePoint {
+  /// Signed distance from the point to the outline: negative inside the obstacle.
+  double distance_m = 0.0;
+  /// Outward unit normal at the nearest outline point (away from the obstacle).
+  Vec2 normal = Vec2(1.0, 0.0);
+};
+
+/// The nearest point of `obstacle`'s outline (its footprint on the floor) to `p`.
+SurfacePoint nearest_surface(const Obstacle& obstacle, const Vec2& p);
+
+/// The corners of a box, counter-clockwise; empty for a cylinder.
+std::vector<Vec2> box_corners(const Obstacle& box);
+
+/// The force the nearest obstacle exerts on a walker: the walls' model (Helbing and
+/// Molnar 1995, as pedsim), exp(-(d - radius) / sigma) along the outward normal, where d
+/// is the distance from the walker's centre to the outline, plus a sideways term
+/// `k_tangential` times as strong, scaled by how squarely the walker heads into the
+/// obstacle. Without it a walker heading straight at a box face stalls there: the
+/// normal force only ever pushes it back along its own path.
+///
+/// The sideways term is the part of the walker's goal direction along the outline (the
+/// side its goal leans to) plus `keep_right` times the unit vector to the walker's right
+/// (to its left where the social force dodges left): people keep to one side, so two
+/// walkers meeting at a pillar go around it on opposite sides instead of both squeezing
+/// through the same gap. The sum changes continuously with the walker's position, so no
+/// face has a line where the push flips sides and the walker stalls.
+struct StaticObstacleForceParams {
+  /// Factor of the force in the walkers' dynamics (as k_obs for walls), 1/s^2 per unit force.
+  double k = 6.0;
+  double sigma_m = 0.25;
+  /// Obstacles whose outline is farther than this exert nothing.
+  double range_m = 1.0;
+  double k_tangential = 1.0;
+  double keep_right = 0.2;
+};
+
+/// The force from the nearest of `obstacles` on a walker of radius `radius_m` at
+/// `position` that wants to walk along the unit vector `desired_direction`; `dodge_right`
+/// picks the side `keep_right` favours. Zero beyond `range_m`. Not multiplied by `k`.
+Vec2 static_obstacle_force(const Vec2& position, double radius_m, const Vec2& desired_direction,
+                           const std::vector<Obstacle>& obstacles, const StaticObstacleForceParams& params,
+                           bool dodge_right);
+
+}  // namespace socnav::sim
