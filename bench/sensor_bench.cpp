@@ -1,6 +1,7 @@
 // Depth (and depth + RGB) rendering of a six-pedestrian corridor scene from the robot's
-// camera at 80 x 50, 160 x 100 and 400 x 250, one thread. Target (issue 3): at least
-// 5,000 depth frames/s at 80 x 50, cost proportional to the pixel count.
+// camera at 80 x 50, 160 x 100 and 400 x 250, one thread, and of the same scene with 10
+// static obstacles in view. Targets (issues 3 and 21): at least 5,000 depth frames/s at
+// 80 x 50, with and without the obstacles; cost proportional to the pixel count.
 
 #include <benchmark/benchmark.h>
 
@@ -17,7 +18,7 @@ const sim::ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
 
 /// The passing corridor with six walkers 1-3.5 m in front of the robot, three toward it
 /// and three with it, so that every frame shows people, walls and floor.
-sim::World six_pedestrians() {
+sim::World six_pedestrians(bool with_obstacles = false) {
   sim::WorldSpec spec = sim::load_world_spec(kPaths, "passing");
   spec.scenario.pedestrians.clear();
   for (int i = 0; i < 6; ++i) {
@@ -30,11 +31,27 @@ sim::World six_pedestrians() {
     spec.scenario.pedestrians.push_back(p);
   }
   spec.scenario.robot.start = {{-5, -5}, {0, 0}, {0, 0}};
+  // five pillars and five crates between the robot and 4 m ahead, all inside the view
+  for (int k = 0; with_obstacles && k < 5; ++k) {
+    sim::ObstacleSpawn pillar, crate;
+    pillar.shape = sim::ObstacleShape::Cylinder;
+    pillar.centre = {{-4.0 + 0.7 * k, -4.0 + 0.7 * k}, {0.9 - 0.1 * k, 0.9 - 0.1 * k}};
+    pillar.radius_m = {0.15, 0.15};
+    pillar.height_m = 2.5;
+    crate.shape = sim::ObstacleShape::Box;
+    crate.centre = {{-3.7 + 0.7 * k, -3.7 + 0.7 * k}, {-0.9 + 0.1 * k, -0.9 + 0.1 * k}};
+    crate.size_x_m = {0.4, 0.4};
+    crate.size_y_m = {0.3, 0.3};
+    crate.yaw_deg = {25, 25};
+    crate.height_m = 0.8;
+    spec.scenario.obstacles.push_back(pillar);
+    spec.scenario.obstacles.push_back(crate);
+  }
   return sim::World(spec);
 }
 
-void render(benchmark::State& state, bool with_rgb) {
-  sim::World world = six_pedestrians();
+void render(benchmark::State& state, bool with_rgb, bool with_obstacles = false) {
+  sim::World world = six_pedestrians(with_obstacles);
   const sensors::SensorConfig sensor = sensors::load_sensor_config(kPaths.resolve("sensors", "paper"));
   sensors::CameraConfig config = sensor.camera;
   config.width_px = int(state.range(0));
@@ -58,6 +75,7 @@ void render(benchmark::State& state, bool with_rgb) {
 
 void BM_Depth(benchmark::State& state) { render(state, false); }
 void BM_DepthAndRgb(benchmark::State& state) { render(state, true); }
+void BM_DepthTenObstacles(benchmark::State& state) { render(state, false, true); }
 
 void BM_BuildScene(benchmark::State& state) {
   sim::World world = six_pedestrians();
@@ -74,5 +92,6 @@ void BM_BuildScene(benchmark::State& state) {
 
 BENCHMARK(BM_Depth)->Args({80, 50})->Args({160, 100})->Args({400, 250});
 BENCHMARK(BM_DepthAndRgb)->Args({80, 50})->Args({160, 100})->Args({400, 250});
+BENCHMARK(BM_DepthTenObstacles)->Args({80, 50});
 BENCHMARK(BM_BuildScene);
 BENCHMARK_MAIN();

@@ -1,6 +1,8 @@
-// World step cost: the six scenarios, corridor crowds of scenario size (2-6 walkers) and
-// large crowds (100, 1,000) at a fixed density, one thread. Targets (issue 2): at least
-// 200,000 steps/s for six pedestrians, 2,000 steps/s for 1,000, cost linear in crowd size.
+// World step cost: the nine scenarios, corridor crowds of scenario size (2-6 walkers), the
+// same corridor with 10 static obstacles, and large crowds (100, 1,000) at a fixed density,
+// one thread. Targets (issue 2): at least 200,000 steps/s for six pedestrians, 2,000
+// steps/s for 1,000, cost linear in crowd size; (issue 21) a step with 10 obstacles and 6
+// pedestrians at most 1.5 times one without.
 
 #include <benchmark/benchmark.h>
 
@@ -63,6 +65,28 @@ WorldSpec corridor(int n) {
   return spec;
 }
 
+/// corridor(n) with 10 obstacles along its sides, clear of every start: five pillars
+/// (radius 0.2 m) by the left wall, five crates (0.6 m x 0.3 m, turned 20 degrees) by the
+/// right one, so that walkers pass within the force's range of them.
+WorldSpec corridor_with_obstacles(int n) {
+  WorldSpec spec = corridor(n);
+  for (int k = 0; k < 5; ++k) {
+    ObstacleSpawn pillar;
+    pillar.shape = ObstacleShape::Cylinder;
+    pillar.centre = {fixed(-6.0 + 3.0 * k), fixed(1.7)};
+    pillar.radius_m = fixed(0.2);
+    ObstacleSpawn crate;
+    crate.shape = ObstacleShape::Box;
+    crate.centre = {fixed(-4.5 + 3.0 * k), fixed(-1.7)};
+    crate.size_x_m = fixed(0.6);
+    crate.size_y_m = fixed(0.3);
+    crate.yaw_deg = fixed(20.0);
+    spec.scenario.obstacles.push_back(pillar);
+    spec.scenario.obstacles.push_back(crate);
+  }
+  return spec;
+}
+
 void step_world(benchmark::State& state, World& world, int pedestrians) {
   const VelocityCommand ahead{0.8, 0.0};
   std::uint64_t seed = 0;
@@ -87,6 +111,12 @@ void BM_CorridorStep(benchmark::State& state) {
   step_world(state, world, int(state.range(0)));
 }
 
+void BM_CorridorStepWithObstacles(benchmark::State& state) {
+  World world(corridor_with_obstacles(int(state.range(0))));
+  state.counters["obstacles"] = double(world.state().obstacles.size());
+  step_world(state, world, int(state.range(0)));
+}
+
 void BM_CrowdStep(benchmark::State& state) {
   World world(crowd(int(state.range(0))));
   step_world(state, world, int(state.range(0)));
@@ -102,7 +132,8 @@ void BM_ExpertCommand(benchmark::State& state) {
 
 const int kRegistered = [] {
   for (const char* name :
-       {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing"}) {
+       {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing",
+        "pillar_corridor", "doorway", "hall_boxes"}) {
     benchmark::RegisterBenchmark((std::string("BM_ScenarioStep/") + name).c_str(), BM_ScenarioStep, std::string(name));
   }
   return 0;
@@ -111,6 +142,7 @@ const int kRegistered = [] {
 }  // namespace
 
 BENCHMARK(BM_CorridorStep)->Arg(2)->Arg(4)->Arg(6);
+BENCHMARK(BM_CorridorStepWithObstacles)->Arg(6);
 BENCHMARK(BM_CrowdStep)->Arg(100)->Arg(1000);
 BENCHMARK(BM_ExpertCommand);
 BENCHMARK_MAIN();

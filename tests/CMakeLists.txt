@@ -63,7 +63,8 @@ socnav_test(robustness_test SOURCES robustness/mutation_test.cpp
 # over real ROS 1: built when roscpp and rosmaster are installed, skipped (with the reason) otherwise
 find_program(SOCNAV_ROSMASTER rosmaster)
 if(ROSCPP_FOUND AND SOCNAV_ROSMASTER)
-  socnav_test(ros_test SOURCES ros/ros_integration_test.cpp LIBS socnav::deploy socnav::learn PkgConfig::ROSCPP)
+  socnav_test(ros_test SOURCES ros/ros_integration_test.cpp ros/scene_markers_test.cpp
+              LIBS socnav::deploy socnav::learn ros_scene_markers PkgConfig::ROSCPP)
   # a test seed of passing that a robot driving straight at its goal gets through
   target_compile_definitions(ros_test PRIVATE SOCNAV_ROS_SIM="$<TARGET_FILE:ros_sim>"
                                               SOCNAV_ROS_NAVIGATOR="$<TARGET_FILE:ros_navigator>"

@@ -7,8 +7,14 @@ set(SOCNAV_ROS_PACKAGE_DIR ${PROJECT_BINARY_DIR}/ros/socnav)
 add_executable(ros_navigator navigator_node.cpp)
 target_link_libraries(ros_navigator PRIVATE socnav::deploy PkgConfig::ROSCPP socnav_warnings)
 
+# the scene as RViz markers, apart so that tests/ros can check them without a ROS master
+add_library(ros_scene_markers STATIC scene_markers.cpp)
+target_link_libraries(ros_scene_markers PUBLIC socnav::sim PkgConfig::ROSCPP PRIVATE socnav_warnings)
+target_include_directories(ros_scene_markers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_executable(ros_sim sim_node.cpp)
-target_link_libraries(ros_sim PRIVATE socnav::deploy socnav::sensors socnav::sim PkgConfig::ROSCPP socnav_warnings)
+target_link_libraries(ros_sim PRIVATE ros_scene_markers socnav::deploy socnav::sensors socnav::sim PkgConfig::ROSCPP
+                                      socnav_warnings)
 target_compile_definitions(ros_sim PRIVATE SOCNAV_DEFAULT_CONFIGS="${PROJECT_SOURCE_DIR}/configs")
 
 set_target_properties(ros_navigator PROPERTIES OUTPUT_NAME socnav_navigator RUNTIME_OUTPUT_DIRECTORY ${SOCNAV_ROS_PACKAGE_DIR})

@@ -24,6 +24,7 @@
 #include <mutex>
 #include <thread>
 
+#include "scene_markers.h"
 #include "socnav/core/error.h"
 #include "socnav/core/rng.h"
 #include "socnav/deploy/depth_preprocessor.h"
@@ -34,19 +35,14 @@
 namespace {
 
 using namespace socnav;
+using ros_nodes::scene_markers;
+using ros_nodes::yaw_quaternion;
 using WallClock = std::chrono::steady_clock;
 
 template <typename T>
 T param(const ros::NodeHandle& nh, const std::string& name, const T& fallback) {
   T value;
   return nh.getParam(name, value) ? value : fallback;
-}
-
-geometry_msgs::Quaternion yaw_quaternion(double yaw) {
-  geometry_msgs::Quaternion q;
-  q.z = std::sin(yaw / 2);
-  q.w = std::cos(yaw / 2);
-  return q;
 }
 
 geometry_msgs::TransformStamped transform(const ros::Time& t, const std::string& parent, const std::string& child,
@@ -60,20 +56,6 @@ geometry_msgs::TransformStamped transform(const ros::Time& t, const std::string&
   tf.transform.translation.z = z;
   tf.transform.rotation = q;
   return tf;
-}
-
-visualization_msgs::Marker marker(const ros::Time& t, const std::string& frame, const std::string& ns, int id, int type,
-                                  float r, float g, float b) {
-  visualization_msgs::Marker m;
-  m.header.stamp = t;
-  m.header.frame_id = frame;
-  m.ns = ns;
-  m.id = id;
-  m.type = type;
-  m.action = visualization_msgs::Marker::ADD;
-  m.pose.orientation.w = 1.0;
-  m.color.r = r, m.color.g = g, m.color.b = b, m.color.a = 1.0f;
-  return m;
 }
 
 /// The frames the simulator publishes in.
@@ -118,39 +100,6 @@ nav_msgs::Odometry odometry(const ros::Time& t, const sim::WorldState& state, co
   odom.twist.twist.linear.x = state.robot_speed_mps;
   odom.twist.twist.angular.z = state.robot_turn_rate_rps;
   return odom;
-}
-
-/// Pedestrians (cylinders), walls (lines) and the goal (a sphere).
-visualization_msgs::MarkerArray scene_markers(const ros::Time& t, const sim::World& world, const std::string& frame) {
-  visualization_msgs::MarkerArray markers;
-  const auto& agents = world.state().agents;
-  for (std::size_t i = 1; i < agents.size(); ++i) {
-    visualization_msgs::Marker m =
-        marker(t, frame, "pedestrians", int(i), visualization_msgs::Marker::CYLINDER, 0.2f, 0.4f, 0.9f);
-    m.pose.position.x = agents[i].position.x();
-    m.pose.position.y = agents[i].position.y();
-    m.pose.position.z = 0.85;
-    m.scale.x = m.scale.y = 2 * agents[i].radius_m;
-    m.scale.z = 1.7;
-    markers.markers.push_back(m);
-  }
-  visualization_msgs::Marker walls =
-      marker(t, frame, "walls", 0, visualization_msgs::Marker::LINE_LIST, 0.8f, 0.76f, 0.69f);
-  walls.scale.x = 0.05;
-  for (const Segment& w : world.spec().scenario.walls) {
-    for (const Vec2& p : {w.a, w.b}) {
-      geometry_msgs::Point point;
-      point.x = p.x(), point.y = p.y();
-      walls.points.push_back(point);
-    }
-  }
-  markers.markers.push_back(walls);
-  const sim::AgentState& robot = world.state().robot();
-  visualization_msgs::Marker goal = marker(t, frame, "goal", 0, visualization_msgs::Marker::SPHERE, 0.9f, 0.2f, 0.2f);
-  goal.pose.position.x = robot.goal.x(), goal.pose.position.y = robot.goal.y();
-  goal.scale.x = goal.scale.y = goal.scale.z = 2 * world.spec().sim.episode.goal_radius_m;
-  markers.markers.push_back(goal);
-  return markers;
 }
 
 geometry_msgs::PoseStamped goal_pose(const ros::Time& t, const sim::AgentState& robot, const std::string& frame) {

@@ -40,6 +40,15 @@ View fit_view(const FigurePanel& panel, double x0, double y0) {
     for (const auto& frame : t->frames) {
       for (const auto& a : frame) b.add(a.position);
     }
+    // obstacles whole, even where nobody walks beside them
+    for (const sim::Obstacle& o : t->obstacles) {
+      if (o.shape == sim::ObstacleShape::Box) {
+        for (const Vec2& c : sim::box_corners(o)) b.add(c);
+      } else {
+        b.add(o.centre - Vec2(o.radius_m, o.radius_m));
+        b.add(o.centre + Vec2(o.radius_m, o.radius_m));
+      }
+    }
   }
   if (!std::isfinite(b.min_x)) b.add(Vec2::Zero());
   // walls can reach far beyond where anyone walks: show them only near the paths
@@ -50,6 +59,23 @@ View fit_view(const FigurePanel& panel, double x0, double y0) {
   v.ox = x0 + 10.0 + 0.5 * (w - v.scale * (b.max_x - b.min_x)) - v.scale * b.min_x;
   v.oy = y0 + kTitlePx + 10.0 + 0.5 * (h - v.scale * (b.max_y - b.min_y)) + v.scale * b.max_y;
   return v;
+}
+
+// filled footprints in the camera's obstacle colour; each episode's own (its seed placed
+// them), translucent where a panel overlays several episodes
+void draw_obstacles(cairo_t* cr, const View& v, const sim::Trajectory& t, double alpha) {
+  cairo_set_source_rgba(cr, 150 / 255.0, 110 / 255.0, 70 / 255.0, alpha);
+  for (const sim::Obstacle& o : t.obstacles) {
+    if (o.shape == sim::ObstacleShape::Cylinder) {
+      cairo_arc(cr, v.px(o.centre), v.py(o.centre), v.scale * o.radius_m, 0, 2 * kPi);
+    } else {
+      const std::vector<Vec2> corners = sim::box_corners(o);
+      cairo_move_to(cr, v.px(corners[0]), v.py(corners[0]));
+      for (std::size_t i = 1; i < corners.size(); ++i) cairo_line_to(cr, v.px(corners[i]), v.py(corners[i]));
+      cairo_close_path(cr);
+    }
+    cairo_fill(cr);
+  }
 }
 
 void draw_path(cairo_t* cr, const View& v, const sim::Trajectory& t, std::size_t agent, double r, double g, double b,
@@ -120,6 +146,7 @@ void draw_panel(cairo_t* cr, const FigurePanel& panel, double x0, double y0) {
     }
   }
   const double alpha = panel.episodes.size() > 1 ? 0.45 : 0.9;
+  for (const sim::Trajectory* t : panel.episodes) draw_obstacles(cr, v, *t, panel.episodes.size() > 1 ? 0.3 : 0.9);
   for (const sim::Trajectory* t : panel.episodes) {
     if (t->frames.empty()) continue;
     for (std::size_t a = 1; a < t->frames.front().size(); ++a) draw_path(cr, v, *t, a, 0.15, 0.3, 0.85, alpha);

@@ -50,6 +50,8 @@ struct World::Impl {
   std::vector<Body> bodies;
   std::vector<Vec2> accelerations;
   NeighbourGrid grid;
+  // state.obstacles, prepared for distance queries
+  ObstacleField obstacle_field;
 
   // the scenario's limit stretched for the platform's speed
   double timeout_s;
@@ -121,9 +123,9 @@ struct World::Impl {
     Vec2 acc = d.k_soc * social_force_on(i) +
                d.k_des * SocialForceModel::desired_force(a.position, a.goal, a.preferred_speed_mps);
     if (d.k_obs > 0.0) acc += d.k_obs * obstacle_force(a.position, a.radius_m, spec.scenario.walls, d.obstacle);
-    if (!state.obstacles.empty() && d.static_obstacles.k > 0.0) {
+    if (!obstacle_field.empty() && d.static_obstacles.k > 0.0) {
       acc += d.static_obstacles.k * static_obstacle_force(a.position, a.radius_m, unit_or_zero(a.goal - a.position),
-                                                          state.obstacles, d.static_obstacles,
+                                                          obstacle_field, d.static_obstacles,
                                                           spec.sim.social_force.dodge_right);
     }
     return acc + group_force_on(i);
@@ -178,10 +180,8 @@ struct World::Impl {
       contact = contact || d < r.radius_m + s.agents[i].radius_m;
     }
     for (const Segment& w : spec.scenario.walls) contact = contact || distance_to(w, r.position) < r.radius_m;
-    bool obstacle_contact = false;
-    for (const Obstacle& o : s.obstacles) {
-      obstacle_contact = obstacle_contact || nearest_surface(o, r.position).distance_m < r.radius_m;
-    }
+    const std::optional<SurfacePoint> touched = obstacle_field.nearest_within(r.position, r.radius_m);
+    const bool obstacle_contact = touched && touched->distance_m < r.radius_m;
     contact = contact || obstacle_contact;
     if (contact && !s.in_contact) ++s.collisions;
     s.in_contact = contact;
@@ -304,6 +304,7 @@ const WorldState& World::reset(std::uint64_t seed) {
   Rng rng(seed);
   impl_->place_agents(rng);
   impl_->place_obstacles(rng);
+  impl_->obstacle_field.assign(impl_->state.obstacles);
   impl_->refresh_bodies(true);
   impl_->initialise_episode();
   return impl_->state;

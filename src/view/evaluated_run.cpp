@@ -279,6 +279,7 @@ std::string EvaluatedRun::episode_json(const std::string& id) const {
                       {"camera", camera_json(impl_->rendering.sensors.camera)},
                       {"agents", std::move(agents)},
                       {"walls", std::move(j["walls"])},
+                      {"obstacles", j.contains("obstacles") ? std::move(j["obstacles"]) : ordered_json::array()},
                       {"steps", std::move(steps)},
                       {"outcome", std::move(j["outcome"])}};
   out["outcome"]["result"] = e.outcome;
@@ -304,6 +305,7 @@ std::string EvaluatedRun::frame(const std::string& id, int step, FrameKind kind)
   sim::WorldState state;
   state.t_s = t->t_s[std::size_t(step)];
   state.agents = t->frames[std::size_t(step)];
+  state.obstacles = t->obstacles;
   const std::lock_guard<std::mutex> lock(m.camera_mutex);
   sensors::build_scene(spec, state, m.rendering.sensors.style, m.scene);
   const sensors::CameraPose pose = sensors::mounted_pose(state.agents.front(), spec.platform.camera);

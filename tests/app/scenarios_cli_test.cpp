@@ -54,6 +54,42 @@ TEST(SimulateChecks, StartInsideTheGoalIsAScenarioError) {
   EXPECT_FALSE(fs::exists(dir / "t.json"));
 }
 
+// bad obstacle YAML, as a user writes it: one line naming the file and the key, exit 2
+TEST(ScenarioChecks, BadObstaclesAreOneLineErrors) {
+  const fs::path dir = scratch("obstacles");
+  const auto check = [&](const std::string& obstacles) {
+    return socnav("scenarios --check " + write_scenario(dir, "0", "5", "obstacles:\n" + obstacles));
+  };
+  const std::string file = (dir / "s.yaml").string();
+  expect_one_line_error(check("  - {shape: box, centre: {x: 2, y: 0}, size_m: {x: -1, y: 1}}\n"),
+                        file + ": obstacles[0].size_m.x = -1 is outside the allowed range [0.01, 1000]");
+  expect_one_line_error(check("  - {shape: cylinder, centre: {x: .nan, y: 0}, radius_m: 0.3}\n"),
+                        file + ": obstacles[0].centre.x");
+  expect_one_line_error(check("  - {shape: cylinder, centre: [2, 0], radius_m: 0.3}\n"),
+                        file + ": obstacles[0].centre");
+  expect_one_line_error(check("  shape: cylinder\n"), file + ": obstacles must be a list");
+  // on the goal (5, 0): the seed's start is refused, with the seed and the keys to look at
+  expect_one_line_error(check("  - {shape: cylinder, centre: {x: 5.1, y: 0}, radius_m: 0.4}\n"),
+                        "scenario 's' seed 1: the episode would end at step 0: obstacles[0] (a cylinder) covers the "
+                        "robot's goal");
+  expect_one_line_error(socnav("simulate --scenario " + file + " --seed 3 --out " + (dir / "t.json").string()),
+                        "seed 3: the episode would end at step 0: obstacles[0] (a cylinder) covers the robot's goal");
+  EXPECT_FALSE(fs::exists(dir / "t.json"));
+}
+
+// a valid scenario the expert cannot finish: a wall of boxes across the corridor
+TEST(ScenarioChecks, AScenarioWhoseExpertFailsATestSeedIsRejected) {
+  const fs::path dir = scratch("blocked");
+  const std::string blocked = write_scenario(
+      dir, "0", "5", "obstacles:\n  - {shape: box, centre: {x: 2.5, y: 0}, size_m: {x: 0.4, y: 3.9}}\n");
+  expect_one_line_error(socnav("scenarios --check " + blocked),
+                        "the social-force expert does not reach the goal in test seed 1 (");
+  // the pillar corridor, where it does
+  const CommandRun ok = socnav("scenarios --check pillar_corridor");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("10 reached, 0 collision, 0 timeout, 1 obstacles"), std::string::npos) << ok.output;
+}
+
 TEST(SimulateChecks, NegativeSeedIsRejected) {
   const fs::path dir = scratch("seed");
   expect_one_line_error(socnav("simulate --scenario passing --seed -1 --out " + (dir / "t.json").string()),

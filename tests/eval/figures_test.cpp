@@ -80,6 +80,36 @@ TEST(TrajectoryFigure, RobotPathIsRedAndPedestrianPathBlue) {
   }
 }
 
+TEST(TrajectoryFigure, ObstaclesAreDrawnWhereTheyStand) {
+  const TempFolder dir("trajectory_obstacles");
+  sim::Trajectory t = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});
+  sim::Obstacle pillar;
+  pillar.centre = {4.0, -1.0};
+  pillar.radius_m = 0.4;
+  sim::Obstacle crate;
+  crate.shape = sim::ObstacleShape::Box;
+  crate.centre = {7.0, -1.0};
+  crate.half_size_m = {0.8, 0.2};
+  crate.yaw_rad = kPi / 2;  // turned upright: 0.4 m wide, 1.6 m tall on the page
+  t.obstacles = {pillar, crate};
+  const std::vector<FigurePanel> panels{{"with obstacles", {&t}}};
+  write_trajectory_figure(dir.file("fig.png"), panels);
+  const Png png(dir.file("fig.png"));
+  ASSERT_TRUE(png.ok());
+  const auto brown = [](const Rgb& c) { return std::abs(c.r - 156) < 20 && std::abs(c.g - 124) < 20 && std::abs(c.b - 88) < 20; };
+  const auto pixel = [&](const Vec2& p) {
+    const Vec2 px = trajectory_figure_pixel(panels, 1, 0, p);
+    return png.at(int(px.x()), int(px.y()));
+  };
+  for (const Vec2& inside : {Vec2(4.0, -1.0), Vec2(4.25, -0.8), Vec2(7.0, -1.7), Vec2(7.0, -0.3), Vec2(7.1, -1.0)}) {
+    EXPECT_TRUE(brown(pixel(inside))) << "inside at " << inside.transpose();
+  }
+  // the box's yaw holds: beside it in x (where it would reach unturned) is empty
+  for (const Vec2& outside : {Vec2(4.0, -1.6), Vec2(7.6, -1.0), Vec2(6.4, -1.0)}) {
+    EXPECT_TRUE(white(pixel(outside))) << "outside at " << outside.transpose();
+  }
+}
+
 TEST(TrajectoryFigure, SvgByExtensionAndUnknownExtensionRefused) {
   const TempFolder dir("trajectory_svg");
   const sim::Trajectory t = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});

@@ -48,6 +48,26 @@ TEST(Summaries, RatesAndTravelTimeOverSuccessfulEpisodesOnly) {
   EXPECT_DOUBLE_EQ(*s[0].min_dist_m.mean, 0.9);
 }
 
+TEST(Summaries, ObstacleCollisionsAreCountedBesidePedestrianAndWallOnes) {
+  const std::vector<EpisodeMetrics> episodes = {episode("bc", "doorway", Outcome::ReachedGoal, 1.0, 10.0),
+                                                episode("bc", "doorway", Outcome::ObstacleCollision, 1.1, 4.0),
+                                                episode("bc", "doorway", Outcome::ObstacleCollision, 1.2, 5.0),
+                                                episode("bc", "doorway", Outcome::PedestrianCollision, 0.4, 6.0),
+                                                episode("bc", "doorway", Outcome::WallCollision, 0.9, 7.0)};
+  const auto s = summarise(episodes, {"bc"}, {"doorway"}, "bc");
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].obstacle_collisions, 2);
+  EXPECT_EQ(s[0].pedestrian_collisions, 1);
+  EXPECT_EQ(s[0].wall_collisions, 1);
+  EXPECT_DOUBLE_EQ(s[0].obstacle_collision_rate, 0.4);
+  EXPECT_DOUBLE_EQ(s[0].collision_rate, 0.4);
+  EXPECT_DOUBLE_EQ(s[0].success_rate + s[0].collision_rate + s[0].obstacle_collision_rate + s[0].timeout_rate, 1.0);
+  // and the simulator's outcome maps onto it
+  sim::Trajectory t = robot_pass({}, sim::EpisodeOutcome::ObstacleCollision);
+  EXPECT_EQ(classify_outcome(t), Outcome::ObstacleCollision);
+  EXPECT_STREQ(to_string(Outcome::ObstacleCollision), "obstacle_collision");
+}
+
 TEST(Summaries, RatiosAreMeansOverTheReferencePoliciesMeanOnTheSameScenario) {
   const std::vector<EpisodeMetrics> episodes = {episode("bc", "passing", Outcome::ReachedGoal, 1.0, 10.0),
                                                 episode("bc", "passing", Outcome::ReachedGoal, 1.2, 12.0),

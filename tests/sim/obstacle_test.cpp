@@ -36,6 +36,12 @@ Obstacle box(const Vec2& c, const Vec2& half, double yaw_deg) {
   return o;
 }
 
+ObstacleField field_of(const std::vector<Obstacle>& obstacles) {
+  ObstacleField f;
+  f.assign(obstacles);
+  return f;
+}
+
 void expect_vec(const Vec2& got, const Vec2& want, const std::string& what) {
   EXPECT_NEAR(got.x(), want.x(), 1e-12) << what;
   EXPECT_NEAR(got.y(), want.y(), 1e-12) << what;
@@ -73,18 +79,41 @@ TEST(Obstacle, RotatedBoxFacesCornersAndInside) {
   expect_vec(corners[2], at(-1.0, -0.5), "corner 2");
 }
 
+TEST(Obstacle, ThePreparedFieldFindsWhatNearestSurfaceFinds) {
+  const std::vector<Obstacle> obstacles{cylinder({0, 0}, 0.5), box({3, 1}, {1.0, 0.3}, 37), box({-2, 2}, {0.2, 0.6}, -80)};
+  const ObstacleField field = field_of(obstacles);
+  Rng rng(3);
+  int found = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec2 p(rng.uniform(-4, 6), rng.uniform(-3, 5));
+    double best = 1e9;
+    Vec2 normal;
+    for (const Obstacle& o : obstacles) {
+      const SurfacePoint s = nearest_surface(o, p);
+      if (s.distance_m < best) best = s.distance_m, normal = s.normal;
+    }
+    const std::optional<SurfacePoint> got = field.nearest_within(p, 1.0);
+    ASSERT_EQ(got.has_value(), best <= 1.0) << p.transpose();
+    if (!got) continue;
+    ++found;
+    EXPECT_EQ(got->distance_m, best);
+    EXPECT_EQ(got->normal, normal);
+  }
+  EXPECT_GT(found, 300);
+}
+
 TEST(Obstacle, ForceIsTheWallModelFromTheNearestOutline) {
   StaticObstacleForceParams p;
   p.sigma_m = 0.3;
   p.range_m = 1.5;
   // walking along +y beside a pillar on its left: only the normal push, exp(-(d - r) / sigma)
-  const std::vector<Obstacle> pillars{cylinder({0, 0}, 0.5), cylinder({0, 10}, 0.5)};
+  const ObstacleField pillars = field_of({cylinder({0, 0}, 0.5), cylinder({0, 10}, 0.5)});
   const Vec2 f = static_obstacle_force({1.3, 0}, 0.25, {0, 1}, pillars, p, true);
   EXPECT_NEAR(f.x(), std::exp(-(0.8 - 0.25) / 0.3), 1e-12);
   EXPECT_NEAR(f.y(), 0.0, 1e-12);
   // beyond range_m: nothing
   EXPECT_EQ(static_obstacle_force({2.1, 0}, 0.25, {0, 1}, pillars, p, true), Vec2::Zero());
-  EXPECT_EQ(static_obstacle_force({0, 5}, 0.25, {0, 1}, {}, p, true), Vec2::Zero());
+  EXPECT_EQ(static_obstacle_force({0, 5}, 0.25, {0, 1}, ObstacleField{}, p, true), Vec2::Zero());
 }
 
 TEST(Obstacle, HeadOnAWalkerIsPushedBackAndToItsRight) {
@@ -92,7 +121,7 @@ TEST(Obstacle, HeadOnAWalkerIsPushedBackAndToItsRight) {
   p.k_tangential = 1.0;
   p.keep_right = 0.2;
   // walking +x straight at a box face 0.5 m ahead: back along -x, and to the right (-y)
-  const std::vector<Obstacle> wall{box({1.5, 0}, {0.5, 2.0}, 0)};
+  const ObstacleField wall = field_of({box({1.5, 0}, {0.5, 2.0}, 0)});
   const double m = std::exp(-(0.5 - 0.25) / p.sigma_m);
   Vec2 f = static_obstacle_force({0.5, 0}, 0.25, {1, 0}, wall, p, true);
   EXPECT_NEAR(f.x(), -m, 1e-12);

@@ -36,7 +36,8 @@ using socnav::testing::error_of;
 const sim::ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
 
 /// An evaluation of an untrained generator (it sees the depth), `straight` (it collides)
-/// and the expert on passing: ten test seeds and two randomized ones each.
+/// and the expert on passing and pillar_corridor (an obstacle): ten test seeds and two
+/// randomized ones each.
 class View : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -44,6 +45,7 @@ class View : public ::testing::Test {
     fs::remove_all(dir_);
     const std::string command = std::string(SOCNAV_BINARY) +
                                 " evaluate --policy untrained --policy straight --policy expert --scenario passing "
+                                "--scenario pillar_corridor "
                                 "--seeds 2 --threads 2 --out " +
                                 dir_ + "/eval > " + dir_ + ".log 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir_ + ".log");
@@ -87,8 +89,8 @@ class RunningServer {
 };
 
 TEST_F(View, ListsEveryEpisodeOfBothSeedSetsWithTheEvaluationsOutcomes) {
-  // 3 policies x (10 test + 2 randomized seeds)
-  EXPECT_EQ(run_->episodes().size(), 36u);
+  // 3 policies x 2 scenarios x (10 test + 2 randomized seeds)
+  EXPECT_EQ(run_->episodes().size(), 72u);
   const EpisodeEntry& collided = run_->find("straight/passing/1004");
   EXPECT_EQ(collided.id, "test/straight/passing/1004");
   EXPECT_EQ(collided.outcome, "collision_pedestrian");
@@ -96,7 +98,9 @@ TEST_F(View, ListsEveryEpisodeOfBothSeedSetsWithTheEvaluationsOutcomes) {
   EXPECT_EQ(run_->find("expert/passing/1004").outcome, "reached_goal");
   std::size_t randomized = 0;
   for (const EpisodeEntry& e : run_->episodes()) randomized += e.set == "random";
-  EXPECT_EQ(randomized, 6u);
+  EXPECT_EQ(randomized, 12u);
+  // driving straight at its goal, the robot runs into the pillar
+  EXPECT_EQ(run_->find("straight/pillar_corridor/7001").outcome, "obstacle_collision");
   EXPECT_EQ(error_of([&] { run_->find("bc/passing/1004"); }), "no episode 'bc/passing/1004' (POLICY/SCENARIO/SEED) in " +
                                                                  dir_ + "/eval");
 }
@@ -108,10 +112,13 @@ TEST_F(View, TheServedFrameIsTheDepthTheRolloutSawBitForBit) {
   rollout::RolloutOptions options;
   options.keep_steps = true;
   options.record_actions = true;
-  const std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(
-      {sim::load_world_spec(kPaths, "passing")}, sensors, *policy, {{0, 1003}, {0, 1007}}, options);
+  const std::vector<sim::WorldSpec> worlds{sim::load_world_spec(kPaths, "passing"),
+                                           sim::load_world_spec(kPaths, "pillar_corridor")};
+  const std::vector<rollout::EpisodeResult> results =
+      rollout::run_rollouts(worlds, sensors, *policy, {{0, 1003}, {0, 1007}, {1, 7001}, {1, 7004}}, options);
   for (const rollout::EpisodeResult& r : results) {
-    const std::string id = "test/untrained/passing/" + std::to_string(r.request.seed);
+    const std::string id = "test/untrained/" + worlds[r.request.world].scenario.name + "/" +
+                           std::to_string(r.request.seed);
     ASSERT_EQ(run_->episode(id).steps, int(r.steps.size()));
     for (std::size_t k = 0; k < r.steps.size(); ++k) {
       const std::vector<float>& seen = r.steps[k].observation.depth;
@@ -126,6 +133,8 @@ TEST_F(View, TheServedFrameIsTheDepthTheRolloutSawBitForBit) {
       EXPECT_EQ(episode["steps"][k]["action"][1].get<double>(), double(r.steps[k].decision.action[1]));
     }
     EXPECT_TRUE(episode["steps"].back()["action"].is_null());
+    // the map gets the obstacles as the seed placed them
+    EXPECT_EQ(episode["obstacles"].size(), worlds[r.request.world].scenario.obstacles.size()) << id;
   }
 }
 
@@ -366,14 +375,31 @@ TEST(TrajectoryFile, WhatIsWrittenReadsBackExactly) {
   t.t_s = {0.0, 0.1};
   t.actions = {{0.5, -1.0 / 7.0}};
   t.expert_actions = {{0.25, 0.125}};
-  t.summary.outcome = sim::EpisodeOutcome::Timeout;
+  t.summary.outcome = sim::EpisodeOutcome::ObstacleCollision;
+  sim::Obstacle pillar, crate;
+  pillar.centre = {1.0 / 3.0, 2.0};
+  pillar.radius_m = 0.35;
+  crate.shape = sim::ObstacleShape::Box;
+  crate.centre = {-1.5, 0.1};
+  crate.half_size_m = {0.6, 0.25};
+  crate.yaw_rad = 1.0 / 7.0;
+  crate.height_m = 0.8;
+  t.obstacles = {pillar, crate};
   const sim::Trajectory back = eval::trajectory_from_json(eval::trajectory_to_json(t), "t.json");
+  ASSERT_EQ(back.obstacles.size(), 2u);
+  EXPECT_EQ(back.obstacles[0].shape, sim::ObstacleShape::Cylinder);
+  EXPECT_EQ(back.obstacles[0].centre, pillar.centre);
+  EXPECT_EQ(back.obstacles[0].radius_m, pillar.radius_m);
+  EXPECT_EQ(back.obstacles[1].shape, sim::ObstacleShape::Box);
+  EXPECT_EQ(back.obstacles[1].half_size_m, crate.half_size_m);
+  EXPECT_EQ(back.obstacles[1].yaw_rad, crate.yaw_rad);
+  EXPECT_EQ(back.obstacles[1].height_m, 0.8);
   EXPECT_EQ(back.seed, t.seed);
   EXPECT_EQ(back.frames[1][1].position, walker.position);
   EXPECT_EQ(back.frames[1][1].group, 0);
   EXPECT_EQ(back.actions, t.actions);
   EXPECT_EQ(back.expert_actions, t.expert_actions);
-  EXPECT_EQ(back.summary.outcome, sim::EpisodeOutcome::Timeout);
+  EXPECT_EQ(back.summary.outcome, sim::EpisodeOutcome::ObstacleCollision);
   EXPECT_EQ(eval::trajectory_to_json(back), eval::trajectory_to_json(t));
 }
 
@@ -402,6 +428,16 @@ TEST(TrajectoryFile, BrokenFilesAreOneLineErrorsNamingTheFileAndThePlace) {
   EXPECT_EQ(broken("\"collisions\":0", "\"collisions\":1e300"), "f.json: outcome.collisions: is not a whole number in [0, 36000]");
   EXPECT_EQ(broken("\"timeout\"", "\"lost\""), "f.json: outcome.result: 'lost' is not an outcome");
   EXPECT_EQ(broken("\"t_s\":0,", "\"t_s\":0,\"action\":[1],"), "f.json: steps[0].action: is not two finite numbers");
+  const std::string pillar = R"("walls":[],"obstacles":[{"shape":"cylinder","x":1,"y":0,"radius_m":0.3,"height_m":2}],)";
+  EXPECT_EQ(broken("\"walls\":[],", pillar), "");
+  std::string cone = pillar;
+  cone.replace(cone.find("cylinder"), 8, "cone");
+  EXPECT_EQ(broken("\"walls\":[],", cone), "f.json: obstacles[0].shape: 'cone' is neither box nor cylinder");
+  std::string flat = pillar;
+  flat.replace(flat.find("\"radius_m\":0.3"), 14, "\"radius_m\":-1");
+  EXPECT_EQ(broken("\"walls\":[],", flat), "f.json: obstacles[0].radius_m: is not positive");
+  EXPECT_EQ(broken("\"walls\":[],", R"("walls":[],"obstacles":[{"shape":"box","x":1,"y":0}],)"),
+            "f.json: obstacles[0]: has no 'half_x_m'");
   const std::string message = error_of([&] { eval::trajectory_from_json(good.substr(0, 100), "f.json"); });
   EXPECT_EQ(message.rfind("f.json: ", 0), 0u) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;

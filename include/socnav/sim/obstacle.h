@@ -5,6 +5,7 @@
 /// config.h); `World::reset` draws one `Obstacle` of each per seed, and they stay put for
 /// the episode. World frame, metres, radians.
 
+#include <optional>
 #include <vector>
 
 #include "socnav/core/geometry.h"
@@ -44,6 +45,26 @@ SurfacePoint nearest_surface(const Obstacle& obstacle, const Vec2& p);
 /// The corners of a box, counter-clockwise; empty for a cylinder.
 std::vector<Vec2> box_corners(const Obstacle& box);
 
+/// An episode's obstacles prepared for the many distance queries of a step: each box's
+/// turn as a cosine and a sine, and a bounding circle that lets far obstacles be skipped
+/// with one comparison. Gives the same distances and normals as `nearest_surface`.
+class ObstacleField {
+ public:
+  /// Replaces the obstacles, reusing the storage.
+  void assign(const std::vector<Obstacle>& obstacles);
+  bool empty() const { return prepared_.empty(); }
+  /// The nearest outline to `p` if one is within `max_distance_m` of it.
+  std::optional<SurfacePoint> nearest_within(const Vec2& p, double max_distance_m) const;
+
+ private:
+  struct Prepared {
+    Obstacle obstacle;
+    double cos_yaw = 1.0, sin_yaw = 0.0;
+    double bounding_radius_m = 0.0;
+  };
+  std::vector<Prepared> prepared_;
+};
+
 /// The force the nearest obstacle exerts on a walker: the walls' model (Helbing and
 /// Molnar 1995, as pedsim), exp(-(d - radius) / sigma) along the outward normal, where d
 /// is the distance from the walker's centre to the outline, plus a sideways term
@@ -71,7 +92,6 @@ struct StaticObstacleForceParams {
 /// `position` that wants to walk along the unit vector `desired_direction`; `dodge_right`
 /// picks the side `keep_right` favours. Zero beyond `range_m`. Not multiplied by `k`.
 Vec2 static_obstacle_force(const Vec2& position, double radius_m, const Vec2& desired_direction,
-                           const std::vector<Obstacle>& obstacles, const StaticObstacleForceParams& params,
-                           bool dodge_right);
+                           const ObstacleField& obstacles, const StaticObstacleForceParams& params, bool dodge_right);
 
 }  // namespace socnav::sim

@@ -19,6 +19,7 @@ const NO_RETURN_RGB = [70, 120, 150];
 const ROBOT_COLOUR = '#1f5fbf';
 const GOAL_COLOUR = '#1c8a3a';
 const COLLISION_COLOUR = '#d11a2a';
+const OBSTACLE_COLOUR = '#966e46';  // (150, 110, 70), the camera's obstacle colour
 const PEDESTRIAN_COLOURS = ['#d9822b', '#2a9d8f', '#c2417a', '#7a5cc2', '#8a9a2b', '#b5651d', '#5d7f99'];
 
 const $ = (sel) => document.querySelector(sel);
@@ -185,7 +186,7 @@ const isNumber = (v) => typeof v === 'number' && Number.isFinite(v);
 const fmt = (v, digits, unit = '') =>
   (isNumber(v) ? (Math.abs(v) < 0.5 * 10 ** -digits ? 0 : v).toFixed(digits) + unit : '—');
 const fmtPair = (a) => (Array.isArray(a) && a.length === 2 ? `${fmt(a[0], 2)}, ${fmt(a[1], 2)}` : '—');
-const isCollision = (outcome) => typeof outcome === 'string' && outcome.startsWith('collision');
+const isCollision = (outcome) => typeof outcome === 'string' && (outcome.startsWith('collision') || outcome === 'obstacle_collision');
 const clamp = (v, lo, hi) => Math.max(lo, Math.min(hi, v));
 
 function outcomeClass(outcome) {
@@ -203,6 +204,9 @@ function worldBounds(ep) {
     b.minY = Math.min(b.minY, y - r); b.maxY = Math.max(b.maxY, y + r);
   };
   for (const [x0, y0, x1, y1] of ep.walls) { grow(x0, y0, 0); grow(x1, y1, 0); }
+  for (const o of ep.obstacles || []) {
+    for (const [x, y] of obstacleOutline(o)) grow(x, y, 0);
+  }
   for (const s of ep.steps) {
     s.states.forEach((st, i) => grow(st.x, st.y, ep.agents[i] ? ep.agents[i].radius_m : 0));
     const robot = s.states[0];
@@ -252,6 +256,7 @@ function drawMap(canvas, view, step) {
 
   drawGrid(ctx, b, px);
   drawWalls(ctx, ep.walls, px);
+  drawObstacles(ctx, ep.obstacles || [], px);
   drawTrails(ctx, ep, step, px);
   drawGroupLinks(ctx, view.groups, states, px);
   if (robot) drawFieldOfView(ctx, robot, view.camera(), px);
@@ -276,6 +281,36 @@ function drawWalls(ctx, walls, px) {
   ctx.beginPath();
   for (const [x0, y0, x1, y1] of walls) { ctx.moveTo(x0, y0); ctx.lineTo(x1, y1); }
   ctx.stroke();
+}
+
+// A box's corners, or points around a cylinder, in world metres.
+function obstacleOutline(o) {
+  if (o.shape === 'box') {
+    const c = Math.cos(o.yaw_rad), s = Math.sin(o.yaw_rad);
+    return [[1, 1], [-1, 1], [-1, -1], [1, -1]].map(([u, v]) => {
+      const lx = u * o.half_x_m, ly = v * o.half_y_m;
+      return [o.x + c * lx - s * ly, o.y + s * lx + c * ly];
+    });
+  }
+  return Array.from({ length: 32 }, (_, k) => {
+    const a = (2 * Math.PI * k) / 32;
+    return [o.x + o.radius_m * Math.cos(a), o.y + o.radius_m * Math.sin(a)];
+  });
+}
+
+// Static obstacles, filled in the colour the camera renders them in.
+function drawObstacles(ctx, obstacles, px) {
+  ctx.fillStyle = OBSTACLE_COLOUR;
+  ctx.strokeStyle = '#5f4327';
+  ctx.lineWidth = 1.5 * px;
+  for (const o of obstacles) {
+    const outline = obstacleOutline(o);
+    ctx.beginPath();
+    outline.forEach(([x, y], k) => (k === 0 ? ctx.moveTo(x, y) : ctx.lineTo(x, y)));
+    ctx.closePath();
+    ctx.fill();
+    ctx.stroke();
+  }
 }
 
 // Where everyone has been up to this step, faded so the present stands out.
@@ -984,7 +1019,7 @@ async function start() {
   $('#run').textContent = [app.index.run, app.exported ? 'offline export' : ''].filter(Boolean).join(' · ');
   fillSelect($('#f-scenario'), app.index.scenarios || uniqueValues(app.index.episodes, 'scenario'));
   fillSelect($('#f-policy'), app.index.policies || uniqueValues(app.index.episodes, 'policy'));
-  // "collision" matches every collision_* outcome; the specific kinds present are offered after the fixed list.
+  // "collision" matches every collision_* outcome and obstacle_collision; the specific kinds present are offered after the fixed list.
   const fixed = [...$('#f-outcome').options].map((o) => o.value);
   fillSelect($('#f-outcome'), uniqueValues(app.index.episodes, 'outcome').filter((o) => !fixed.includes(o)));
   const want = readHash();
