@@ -249,7 +249,7 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
                   "in the tables; repeat for more; the first is the reference of the ratios")
       ->required();
   cmd->add_option("--out", o->out, "output folder")->required();
-  cmd->add_option("--scenario", o->scenarios, "scenario name or YAML file; repeat for more (default: all six)");
+  cmd->add_option("--scenario", o->scenarios, "scenario name or YAML file; repeat for more (default: every scenario in the configs folder)");
   cmd->add_option("--seeds", o->seeds, "randomized episodes per scenario besides the test seeds, 0 to 100000")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();

@@ -628,7 +628,7 @@ void add_pipeline_command(CLI::App& app, const GlobalOptions& global) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("pipeline", learning_command_description("pipeline"));
-  cmd->add_option("--preset", o->preset, "quick, paper (configs/pipeline/) or a YAML file")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "quick, paper, obstacles (configs/pipeline/) or a YAML file")->capture_default_str();
   cmd->add_option("--out", o->out, "run folder (stages whose output is there and up to date are skipped)")->required();
   cmd->callback([o, &global] { run_pipeline(global, o->preset, o->out); });
 

@@ -78,7 +78,7 @@ TEST(Rollout, ObservationsAreTheDataSetsRowsBitForBit) {
   EXPECT_EQ(compared, 200u);
 }
 
-std::vector<sim::WorldSpec> six_scenarios() {
+std::vector<sim::WorldSpec> every_scenario() {
   std::vector<sim::WorldSpec> worlds;
   for (const std::string& name : kPaths.scenario_names()) worlds.push_back(sim::load_world_spec(kPaths, name));
   return worlds;
@@ -93,12 +93,12 @@ std::vector<EpisodeRequest> test_seeds(const std::vector<sim::WorldSpec>& worlds
 }
 
 TEST(Rollout, TheExpertInClosedLoopReproducesSimulateOnEveryTestSeed) {
-  const std::vector<sim::WorldSpec> worlds = six_scenarios();
+  const std::vector<sim::WorldSpec> worlds = every_scenario();
   RolloutOptions options;
   options.threads = 2;
   const std::vector<EpisodeResult> results =
       run_rollouts(worlds, paper_sensors(), *make_policy("expert"), test_seeds(worlds), options);
-  ASSERT_EQ(results.size(), 60u);
+  ASSERT_EQ(results.size(), 90u);  // nine scenarios, ten test seeds each
   const expert::SocialForceExpert expert;
   for (const EpisodeResult& r : results) {
     sim::World world(worlds[r.request.world]);
@@ -113,7 +113,7 @@ TEST(Rollout, TheExpertInClosedLoopReproducesSimulateOnEveryTestSeed) {
 }
 
 TEST(Rollout, ResultsDoNotDependOnTheThreadCount) {
-  const std::vector<sim::WorldSpec> worlds = six_scenarios();
+  const std::vector<sim::WorldSpec> worlds = every_scenario();
   std::vector<EpisodeRequest> requests;
   for (std::size_t w = 0; w < worlds.size(); ++w) requests.push_back({w, worlds[w].scenario.test_seeds[0]});
   PolicyOptions stochastic;

@@ -1,4 +1,4 @@
-// The six scenario files and the expert on their test seeds.
+// The scenario files (the paper's six and the three with obstacles) and the expert on their test seeds.
 
 #include <gtest/gtest.h>
 
@@ -204,7 +204,7 @@ TEST(StartCheck, RunEpisodeRefusesAStartThatWouldEndAtStepZero) {
   EXPECT_THROW(run_episode(world, 1, [](const World&) { return VelocityCommand{}; }), Error);
 }
 
-// The randomized starts of the six scenarios, as `socnav scenarios --check` draws them, and
+// The randomized starts of every scenario, as `socnav scenarios --check` draws them, and
 // their test seeds are all real episodes.
 TEST(StartCheck, SixScenariosHaveValidStarts) {
   for (const std::string& name : kPaths.scenario_names()) {
