@@ -17,10 +17,20 @@ def fmt(v, digits=3):
     return "–" if v is None else f"{v:.{digits}f}"
 
 
+def obstacle_rate(x):
+    return x["rates"].get("obstacle_collision", 0.0)  # summaries before obstacles have none
+
+
+def any_obstacle_collision(s):
+    return any(obstacle_rate(x) > 0 for sc in s["results"].values() for x in sc.values())
+
+
 def long_table(s):
     r, ref = s["results"], s["reference_policy"]
-    rows = ["| scenario | policy | min-dist ratio | travel-time ratio | success | collision | min-dist m | travel time s |",
-            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    obstacles = any_obstacle_collision(s)
+    rows = ["| scenario | policy | min-dist ratio | travel-time ratio | success | collision |"
+            + (" obstacle collision |" if obstacles else "") + " min-dist m | travel time s |",
+            "| --- | --- | --- | --- | --- | --- |" + (" --- |" if obstacles else "") + " --- | --- |"]
     for sc in s["scenarios"]:
         for p in s["policies"]:
             x = r[sc].get(p)
@@ -29,8 +39,8 @@ def long_table(s):
             m = x["metrics"]
             rows.append(f"| {sc if p == ref else ''} | {p} | {fmt(x['ratios'].get('min_dist'))} | "
                         f"{fmt(x['ratios'].get('travel_time'))} | {x['rates']['success']:.2f} | "
-                        f"{x['rates']['collision']:.2f} | {fmt(m['min_dist_m'].get('mean'))} | "
-                        f"{fmt(m['travel_time_s'].get('mean'), 2)} |")
+                        f"{x['rates']['collision']:.2f} | " + (f"{obstacle_rate(x):.2f} | " if obstacles else "") +
+                        f"{fmt(m['min_dist_m'].get('mean'))} | {fmt(m['travel_time_s'].get('mean'), 2)} |")
     return rows
 
 
@@ -39,13 +49,16 @@ def compact_table(s):
     others = [p for p in s["policies"] if p != ref]
     ratio_heads = " / ".join(p for p in others)
     all_heads = " / ".join(s["policies"])
+    obstacles = any_obstacle_collision(s)
     rows = [f"| scenario | min-dist ratio: {ratio_heads} | travel-time ratio: {ratio_heads} | "
-            f"success: {all_heads} | collision: {all_heads} |", "| --- | --- | --- | --- | --- |"]
+            f"success: {all_heads} | collision: {all_heads} |" + (f" obstacle collision: {all_heads} |" if obstacles else ""),
+            "| --- | --- | --- | --- | --- |" + (" --- |" if obstacles else "")]
     for sc in s["scenarios"]:
         x = r[sc]
         ratio = lambda k: " / ".join(fmt(x[p]["ratios"].get(k), 2) for p in others)
-        rate = lambda k: " / ".join(f"{x[p]['rates'][k]:.2f}" for p in s["policies"])
-        rows.append(f"| {sc} | {ratio('min_dist')} | {ratio('travel_time')} | {rate('success')} | {rate('collision')} |")
+        rate = lambda k: " / ".join(f"{x[p]['rates'].get(k, 0.0):.2f}" for p in s["policies"])
+        rows.append(f"| {sc} | {ratio('min_dist')} | {ratio('travel_time')} | {rate('success')} | {rate('collision')} |"
+                    + (f" {rate('obstacle_collision')} |" if obstacles else ""))
     return rows
 
 

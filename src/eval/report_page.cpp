@@ -113,7 +113,7 @@ std::string evaluation_table(const ReportEvaluation& e, const std::string& viewe
   return from_summary(e.summary_json_path, [&](const nlohmann::json& s) {
     std::ostringstream h;
     h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
-      << "<th>episodes</th><th>success</th><th>collision</th><th>timeout</th><th>min-dist (m)</th>"
+      << "<th>episodes</th><th>success</th><th>collision</th><th>obstacle</th><th>timeout</th><th>min-dist (m)</th>"
       << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th></tr></thead><tbody>\n";
     for (const auto& scenario : s.at("scenarios")) {
       const std::string name = scenario.get<std::string>();
@@ -132,6 +132,8 @@ std::string evaluation_table(const ReportEvaluation& e, const std::string& viewe
           << policy_cell << "</td><td>" << r.at("episodes").get<int>() << "</td><td>"
           << number(r.at("rates").at("success"), "%.2f") << "</td><td>"
           << number(r.at("rates").at("collision"), "%.2f") << "</td><td>"
+          // summaries written before obstacles existed have no such rate: none happened
+          << number(r.at("rates").value("obstacle_collision", 0.0), "%.2f") << "</td><td>"
           << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>"
           << number(m.at("min_dist_m").value("mean", nlohmann::json()), "%.3f") << "</td><td>"
           << number(m.at("travel_time_s").value("mean", nlohmann::json()), "%.2f") << "</td><td>"
@@ -201,8 +203,12 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
                              t = r.at("ratios").value("travel_time", nlohmann::json());
         if (d.is_number()) dist_sum += d.get<double>(), ++dist_n, farther += d.get<double>() > 1.0;
         if (t.is_number()) time_sum += t.get<double>(), ++time_n, slower += t.get<double>() > 1.0;
-        success += r.at("rates").value("success", 0.0), collision += r.at("rates").value("collision", 0.0);
-        ref_success += ref.at("rates").value("success", 0.0), ref_collision += ref.at("rates").value("collision", 0.0);
+        // a collision of either kind: with a person or wall, or with an obstacle
+        const auto collided = [](const nlohmann::json& rates) {
+          return rates.value("collision", 0.0) + rates.value("obstacle_collision", 0.0);
+        };
+        success += r.at("rates").value("success", 0.0), collision += collided(r.at("rates"));
+        ref_success += ref.at("rates").value("success", 0.0), ref_collision += collided(ref.at("rates"));
       }
       if (scenarios == 0) continue;
       std::string text = where + p;

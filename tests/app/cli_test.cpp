@@ -36,11 +36,12 @@ fs::path scratch(const std::string& name) {
 
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
-TEST(Cli, ScenariosListsSixWithDescriptions) {
+TEST(Cli, ScenariosListsTheNineWithDescriptions) {
   const CommandRun r = socnav("scenarios");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(lines(r.output), 6);
+  EXPECT_EQ(lines(r.output), 9);
   EXPECT_EQ(r.output.rfind("passing ", 0), 0u);
+  EXPECT_NE(r.output.find("\nhall_boxes "), std::string::npos) << r.output;
 }
 
 TEST(Cli, SimulateIsByteIdenticalForTheSameSeed) {
@@ -134,11 +135,12 @@ TEST(Cli, DemoWritesTableTrajectoriesAndFigure) {
   const CommandRun r = socnav("demo --expert-only --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* name :
-       {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing"}) {
+       {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing",
+        "pillar_corridor", "doorway", "hall_boxes"}) {
     EXPECT_NE(r.output.find(std::string(name) + " "), std::string::npos) << name;
   }
   EXPECT_NE(r.output.find("10/10"), std::string::npos);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "trajectories"), fs::directory_iterator()), 60);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "trajectories"), fs::directory_iterator()), 90);
   EXPECT_TRUE(fs::exists(dir / "expert_trajectories.png"));
 }
 

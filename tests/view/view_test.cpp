@@ -165,7 +165,7 @@ TEST_F(View, EveryRouteAnswersOverLoopback) {
   const httplib::Result list = server.get("/api/episodes");
   ASSERT_TRUE(list && list->status == 200);
   const nlohmann::json episodes = nlohmann::json::parse(list->body);
-  EXPECT_EQ(episodes.at("episodes").size(), 36u);
+  EXPECT_EQ(episodes.at("episodes").size(), 72u);
   EXPECT_EQ(episodes.at("camera").at("width_px"), 80);
   // a randomized seed beyond 2^53 stays exact: it is text
   for (const nlohmann::json& e : episodes.at("episodes")) EXPECT_TRUE(e.at("seed").is_string());
