@@ -232,45 +232,30 @@ TEST(Obstacle, AnObstacleOnAStartOrGoalIsAScenarioErrorNamingTheSeed) {
   EXPECT_NE(start_error(walker, 2).find("check obstacles[0] and pedestrians[0].goal"), std::string::npos);
 }
 
-std::string error_of_scenario(const std::string& obstacles_yaml) {
-  const std::string yaml = std::string(R"(name: x
-description: y
-timeout_s: 10
-layout:
-  walls: [[0, 0, 1, 0]]
-robot:
-  platform: sim_agent
-  start: {x: 0, y: 0}
-  goal: {x: 5, y: 0}
-test_seeds: [1]
-)") + obstacles_yaml;
-  try {
-    parse_scenario(ConfigNode::parse(yaml, "bad.yaml"));
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+// the minimal scenario with `obstacles_yaml` added
+std::string error_of_obstacles(const std::string& obstacles_yaml) {
+  return testing::error_of_scenario(std::string(testing::kMinimalScenario) + obstacles_yaml);
 }
 
 TEST(Obstacle, BadObstacleKeysNameTheKeyAndTheRange) {
-  EXPECT_EQ(error_of_scenario("obstacles:\n  - {shape: cylinder, centre: {x: 1, y: 2}, radius_m: 0.3}\n"), "");
-  EXPECT_EQ(error_of_scenario("obstacles:\n  - {shape: cylinder, centre: {x: 1, y: 2}, radius_m: -0.3}\n"),
+  EXPECT_EQ(error_of_obstacles("obstacles:\n  - {shape: cylinder, centre: {x: 1, y: 2}, radius_m: 0.3}\n"), "");
+  EXPECT_EQ(error_of_obstacles("obstacles:\n  - {shape: cylinder, centre: {x: 1, y: 2}, radius_m: -0.3}\n"),
             "bad.yaml: obstacles[0].radius_m = -0.3 is outside the allowed range [0.01, 100]");
-  EXPECT_EQ(error_of_scenario("obstacles:\n  - {shape: box, centre: {x: 1, y: 2}, size_m: {x: 1, y: -2}}\n"),
+  EXPECT_EQ(error_of_obstacles("obstacles:\n  - {shape: box, centre: {x: 1, y: 2}, size_m: {x: 1, y: -2}}\n"),
             "bad.yaml: obstacles[0].size_m.y = -2 is outside the allowed range [0.01, 1000]");
-  EXPECT_NE(error_of_scenario("obstacles:\n  - {shape: box, centre: {x: .nan, y: 2}, size_m: {x: 1, y: 2}}\n")
+  EXPECT_NE(error_of_obstacles("obstacles:\n  - {shape: box, centre: {x: .nan, y: 2}, size_m: {x: 1, y: 2}}\n")
                 .find("bad.yaml: obstacles[0].centre.x"),
             std::string::npos);
-  EXPECT_NE(error_of_scenario("obstacles:\n  - {shape: cylinder, centre: [1, 2], radius_m: 0.3}\n")
+  EXPECT_NE(error_of_obstacles("obstacles:\n  - {shape: cylinder, centre: [1, 2], radius_m: 0.3}\n")
                 .find("bad.yaml: obstacles[0].centre"),
             std::string::npos);
-  EXPECT_EQ(error_of_scenario("obstacles:\n  shape: cylinder\n"), "bad.yaml: obstacles must be a list");
-  EXPECT_NE(error_of_scenario("obstacles:\n  - {shape: cone, centre: {x: 1, y: 2}}\n").find("obstacles[0].shape"),
+  EXPECT_EQ(error_of_obstacles("obstacles:\n  shape: cylinder\n"), "bad.yaml: obstacles must be a list");
+  EXPECT_NE(error_of_obstacles("obstacles:\n  - {shape: cone, centre: {x: 1, y: 2}}\n").find("obstacles[0].shape"),
             std::string::npos);
-  EXPECT_EQ(error_of_scenario("obstacles:\n  - {shape: cylinder, centre: {x: 1, y: 2}, radius_m: 0.3, "
+  EXPECT_EQ(error_of_obstacles("obstacles:\n  - {shape: cylinder, centre: {x: 1, y: 2}, radius_m: 0.3, "
                               "size_m: {x: 1, y: 1}}\n"),
             "bad.yaml: obstacles[0].size_m is not a known key here (a typo?)");
-  EXPECT_EQ(error_of_scenario("obstacles:\n  - {shape: box, centre: {x: 1, y: 2}, size_m: {x: 1, y: 1}, "
+  EXPECT_EQ(error_of_obstacles("obstacles:\n  - {shape: box, centre: {x: 1, y: 2}, size_m: {x: 1, y: 1}, "
                               "yaw_deg: [0, 900]}\n"),
             "bad.yaml: obstacles[0].yaw_deg[1] = 900 is outside the allowed range [-720, 720]");
 }

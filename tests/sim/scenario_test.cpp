@@ -57,26 +57,8 @@ TEST(Scenarios, ExpertReachesGoalWithoutCollisionOnEveryTestSeed) {
   }
 }
 
-std::string error_of_scenario(const std::string& yaml) {
-  try {
-    parse_scenario(ConfigNode::parse(yaml, "bad.yaml"));
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-const char* kMinimal = R"(name: x
-description: y
-timeout_s: 10
-layout:
-  walls: [[0, 0, 1, 0]]
-robot:
-  platform: sim_agent
-  start: {x: 0, y: 0}
-  goal: {x: 5, y: 0}
-test_seeds: [1]
-)";
+using testing::error_of_scenario;
+const std::string kMinimal = testing::kMinimalScenario;
 
 TEST(Scenarios, BadFilesGiveClearErrors) {
   EXPECT_EQ(error_of_scenario(kMinimal), "");

@@ -1,6 +1,9 @@
 #pragma once
 // Small hand-built worlds for the simulator tests.
 
+#include <string>
+
+#include "socnav/core/error.h"
 #include "socnav/sim/world.h"
 
 namespace socnav::sim::testing {
@@ -26,6 +29,29 @@ inline void add_walker(WorldSpec& spec, const Vec2& from, const Vec2& to, double
   p.goal = {fixed(to.x()), fixed(to.y())};
   p.speed_mps = fixed(speed_mps);
   spec.scenario.pedestrians.push_back(p);
+}
+
+/// The smallest valid scenario file: one wall, the robot, one test seed.
+inline const char* kMinimalScenario = R"(name: x
+description: y
+timeout_s: 10
+layout:
+  walls: [[0, 0, 1, 0]]
+robot:
+  platform: sim_agent
+  start: {x: 0, y: 0}
+  goal: {x: 5, y: 0}
+test_seeds: [1]
+)";
+
+/// The error parsing `yaml` (as bad.yaml) gives, or "" when it parses.
+inline std::string error_of_scenario(const std::string& yaml) {
+  try {
+    parse_scenario(ConfigNode::parse(yaml, "bad.yaml"));
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace socnav::sim::testing
