@@ -1,7 +1,7 @@
 #include "socnav/sim/obstacle.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 
 namespace socnav::sim {
 

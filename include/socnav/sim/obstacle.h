@@ -72,12 +72,14 @@ class ObstacleField {
 /// obstacle. Without it a walker heading straight at a box face stalls there: the
 /// normal force only ever pushes it back along its own path.
 ///
-/// The sideways term is the part of the walker's goal direction along the outline (the
-/// side its goal leans to) plus `keep_right` times the unit vector to the walker's right
-/// (to its left where the social force dodges left): people keep to one side, so two
-/// walkers meeting at a pillar go around it on opposite sides instead of both squeezing
-/// through the same gap. The sum changes continuously with the walker's position, so no
-/// face has a line where the push flips sides and the walker stalls.
+/// The sideways term points along the sum of the part of the walker's goal direction
+/// along the outline (the side its goal leans to) and `keep_right` times the unit vector
+/// to the walker's right (to its left where the social force dodges left): people keep
+/// to one side, so two walkers meeting at a pillar go around it on opposite sides instead
+/// of both squeezing through the same gap. It takes the left side only where the goal
+/// leans left by more than `keep_right`. (A rule "right whenever within some angle of
+/// square on" was tried and stalled walkers at that angle on a box face, where the two
+/// sides' pushes alternated.)
 struct StaticObstacleForceParams {
   /// Factor of the force in the walkers' dynamics (as k_obs for walls), 1/s^2 per unit force.
   double k = 6.0;
