@@ -58,11 +58,15 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
     c.critic = learn::parse_critic_config(k, c.critic);
     c.critic_same_scenario = k.choice("expert_pairs", {"any", "same_scenario"},
                                       c.critic_same_scenario ? "same_scenario" : "any") == "same_scenario";
+    c.critic_scale_per_scenario = k.choice("feature_scaling", {"pooled", "per_scenario"},
+                                           c.critic_scale_per_scenario ? "per_scenario" : "pooled") == "per_scenario";
     k.reject_unknown_keys();
   }
   if (n.has("trpo")) {
     const ConfigNode t = n.child("trpo");
     c.trpo = learn::parse_trpo_config(t);
+    c.advantages_per_scenario = t.choice("advantage_scaling", {"pooled", "per_scenario"},
+                                         c.advantages_per_scenario ? "per_scenario" : "pooled") == "per_scenario";
     t.reject_unknown_keys();
   }
   if (n.has("value")) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "socnav/core/error.h"
 
@@ -28,6 +29,19 @@ std::vector<double> standardized(const std::vector<double>& v) {
   std::vector<double> out(v.size(), 0.0);
   if (!varies(mean, sd)) return out;
   for (std::size_t i = 0; i < v.size(); ++i) out[i] = (v[i] - mean) / sd;
+  return out;
+}
+
+std::vector<double> standardized_per_group(const std::vector<double>& v, const std::vector<std::size_t>& group) {
+  std::map<std::size_t, std::vector<std::size_t>> members;
+  for (std::size_t i = 0; i < v.size(); ++i) members[group.at(i)].push_back(i);
+  std::vector<double> out(v.size(), 0.0);
+  for (const auto& [g, rows] : members) {
+    std::vector<double> part;
+    for (const std::size_t i : rows) part.push_back(v[i]);
+    const std::vector<double> scaled = standardized(part);
+    for (std::size_t k = 0; k < rows.size(); ++k) out[rows[k]] = scaled[k];
+  }
   return out;
 }
 

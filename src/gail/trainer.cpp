@@ -241,11 +241,13 @@ torch::Tensor trunk_features(learn::Generator& generator, const torch::Tensor& d
 /// 2.4 m ahead; the action full speed along the desired force, and half of it.
 struct Probe {
   learn::PairTensors with_person, without_person, half_speed;
+  std::vector<std::size_t> world;  ///< each row's
 };
 
 Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::SensorConfig& sensors) {
   sensors::ObservationBuilder observer(sensors);
   std::vector<float> with_depth, without_depth, desired;
+  std::vector<std::size_t> world_of_row;
   auto observe = [&](const sim::WorldSpec& spec, std::vector<float>& out) {
     sim::World world(spec);
     world.reset(0);
@@ -255,8 +257,8 @@ Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::Senso
     out.insert(out.end(), o.depth.begin(), o.depth.end());
     return o.desired_force;
   };
-  for (const sim::WorldSpec& w : worlds) {
-    sim::WorldSpec empty = w;
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    sim::WorldSpec empty = worlds[w];
     sim::PoseSampler& start = empty.scenario.robot.start;
     for (Interval* i : {&start.x, &start.y, &start.heading_deg}) i->lo = i->hi = 0.5 * (i->lo + i->hi);
     empty.scenario.pedestrians.clear();
@@ -280,6 +282,7 @@ Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::Senso
         observe(one, with_depth);
         without_depth.insert(without_depth.end(), frame.begin(), frame.end());
         desired.insert(desired.end(), d.begin(), d.end());
+        world_of_row.push_back(w);
       }
     }
   }
@@ -290,8 +293,10 @@ Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::Senso
   };
   const torch::Tensor force = torch::from_blob(desired.data(), {n, 2}, torch::kFloat32).clone();
   const torch::Tensor full = force / force.norm(2, 1, true).clamp_min(1e-6);
-  return {
-      {image(with_depth), force, full}, {image(without_depth), force, full}, {image(without_depth), force, 0.5 * full}};
+  return {{image(with_depth), force, full},
+          {image(without_depth), force, full},
+          {image(without_depth), force, 0.5 * full},
+          world_of_row};
 }
 
 }  // namespace
@@ -375,19 +380,21 @@ class Run {
     if (uses_features()) {
       expert_features_ = trunk_features(bc_, expert_.pairs.image, pool_);
       held_out_features_ = trunk_features(bc_, held_out_expert_.pairs.image, pool_);
-      scale_ = learn::FeatureScaler::fit(expert_features_);
+      scale_ = c.critic_scale_per_scenario ? learn::FeatureScaler::fit(expert_features_, scaling_groups(expert_),
+                                                                       std::int64_t(worlds_.size()) + 1)
+                                           : learn::FeatureScaler::fit(expert_features_);
     }
     critic_expert_ = expert_.pairs;
     critic_held_out_ = held_out_expert_.pairs;
     if (critic_reads_features()) {
-      critic_expert_.image = scale_(expert_features_);
-      critic_held_out_.image = scale_(held_out_features_);
+      critic_expert_.image = scaled(expert_features_, scaling_groups(expert_));
+      critic_held_out_.image = scaled(held_out_features_, scaling_groups(held_out_expert_));
     }
     select_critic_pairs(in.data);
     probe_ = make_probe(worlds_, in.sensors);
     if (critic_reads_features()) {
       for (learn::PairTensors* p : {&probe_.with_person, &probe_.without_person, &probe_.half_speed}) {
-        p->image = scale_(trunk_features(bc_, p->image, pool_));
+        p->image = scaled(trunk_features(bc_, p->image, pool_), scaling_groups(probe_.world));
       }
     }
   }
@@ -577,14 +584,16 @@ class Run {
                                                   config_.cost.gamma, config_.cost.lambda);
     auto t = Clock::now();
     m.anchor_weight = config_.anchor_weight * std::pow(config_.anchor_decay, double(iteration - 1));
-    learn::TrpoBatch batch{samples.steps.drawn_action, to_tensor(standardized(adv.advantages)),
-                           [&](torch::nn::Module& replica, const torch::Tensor& rows) {
-                             auto& g = dynamic_cast<learn::GeneratorImpl&>(replica);
-                             const torch::Tensor image = samples.policy_image.index_select(0, rows);
-                             const torch::Tensor desired = samples.steps.pairs.desired_force.index_select(0, rows);
-                             return config_.train_trunk ? g.forward(image, desired).action_mean
-                                                        : g.action_mean_of_trunk(image, desired);
-                           }};
+    const std::vector<double> advantages = config_.advantages_per_scenario
+                                               ? standardized_per_group(adv.advantages, samples.steps.world)
+                                               : standardized(adv.advantages);
+    learn::TrpoBatch batch{
+        samples.steps.drawn_action, to_tensor(advantages), [&](torch::nn::Module& replica, const torch::Tensor& rows) {
+          auto& g = dynamic_cast<learn::GeneratorImpl&>(replica);
+          const torch::Tensor image = samples.policy_image.index_select(0, rows);
+          const torch::Tensor desired = samples.steps.pairs.desired_force.index_select(0, rows);
+          return config_.train_trunk ? g.forward(image, desired).action_mean : g.action_mean_of_trunk(image, desired);
+        }};
     if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(samples, iteration, m.anchor_weight);
     const learn::TrpoStats ts = trpo_.step(batch);
     m.trpo_s = seconds_since(t);
@@ -620,9 +629,33 @@ class Run {
     torch::Tensor features;
     if (uses_features()) features = trunk_features(bc_, s.steps.pairs.image, pool_);
     s.critic_pairs = s.steps.pairs;
-    if (critic_reads_features()) s.critic_pairs.image = scale_(features);
+    if (critic_reads_features()) s.critic_pairs.image = scaled(features, scaling_groups(s.steps.world));
     s.value_image = value_reads_features() ? features : s.steps.pairs.image;
     s.policy_image = config_.train_trunk ? s.steps.pairs.image : features;
+  }
+
+  /// The critic's view of trunk features: standardised per scenario
+  /// (critic.feature_scaling: per_scenario, each row by its group) or pooled.
+  torch::Tensor scaled(const torch::Tensor& features, const torch::Tensor& group) const {
+    return config_.critic_scale_per_scenario ? scale_(features, group) : scale_(features);
+  }
+  /// Each row's group in the scaler: its world; a row of no world GAIL samples (or of no
+  /// named scenario) is in the last one.
+  torch::Tensor scaling_groups(const std::vector<std::size_t>& world_of_row) const {
+    std::vector<std::int64_t> g(world_of_row.begin(), world_of_row.end());
+    return torch::tensor(g, torch::kInt64);
+  }
+  torch::Tensor scaling_groups(const learn::ExpertPairs& pairs) const {
+    std::vector<std::size_t> world_of_scenario(pairs.scenario_names.size(), worlds_.size());
+    for (std::size_t k = 0; k < pairs.scenario_names.size(); ++k) {
+      for (std::size_t w = 0; w < worlds_.size(); ++w) {
+        if (worlds_[w].scenario.name == pairs.scenario_names[k]) world_of_scenario[k] = w;
+      }
+    }
+    std::vector<std::size_t> world_of_row;
+    for (const std::int32_t s : pairs.scenario)
+      world_of_row.push_back(s < 0 ? worlds_.size() : world_of_scenario[std::size_t(s)]);
+    return scaling_groups(world_of_row);
   }
 
   /// The expert pairs the critic compares the policy's with: those of the scenarios it is
@@ -800,8 +833,8 @@ class Run {
   /// The BC start, never trained: its trunk gives the features the config asks for.
   mutable learn::Generator bc_;
   torch::Tensor expert_features_, held_out_features_;
-  /// The critic's view of the features: standardised by the expert training frames'; its
-  /// expert pairs (training and held out) in that view.
+  /// The critic's view of the features: standardised by the expert training frames' (per
+  /// scenario or pooled); its expert pairs (training and held out) in that view.
   learn::FeatureScaler scale_;
   learn::PairTensors critic_expert_, critic_held_out_;
   /// With critic.expert_pairs: same_scenario, the rows of critic_expert_ of each world's

@@ -168,11 +168,30 @@ double WassersteinCritic::max_abs_parameter() const {
 
 FeatureScaler FeatureScaler::fit(const torch::Tensor& features) {
   torch::NoGradGuard no_grad;
-  const torch::Tensor sd = features.std(0, false);
-  return {features.mean(0), torch::where(sd > 1e-8, 1.0 / sd.clamp_min(1e-8), torch::zeros_like(sd))};
+  const torch::Tensor sd = features.std(0, false, true);
+  return {features.mean(0, true), torch::where(sd > 1e-8, 1.0 / sd.clamp_min(1e-8), torch::zeros_like(sd))};
 }
 
-torch::Tensor FeatureScaler::operator()(const torch::Tensor& features) const { return (features - mean) * inverse_std; }
+FeatureScaler FeatureScaler::fit(const torch::Tensor& features, const torch::Tensor& group, std::int64_t groups) {
+  torch::NoGradGuard no_grad;
+  const FeatureScaler all = fit(features);
+  std::vector<torch::Tensor> means, inverse_stds;
+  for (std::int64_t g = 0; g < groups; ++g) {
+    const torch::Tensor rows = (group == g).nonzero().reshape({-1});
+    const FeatureScaler own = rows.numel() >= 2 ? fit(features.index_select(0, rows)) : all;
+    means.push_back(own.mean);
+    inverse_stds.push_back(own.inverse_std);
+  }
+  return {torch::cat(means, 0), torch::cat(inverse_stds, 0)};
+}
+
+torch::Tensor FeatureScaler::operator()(const torch::Tensor& features) const {
+  return (features - mean[0]) * inverse_std[0];
+}
+
+torch::Tensor FeatureScaler::operator()(const torch::Tensor& features, const torch::Tensor& group) const {
+  return (features - mean.index_select(0, group)) * inverse_std.index_select(0, group);
+}
 
 double roc_auc(const torch::Tensor& positive, const torch::Tensor& negative) {
   const torch::Tensor p = positive.to(torch::kDouble).reshape({-1}), q = negative.to(torch::kDouble).reshape({-1});

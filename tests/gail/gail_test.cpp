@@ -114,6 +114,20 @@ TEST(Returns, ReachingTheGoalOutReturnsCirclingInExpertLikeStatesForTheWholeHori
   EXPECT_LT(centred[0], centred[1]);
 }
 
+TEST(Returns, AdvantagesStandardisedPerScenarioGiveEachScenarioMeanZeroAndUnitSpread) {
+  // scenario 0: 1, 2, 3 (mean 2, population sd sqrt(2/3)); scenario 5: 100, 300 (mean 200,
+  // sd 100), interleaved; scenario 7: one step, which does not vary and reads 0. Pooled,
+  // scenario 5's large differences set the scale and scenario 0's steps read -0.71 to -0.69
+  const std::vector<double> v{1.0, 100.0, 2.0, 300.0, 3.0, 50.0};
+  const std::vector<std::size_t> scenario{0, 5, 0, 5, 0, 7};
+  const std::vector<double> z = standardized_per_group(v, scenario);
+  const double s = std::sqrt(2.0 / 3.0);
+  const std::vector<double> expected{-1.0 / s, -1.0, 0.0, 1.0, 1.0 / s, 0.0};
+  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_NEAR(z[i], expected[i], 1e-12) << "step " << i;
+  const std::vector<double> pooled = standardized(v);
+  EXPECT_LT(std::abs(pooled[4] - pooled[0]), 0.02);
+}
+
 TEST(Returns, ACollisionCostsMoreThanTheRestOfTheHorizonAtTheExpertsLevel) {
   // a crash ends the episode and saves the cost of the steps after it: the shipped
   // recipes' collision cost outweighs 300 steps (the 30 s limit at 10 Hz) of what a step
@@ -406,6 +420,72 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
             std::string::npos);
   yaml.replace(yaml.find("same_scenario}"), 14, "scenario}");
   EXPECT_NE(error_of([&] { parse_gail_config(yaml, "bad.yaml"); }).find("expert_pairs"), std::string::npos);
+}
+
+// Per-scenario scaling standardises each scenario's frames by its own expert frames: with
+// the data set's one scenario that is the pooled scaling, so the run is the same bit for
+// bit; a scenario the data set lacks takes every frame's statistics.
+TEST(Gail, PerScenarioFeatureScalingWithOneScenarioIsThePooledOneAndFallsBackForAMissingOne) {
+  GailConfig c = small_gail(2, "socnav");
+  std::string yaml = c.source;
+  const std::string critic_end = "warmup_steps: 12, chunk_size: 16}";
+  yaml.replace(yaml.find(critic_end), critic_end.size(),
+               "warmup_steps: 12, chunk_size: 16, feature_scaling: per_scenario}");
+  const GailConfig per_scenario = parse_gail_config(yaml, "per scenario");
+  ASSERT_TRUE(per_scenario.critic_scale_per_scenario);
+  ASSERT_FALSE(c.critic_scale_per_scenario);
+  const GailSummary pooled = train_gail(c, small_inputs(), (small_world().root / "pooled").string(), forced());
+  const GailSummary own =
+      train_gail(per_scenario, small_inputs(), (small_world().root / "per_scenario").string(), forced());
+  ASSERT_EQ(own.history.size(), pooled.history.size());
+  for (std::size_t i = 1; i < own.history.size(); ++i) {
+    EXPECT_EQ(own.history[i].wasserstein, pooled.history[i].wasserstein) << "iteration " << i;
+    EXPECT_EQ(own.history[i].depth_sensitivity, pooled.history[i].depth_sensitivity) << "iteration " << i;
+  }
+
+  GailInputs two = small_inputs();
+  two.worlds.push_back(two.worlds.front());
+  two.worlds.back().scenario.name = "walk_far";
+  const GailSummary s = train_gail(per_scenario, two, (small_world().root / "per_scenario_two").string(), forced());
+  EXPECT_TRUE(std::isfinite(s.history.back().wasserstein));
+  EXPECT_TRUE(std::isfinite(s.history.back().depth_sensitivity));
+
+  yaml.replace(yaml.find("per_scenario}"), 13, "scenario}");
+  const std::string error = error_of([&] { parse_gail_config(yaml, "bad.yaml"); });
+  EXPECT_NE(error.find("feature_scaling"), std::string::npos) << error;
+  EXPECT_NE(error.find("per_scenario"), std::string::npos) << error;
+}
+
+// Advantages standardised per scenario: with one scenario that is the pooled scaling, so the
+// run is the same bit for bit; with two, each scenario's steps are scaled on their own.
+TEST(Gail, PerScenarioAdvantagesWithOneScenarioAreThePooledOnesAndTrainWithTwo) {
+  const GailConfig pooled_config = small_gail(2, "socnav");
+  std::string yaml = pooled_config.source;
+  const std::string trpo_end = "entropy_coefficient: 0.01}";
+  yaml.replace(yaml.find(trpo_end), trpo_end.size(), "entropy_coefficient: 0.01, advantage_scaling: per_scenario}");
+  const GailConfig per_scenario = parse_gail_config(yaml, "per scenario");
+  ASSERT_TRUE(per_scenario.advantages_per_scenario);
+  ASSERT_FALSE(pooled_config.advantages_per_scenario);
+  const GailSummary pooled =
+      train_gail(pooled_config, small_inputs(), (small_world().root / "advantages_pooled").string(), forced());
+  const GailSummary own =
+      train_gail(per_scenario, small_inputs(), (small_world().root / "advantages_own").string(), forced());
+  ASSERT_EQ(own.history.size(), pooled.history.size());
+  for (std::size_t i = 1; i < own.history.size(); ++i) {
+    EXPECT_EQ(own.history[i].kl, pooled.history[i].kl) << "iteration " << i;
+    EXPECT_EQ(own.history[i].entropy, pooled.history[i].entropy) << "iteration " << i;
+  }
+
+  GailInputs two = small_inputs();
+  two.worlds.push_back(two.worlds.front());
+  two.worlds.back().scenario.name = "walk_far";
+  const GailSummary s = train_gail(per_scenario, two, (small_world().root / "advantages_two").string(), forced());
+  EXPECT_TRUE(std::isfinite(s.history.back().kl));
+
+  yaml.replace(yaml.find("per_scenario}"), 13, "scenario}");
+  const std::string error = error_of([&] { parse_gail_config(yaml, "bad.yaml"); });
+  EXPECT_NE(error.find("advantage_scaling"), std::string::npos) << error;
+  EXPECT_NE(error.find("per_scenario"), std::string::npos) << error;
 }
 
 INSTANTIATE_TEST_SUITE_P(Gail, Recipe, ::testing::Values("paper", "socnav"),

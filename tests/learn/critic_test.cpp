@@ -73,6 +73,19 @@ TEST(Critic, FeaturesAreStandardisedByTheirSpreadAndAConstantOneReadsZero) {
   EXPECT_EQ(y[0][1].item<double>(), 0.0);
 }
 
+TEST(Critic, GroupedFeaturesAreStandardisedByTheirOwnGroupAndASingleRowGroupByAllRows) {
+  // group 0: 1, 2, 3 (mean 2, sd sqrt(2/3)); group 1: 10, 30 (mean 20, sd 10); group 2: the
+  // one row 100, so all six rows: mean 24.333, population sd 35.264
+  const torch::Tensor features = torch::tensor({1.0f, 2.0f, 3.0f, 10.0f, 30.0f, 100.0f}).reshape({6, 1});
+  const torch::Tensor group = torch::tensor(std::vector<std::int64_t>{0, 0, 0, 1, 1, 2});
+  const FeatureScaler s = FeatureScaler::fit(features, group, 3);
+  const torch::Tensor y =
+      s(torch::tensor({3.0f, 25.0f, 50.0f}).reshape({3, 1}), torch::tensor(std::vector<std::int64_t>{0, 1, 2}));
+  EXPECT_NEAR(y[0][0].item<double>(), 1.0 / std::sqrt(2.0 / 3.0), 1e-5);
+  EXPECT_NEAR(y[1][0].item<double>(), 0.5, 1e-5);
+  EXPECT_NEAR(y[2][0].item<double>(), (50.0 - 24.333333) / 35.264083, 1e-5);
+}
+
 /// Pairs that differ only in the depth image (16 x 24): an empty corridor (the far walls
 /// at 3 m), with a person (a 4-pixel-wide column at 1.2 m) in a random column or not; the
 /// same desired force and action distributions on both sides.

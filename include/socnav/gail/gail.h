@@ -64,7 +64,17 @@ struct GailConfig {
   /// none of them): the policy's pairs come from a few random draws each iteration, whose
   /// mix of scenarios differs from the expert's.
   bool critic_same_scenario = false;
+  /// With `critic.input: bc_features`, each frame's features are standardised by the
+  /// spread over the expert frames of its own scenario (else of all of them): frames with
+  /// obstacles close to the camera vary more, and pooled they shrink what a person changes
+  /// in the other scenarios' features (docs/gail.md, "Static obstacles").
+  bool critic_scale_per_scenario = false;
   learn::TrpoConfig trpo;
+  /// TRPO's advantages standardised within each scenario of the iteration's samples (else
+  /// over all of them): a scenario whose episodes differ by large costs (a collision with
+  /// an obstacle) otherwise sets the scale, and the others' smaller differences (distance
+  /// to people) barely move the step.
+  bool advantages_per_scenario = false;
   learn::ValueConfig value;
 
   /// An anchor in TRPO's objective, besides the surrogate: weight * decay^(i - 1) times

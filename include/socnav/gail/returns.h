@@ -76,5 +76,7 @@ Advantages generalized_advantages(const std::vector<double>& rewards, const std:
 
 /// (v - mean) / standard deviation; all zeros when v does not vary.
 std::vector<double> standardized(const std::vector<double>& v);
+/// standardized() within each group: `group[i]` is v[i]'s (GAIL's scenario of the step).
+std::vector<double> standardized_per_group(const std::vector<double>& v, const std::vector<std::size_t>& group);
 
 }  // namespace socnav::gail

@@ -84,10 +84,20 @@ class WassersteinCritic {
 /// trunk's features, so that its gradient penalty measures every feature in its own spread
 /// over the expert's frames (raw trunk features differ in scale by orders of magnitude).
 /// A feature that does not vary there reads 0.
+///
+/// With groups (GAIL's scenarios), each row is standardised by its own group's statistics
+/// (G x F): a group whose frames vary more (obstacles close to the camera) then does not
+/// shrink what the features of the others' frames change by. A group with fewer than two
+/// rows takes the statistics of all rows.
 struct FeatureScaler {
-  torch::Tensor mean, inverse_std;
+  torch::Tensor mean, inverse_std;  ///< 1 x F, or G x F with groups
   static FeatureScaler fit(const torch::Tensor& features);
+  /// `group`: each row's group, an index in [0, groups) (N, int64).
+  static FeatureScaler fit(const torch::Tensor& features, const torch::Tensor& group, std::int64_t groups);
+  /// Every row by the first group's statistics (the only one when fitted without groups).
   torch::Tensor operator()(const torch::Tensor& features) const;
+  /// Each row by its group's statistics.
+  torch::Tensor operator()(const torch::Tensor& features, const torch::Tensor& group) const;
 };
 
 /// The area under the ROC curve of `positive` scores against `negative` ones: the chance
