@@ -422,56 +422,36 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
   EXPECT_NE(error_of([&] { parse_gail_config(yaml, "bad.yaml"); }).find("expert_pairs"), std::string::npos);
 }
 
-// Per-scenario scaling standardises each scenario's frames by its own expert frames: with
-// the data set's one scenario that is the pooled scaling, so the run is the same bit for
-// bit; a scenario the data set lacks takes every frame's statistics.
-TEST(Gail, PerScenarioFeatureScalingWithOneScenarioIsThePooledOneAndFallsBackForAMissingOne) {
-  GailConfig c = small_gail(2, "socnav");
-  std::string yaml = c.source;
-  const std::string critic_end = "warmup_steps: 12, chunk_size: 16}";
-  yaml.replace(yaml.find(critic_end), critic_end.size(),
-               "warmup_steps: 12, chunk_size: 16, feature_scaling: per_scenario}");
+// The two per-scenario options for mixed scenario sets: the critic's feature scaling and
+// TRPO's advantages, each standardised within every scenario. With the data set's one
+// scenario that is the pooled scaling, so the run is the same bit for bit; with a second
+// scenario, which the data set lacks (its frames take every frame's statistics), it trains.
+struct PerScenarioOption {
+  const char* key;
+  const char* block_end;  ///< the end of the small recipe's block the key goes into
+  bool GailConfig::*flag;
+};
+
+class PerScenario : public ::testing::TestWithParam<PerScenarioOption> {};
+
+TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndTwoScenariosTrain) {
+  const PerScenarioOption& o = GetParam();
+  const GailConfig pooled_config = small_gail(2, "socnav");
+  std::string yaml = pooled_config.source;
+  const std::string end = o.block_end;
+  yaml.replace(yaml.find(end), end.size(), end.substr(0, end.size() - 1) + ", " + o.key + ": per_scenario}");
   const GailConfig per_scenario = parse_gail_config(yaml, "per scenario");
-  ASSERT_TRUE(per_scenario.critic_scale_per_scenario);
-  ASSERT_FALSE(c.critic_scale_per_scenario);
-  const GailSummary pooled = train_gail(c, small_inputs(), (small_world().root / "pooled").string(), forced());
+  ASSERT_TRUE(per_scenario.*o.flag);
+  ASSERT_FALSE(pooled_config.*o.flag);
+  const std::string name = o.key;
+  const GailSummary pooled =
+      train_gail(pooled_config, small_inputs(), (small_world().root / (name + "_pooled")).string(), forced());
   const GailSummary own =
-      train_gail(per_scenario, small_inputs(), (small_world().root / "per_scenario").string(), forced());
+      train_gail(per_scenario, small_inputs(), (small_world().root / (name + "_own")).string(), forced());
   ASSERT_EQ(own.history.size(), pooled.history.size());
   for (std::size_t i = 1; i < own.history.size(); ++i) {
     EXPECT_EQ(own.history[i].wasserstein, pooled.history[i].wasserstein) << "iteration " << i;
     EXPECT_EQ(own.history[i].depth_sensitivity, pooled.history[i].depth_sensitivity) << "iteration " << i;
-  }
-
-  GailInputs two = small_inputs();
-  two.worlds.push_back(two.worlds.front());
-  two.worlds.back().scenario.name = "walk_far";
-  const GailSummary s = train_gail(per_scenario, two, (small_world().root / "per_scenario_two").string(), forced());
-  EXPECT_TRUE(std::isfinite(s.history.back().wasserstein));
-  EXPECT_TRUE(std::isfinite(s.history.back().depth_sensitivity));
-
-  yaml.replace(yaml.find("per_scenario}"), 13, "scenario}");
-  const std::string error = error_of([&] { parse_gail_config(yaml, "bad.yaml"); });
-  EXPECT_NE(error.find("feature_scaling"), std::string::npos) << error;
-  EXPECT_NE(error.find("per_scenario"), std::string::npos) << error;
-}
-
-// Advantages standardised per scenario: with one scenario that is the pooled scaling, so the
-// run is the same bit for bit; with two, each scenario's steps are scaled on their own.
-TEST(Gail, PerScenarioAdvantagesWithOneScenarioAreThePooledOnesAndTrainWithTwo) {
-  const GailConfig pooled_config = small_gail(2, "socnav");
-  std::string yaml = pooled_config.source;
-  const std::string trpo_end = "entropy_coefficient: 0.01}";
-  yaml.replace(yaml.find(trpo_end), trpo_end.size(), "entropy_coefficient: 0.01, advantage_scaling: per_scenario}");
-  const GailConfig per_scenario = parse_gail_config(yaml, "per scenario");
-  ASSERT_TRUE(per_scenario.advantages_per_scenario);
-  ASSERT_FALSE(pooled_config.advantages_per_scenario);
-  const GailSummary pooled =
-      train_gail(pooled_config, small_inputs(), (small_world().root / "advantages_pooled").string(), forced());
-  const GailSummary own =
-      train_gail(per_scenario, small_inputs(), (small_world().root / "advantages_own").string(), forced());
-  ASSERT_EQ(own.history.size(), pooled.history.size());
-  for (std::size_t i = 1; i < own.history.size(); ++i) {
     EXPECT_EQ(own.history[i].kl, pooled.history[i].kl) << "iteration " << i;
     EXPECT_EQ(own.history[i].entropy, pooled.history[i].entropy) << "iteration " << i;
   }
@@ -479,14 +459,24 @@ TEST(Gail, PerScenarioAdvantagesWithOneScenarioAreThePooledOnesAndTrainWithTwo) 
   GailInputs two = small_inputs();
   two.worlds.push_back(two.worlds.front());
   two.worlds.back().scenario.name = "walk_far";
-  const GailSummary s = train_gail(per_scenario, two, (small_world().root / "advantages_two").string(), forced());
+  const GailSummary s = train_gail(per_scenario, two, (small_world().root / (name + "_two")).string(), forced());
+  EXPECT_TRUE(std::isfinite(s.history.back().wasserstein));
+  EXPECT_TRUE(std::isfinite(s.history.back().depth_sensitivity));
   EXPECT_TRUE(std::isfinite(s.history.back().kl));
 
   yaml.replace(yaml.find("per_scenario}"), 13, "scenario}");
   const std::string error = error_of([&] { parse_gail_config(yaml, "bad.yaml"); });
-  EXPECT_NE(error.find("advantage_scaling"), std::string::npos) << error;
+  EXPECT_NE(error.find(o.key), std::string::npos) << error;
   EXPECT_NE(error.find("per_scenario"), std::string::npos) << error;
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Gail, PerScenario,
+    ::testing::Values(PerScenarioOption{"feature_scaling", "warmup_steps: 12, chunk_size: 16}",
+                                        &GailConfig::critic_scale_per_scenario},
+                      PerScenarioOption{"advantage_scaling", "entropy_coefficient: 0.01}",
+                                        &GailConfig::advantages_per_scenario}),
+    [](const ::testing::TestParamInfo<PerScenarioOption>& i) { return std::string(i.param.key); });
 
 INSTANTIATE_TEST_SUITE_P(Gail, Recipe, ::testing::Values("paper", "socnav"),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
