@@ -241,7 +241,7 @@ torch::Tensor trunk_features(learn::Generator& generator, const torch::Tensor& d
 /// 2.4 m ahead; the action full speed along the desired force, and half of it.
 struct Probe {
   learn::PairTensors with_person, without_person, half_speed;
-  std::vector<std::size_t> world;  ///< each row's
+  std::vector<std::size_t> world;  ///< each row's world (an index into the run's worlds)
 };
 
 Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::SensorConfig& sensors) {

@@ -67,7 +67,7 @@ struct GailConfig {
   /// With `critic.input: bc_features`, each frame's features are standardised by the
   /// spread over the expert frames of its own scenario (else of all of them): frames with
   /// obstacles close to the camera vary more, and pooled they shrink what a person changes
-  /// in the other scenarios' features (docs/gail.md, "Static obstacles").
+  /// in the other scenarios' features (docs/gail.md, "Scenarios with obstacles in the mix").
   bool critic_scale_per_scenario = false;
   learn::TrpoConfig trpo;
   /// TRPO's advantages standardised within each scenario of the iteration's samples (else
