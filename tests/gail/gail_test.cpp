@@ -424,17 +424,19 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
 
 // The two per-scenario options for mixed scenario sets: the critic's feature scaling and
 // TRPO's advantages, each standardised within every scenario. With the data set's one
-// scenario that is the pooled scaling, so the run is the same bit for bit; with a second
-// scenario, which the data set lacks (its frames take every frame's statistics), it trains.
+// scenario that is the pooled scaling, so the run is the same bit for bit. With a second
+// scenario the data set lacks, the critic's features of its frames take every frame's
+// statistics (the pooled ones again), while its advantages are scaled on their own.
 struct PerScenarioOption {
   const char* key;
   const char* block_end;  ///< the end of the small recipe's block the key goes into
   bool GailConfig::*flag;
+  bool two_scenarios_as_pooled;  ///< with the second scenario, the same run as pooled
 };
 
 class PerScenario : public ::testing::TestWithParam<PerScenarioOption> {};
 
-TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndTwoScenariosTrain) {
+TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndASecondIsScaledAsDocumented) {
   const PerScenarioOption& o = GetParam();
   const GailConfig pooled_config = small_gail(2, "socnav");
   std::string yaml = pooled_config.source;
@@ -460,9 +462,16 @@ TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndTwoScenariosT
   two.worlds.push_back(two.worlds.front());
   two.worlds.back().scenario.name = "walk_far";
   const GailSummary s = train_gail(per_scenario, two, (small_world().root / (name + "_two")).string(), forced());
+  const GailSummary p =
+      train_gail(pooled_config, two, (small_world().root / (name + "_two_pooled")).string(), forced());
   EXPECT_TRUE(std::isfinite(s.history.back().wasserstein));
-  EXPECT_TRUE(std::isfinite(s.history.back().depth_sensitivity));
   EXPECT_TRUE(std::isfinite(s.history.back().kl));
+  bool same = true;
+  for (std::size_t i = 1; i < s.history.size(); ++i) {
+    same = same && s.history[i].kl == p.history[i].kl && s.history[i].wasserstein == p.history[i].wasserstein &&
+           s.history[i].depth_sensitivity == p.history[i].depth_sensitivity;
+  }
+  EXPECT_EQ(same, o.two_scenarios_as_pooled);
 
   yaml.replace(yaml.find("per_scenario}"), 13, "scenario}");
   const std::string error = error_of([&] { parse_gail_config(yaml, "bad.yaml"); });
@@ -473,9 +482,9 @@ TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndTwoScenariosT
 INSTANTIATE_TEST_SUITE_P(
     Gail, PerScenario,
     ::testing::Values(PerScenarioOption{"feature_scaling", "warmup_steps: 12, chunk_size: 16}",
-                                        &GailConfig::critic_scale_per_scenario},
+                                        &GailConfig::critic_scale_per_scenario, true},
                       PerScenarioOption{"advantage_scaling", "entropy_coefficient: 0.01}",
-                                        &GailConfig::advantages_per_scenario}),
+                                        &GailConfig::advantages_per_scenario, false}),
     [](const ::testing::TestParamInfo<PerScenarioOption>& i) { return std::string(i.param.key); });
 
 INSTANTIATE_TEST_SUITE_P(Gail, Recipe, ::testing::Values("paper", "socnav"),
