@@ -584,9 +584,9 @@ class Run {
                                                   config_.cost.gamma, config_.cost.lambda);
     auto t = Clock::now();
     m.anchor_weight = config_.anchor_weight * std::pow(config_.anchor_decay, double(iteration - 1));
-    const std::vector<double> advantages = config_.advantages_per_scenario
-                                               ? standardized_per_group(adv.advantages, samples.steps.world)
-                                               : standardized(adv.advantages);
+    const std::vector<double> advantages =
+        config_.advantages_per_scenario ? standardized_per_group(adv.advantages, scenario_groups(samples.steps.world))
+                                        : standardized(adv.advantages);
     learn::TrpoBatch batch{
         samples.steps.drawn_action, to_tensor(advantages), [&](torch::nn::Module& replica, const torch::Tensor& rows) {
           auto& g = dynamic_cast<learn::GeneratorImpl&>(replica);
@@ -639,19 +639,31 @@ class Run {
   torch::Tensor scaled(const torch::Tensor& features, const torch::Tensor& group) const {
     return config_.critic_scale_per_scenario ? scale_(features, group) : scale_(features);
   }
-  /// Each row's group in the scaler: its world; a row of no world GAIL samples (or of no
-  /// named scenario) is in the last one.
+  /// Each row's scenario as the first world that runs it: a scenario listed twice in
+  /// world.scenarios is one group, for the scaler and for the advantages.
+  std::vector<std::size_t> scenario_groups(const std::vector<std::size_t>& world_of_row) const {
+    std::vector<std::size_t> g;
+    g.reserve(world_of_row.size());
+    for (const std::size_t w : world_of_row)
+      g.push_back(w < worlds_.size() ? first_world_of(worlds_[w].scenario.name) : w);
+    return g;
+  }
+  std::size_t first_world_of(const std::string& scenario) const {
+    for (std::size_t w = 0; w < worlds_.size(); ++w) {
+      if (worlds_[w].scenario.name == scenario) return w;
+    }
+    return worlds_.size();
+  }
+  /// Each row's group in the scaler: its scenario's; a row of no scenario GAIL samples (or
+  /// of no named scenario) is in the last one.
   torch::Tensor scaling_groups(const std::vector<std::size_t>& world_of_row) const {
-    std::vector<std::int64_t> g(world_of_row.begin(), world_of_row.end());
+    const std::vector<std::size_t> groups = scenario_groups(world_of_row);
+    std::vector<std::int64_t> g(groups.begin(), groups.end());
     return torch::tensor(g, torch::kInt64);
   }
   torch::Tensor scaling_groups(const learn::ExpertPairs& pairs) const {
-    std::vector<std::size_t> world_of_scenario(pairs.scenario_names.size(), worlds_.size());
-    for (std::size_t k = 0; k < pairs.scenario_names.size(); ++k) {
-      for (std::size_t w = 0; w < worlds_.size(); ++w) {
-        if (worlds_[w].scenario.name == pairs.scenario_names[k]) world_of_scenario[k] = w;
-      }
-    }
+    std::vector<std::size_t> world_of_scenario;
+    for (const std::string& name : pairs.scenario_names) world_of_scenario.push_back(first_world_of(name));
     std::vector<std::size_t> world_of_row;
     for (const std::int32_t s : pairs.scenario)
       world_of_row.push_back(s < 0 ? worlds_.size() : world_of_scenario[std::size_t(s)]);

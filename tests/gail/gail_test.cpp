@@ -473,6 +473,17 @@ TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndASecondIsScal
   }
   EXPECT_EQ(same, o.two_scenarios_as_pooled);
 
+  // the data set's scenario listed twice is still one scenario: the pooled run again
+  GailInputs twice = small_inputs();
+  twice.worlds.push_back(twice.worlds.front());
+  const GailSummary d = train_gail(per_scenario, twice, (small_world().root / (name + "_twice")).string(), forced());
+  const GailSummary dp =
+      train_gail(pooled_config, twice, (small_world().root / (name + "_twice_pooled")).string(), forced());
+  for (std::size_t i = 1; i < d.history.size(); ++i) {
+    EXPECT_EQ(d.history[i].kl, dp.history[i].kl) << "listed twice, iteration " << i;
+    EXPECT_EQ(d.history[i].wasserstein, dp.history[i].wasserstein) << "listed twice, iteration " << i;
+  }
+
   yaml.replace(yaml.find("per_scenario}"), 13, "scenario}");
   const std::string error = error_of([&] { parse_gail_config(yaml, "bad.yaml"); });
   EXPECT_NE(error.find(o.key), std::string::npos) << error;
