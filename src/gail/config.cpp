@@ -51,6 +51,7 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
     c.anchor_to_bc_start = a.choice("to", {"bc_start", "expert_labels"}, "bc_start") == "bc_start";
     c.anchor_lateral_share = a.number("lateral_share", 0.0, 1.0, c.anchor_lateral_share);
     c.anchor_faster_free = a.boolean("faster_free", c.anchor_faster_free);
+    c.anchor_scenarios = a.texts("scenarios");
     a.reject_unknown_keys();
   }
   if (n.has("critic")) {

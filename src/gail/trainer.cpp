@@ -760,10 +760,12 @@ class Run {
   std::function<torch::Tensor(torch::nn::Module&)> anchor_objective(const IterationSamples& s, int iteration,
                                                                     double weight) {
     const bool to_bc = config_.anchor_to_bc_start;
-    const std::int64_t n = to_bc ? s.steps.pairs.size() : expert_.pairs.size();
+    const std::vector<std::int64_t> anchored = to_bc ? anchored_rows(s.steps.world) : anchored_rows(expert_);
+    if (anchored.empty()) return nullptr;  // none of the anchored scenarios was drawn
+    const std::int64_t n = std::int64_t(anchored.size());
     Rng rng(Rng::derive(Rng::derive(config_.seed, kAnchorStream), std::uint64_t(iteration)));
     std::vector<std::int64_t> rows(static_cast<std::size_t>(std::min<std::int64_t>(config_.anchor_batch_size, n)));
-    for (auto& i : rows) i = std::int64_t(rng.below(std::uint64_t(n)));
+    for (auto& i : rows) i = anchored[rng.below(std::uint64_t(n))];
     const torch::Tensor index = torch::tensor(rows);
     const bool whole = config_.train_trunk;
     const torch::Tensor image = (to_bc   ? s.policy_image
@@ -790,6 +792,27 @@ class Run {
       if (faster_free) gap = torch::cat({gap.narrow(1, 0, 1).clamp_max(0.0), gap.narrow(1, 1, 1)}, 1);
       return -(gap.pow(2) * component_weight).sum(1).mean();
     };
+  }
+
+  /// The rows the anchor may draw: those of anchor.scenarios (all when it is empty).
+  std::vector<std::int64_t> anchored_rows(const std::vector<std::size_t>& world_of_row) const {
+    std::vector<std::int64_t> rows;
+    for (std::size_t i = 0; i < world_of_row.size(); ++i)
+      if (anchored(worlds_[world_of_row[i]].scenario.name)) rows.push_back(std::int64_t(i));
+    return rows;
+  }
+  std::vector<std::int64_t> anchored_rows(const learn::ExpertPairs& pairs) const {
+    std::vector<std::int64_t> rows;
+    for (std::size_t i = 0; i < std::size_t(pairs.pairs.size()); ++i) {
+      const std::int32_t k = i < pairs.scenario.size() ? pairs.scenario[i] : -1;
+      if (config_.anchor_scenarios.empty() || (k >= 0 && anchored(pairs.scenario_names[std::size_t(k)])))
+        rows.push_back(std::int64_t(i));
+    }
+    return rows;
+  }
+  bool anchored(const std::string& scenario) const {
+    const std::vector<std::string>& names = config_.anchor_scenarios;
+    return names.empty() || std::find(names.begin(), names.end(), scenario) != names.end();
   }
 
   std::vector<double> predict_values(const IterationSamples& s) {
@@ -922,6 +945,11 @@ void check_inputs(const GailConfig& c, const GailInputs& in, const learn::Expert
     throw Error(in.data + ": the data set holds " + std::to_string(expert.width_px) + " x " +
                 std::to_string(expert.height_px) + " depth frames but the camera renders " +
                 std::to_string(cam.width_px) + " x " + std::to_string(cam.height_px));
+  }
+  for (const std::string& name : c.anchor_scenarios) {
+    const auto sampled = [&](const sim::WorldSpec& w) { return w.scenario.name == name; };
+    if (std::none_of(in.worlds.begin(), in.worlds.end(), sampled))
+      throw Error("train-gail: anchor.scenarios names " + name + ", which world.scenarios does not sample");
   }
   if (c.evaluate_every < 1 || c.checkpoint_every < 1)
     throw Error("train-gail: evaluate_every and checkpoint_every must be positive");

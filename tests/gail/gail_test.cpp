@@ -422,6 +422,40 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
   EXPECT_NE(error_of([&] { parse_gail_config(yaml, "bad.yaml"); }).find("expert_pairs"), std::string::npos);
 }
 
+// anchor.scenarios: the anchor holds the start's behaviour only in the scenarios named.
+// Naming every sampled scenario is the default run bit for bit; naming one of two changes
+// the steps; a name that world.scenarios does not sample is refused.
+TEST(Gail, TheAnchorHoldsOnlyTheScenariosItNames) {
+  const GailConfig all_config = small_gail(2, "socnav");
+  const auto anchored = [&](const std::string& names) {
+    std::string yaml = all_config.source;
+    const std::string end = "batch_size: 128}";
+    yaml.replace(yaml.find(end), end.size(), "batch_size: 128, scenarios: [" + names + "]}");
+    return parse_gail_config(yaml, "anchored " + names);
+  };
+  const auto same_steps = [](const GailSummary& a, const GailSummary& b) {
+    bool same = a.history.size() == b.history.size();
+    for (std::size_t i = 1; same && i < a.history.size(); ++i)
+      same = a.history[i].kl == b.history[i].kl && a.history[i].entropy == b.history[i].entropy;
+    return same;
+  };
+  const fs::path root = small_world().root;
+  GailInputs two = small_inputs();
+  two.worlds.push_back(two.worlds.front());
+  two.worlds.back().scenario.name = "walk_far";
+
+  const GailSummary all = train_gail(all_config, two, (root / "anchor_all").string(), forced());
+  const GailSummary named = train_gail(anchored("walk, walk_far"), two, (root / "anchor_named").string(), forced());
+  EXPECT_TRUE(same_steps(all, named));
+  const GailSummary one = train_gail(anchored("walk_far"), two, (root / "anchor_one").string(), forced());
+  ASSERT_TRUE(one.complete);
+  EXPECT_FALSE(same_steps(all, one));
+
+  const std::string error =
+      error_of([&] { train_gail(anchored("corridor"), two, (root / "anchor_bad").string(), forced()); });
+  EXPECT_NE(error.find("anchor.scenarios names corridor"), std::string::npos) << error;
+}
+
 // The two per-scenario options for mixed scenario sets: the critic's feature scaling and
 // TRPO's advantages, each standardised within every scenario. With the data set's one
 // scenario that is the pooled scaling, so the run is the same bit for bit. With a second

@@ -93,6 +93,11 @@ struct GailConfig {
   /// Hold the forward component only from below: a policy faster than the target pays
   /// nothing (the time cost may make it faster), a slower one pays.
   bool anchor_faster_free = false;
+  /// The scenarios whose states the anchor holds (empty: all): its rows are drawn among
+  /// the iteration's steps in them (`bc_start`) or the expert pairs of them
+  /// (`expert_labels`). Holding a start's behaviour in some scenarios leaves the policy
+  /// free to learn the others (docs/gail.md, "Scenarios with obstacles in the mix").
+  std::vector<std::string> anchor_scenarios;
 
   /// A deterministic evaluation on held-out seeds (apart from the test seeds) every n
   /// iterations picks best.pt (evaluation_score).
