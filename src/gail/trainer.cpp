@@ -950,6 +950,10 @@ void check_inputs(const GailConfig& c, const GailInputs& in, const learn::Expert
     const auto sampled = [&](const sim::WorldSpec& w) { return w.scenario.name == name; };
     if (std::none_of(in.worlds.begin(), in.worlds.end(), sampled))
       throw Error("train-gail: anchor.scenarios names " + name + ", which world.scenarios does not sample");
+    const std::vector<std::string>& held = expert.scenario_names;
+    if (!c.anchor_to_bc_start && std::find(held.begin(), held.end(), name) == held.end())
+      throw Error("train-gail: " + in.data + " holds no expert pairs of scenario " + name +
+                  ": anchor.to: expert_labels with anchor.scenarios needs them");
   }
   if (c.evaluate_every < 1 || c.checkpoint_every < 1)
     throw Error("train-gail: evaluate_every and checkpoint_every must be positive");

@@ -454,6 +454,16 @@ TEST(Gail, TheAnchorHoldsOnlyTheScenariosItNames) {
   const std::string error =
       error_of([&] { train_gail(anchored("corridor"), two, (root / "anchor_bad").string(), forced()); });
   EXPECT_NE(error.find("anchor.scenarios names corridor"), std::string::npos) << error;
+  // anchored to the expert's labels, a scenario needs the data set's pairs of it
+  std::string labels = anchored("walk_far").source;
+  labels.replace(labels.find("to: bc_start"), 12, "to: expert_labels");
+  const std::string missing = error_of([&] {
+    train_gail(parse_gail_config(labels, "labels"), two, (root / "anchor_labels").string(), forced());
+  });
+  EXPECT_NE(missing.find("holds no expert pairs of scenario walk_far"), std::string::npos) << missing;
+  std::string held = anchored("walk").source;
+  held.replace(held.find("to: bc_start"), 12, "to: expert_labels");
+  EXPECT_TRUE(train_gail(parse_gail_config(held, "held"), two, (root / "anchor_held").string(), forced()).complete);
 }
 
 // The two per-scenario options for mixed scenario sets: the critic's feature scaling and
