@@ -424,7 +424,9 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
 
 // anchor.scenarios: the anchor holds the start's behaviour only in the scenarios named.
 // Naming every sampled scenario is the default run bit for bit; naming one of two changes
-// the steps; a name that world.scenarios does not sample is refused.
+// the steps; a name that world.scenarios does not sample is refused. Anchored to the
+// expert's labels, the data set's own scenario (all its pairs) is the unfiltered run again,
+// and a scenario it holds no pairs of is refused.
 TEST(Gail, TheAnchorHoldsOnlyTheScenariosItNames) {
   const GailConfig all_config = small_gail(2, "socnav");
   const auto anchored = [&](const std::string& names) {
@@ -461,9 +463,12 @@ TEST(Gail, TheAnchorHoldsOnlyTheScenariosItNames) {
     train_gail(parse_gail_config(labels, "labels"), two, (root / "anchor_labels").string(), forced());
   });
   EXPECT_NE(missing.find("holds no expert pairs of scenario walk_far"), std::string::npos) << missing;
-  std::string held = anchored("walk").source;
+  std::string held = anchored("walk").source, unfiltered = all_config.source;
   held.replace(held.find("to: bc_start"), 12, "to: expert_labels");
-  EXPECT_TRUE(train_gail(parse_gail_config(held, "held"), two, (root / "anchor_held").string(), forced()).complete);
+  unfiltered.replace(unfiltered.find("to: bc_start"), 12, "to: expert_labels");
+  EXPECT_TRUE(same_steps(train_gail(parse_gail_config(held, "held"), two, (root / "anchor_held").string(), forced()),
+                         train_gail(parse_gail_config(unfiltered, "unfiltered"), two,
+                                    (root / "anchor_unfiltered").string(), forced())));
 }
 
 // The two per-scenario options for mixed scenario sets: the critic's feature scaling and
