@@ -18,7 +18,7 @@ WIDTH, HEIGHT = 760, 470
 LEFT, RIGHT, TOP, BOTTOM = 70, 250, 40, 60
 X_RANGE = (1.00, 1.18)
 Y_RANGE = (0.40, 1.00)
-COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#ff7f0e", "#17becf"]
+COLOURS = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#ff7f0e", "#17becf", "#bcbd22"]
 OBSTACLE_SCENARIOS = ("pillar_corridor", "doorway", "hall_boxes")
 
 
