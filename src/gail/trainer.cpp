@@ -594,7 +594,10 @@ class Run {
           const torch::Tensor desired = samples.steps.pairs.desired_force.index_select(0, rows);
           return config_.train_trunk ? g.forward(image, desired).action_mean : g.action_mean_of_trunk(image, desired);
         }};
-    if (m.anchor_weight > 0) batch.extra_objective = anchor_objective(samples, iteration, m.anchor_weight);
+    if (m.anchor_weight > 0) {
+      batch.extra_objective = anchor_objective(samples, iteration, m.anchor_weight);
+      if (!batch.extra_objective) m.anchor_weight = 0.0;  // none of anchor.scenarios drawn: metrics.csv says so
+    }
     const learn::TrpoStats ts = trpo_.step(batch);
     m.trpo_s = seconds_since(t);
     m.kl = ts.kl;

@@ -471,6 +471,46 @@ TEST(Gail, TheAnchorHoldsOnlyTheScenariosItNames) {
                                     (root / "anchor_unfiltered").string(), forced())));
 }
 
+// One draw an iteration: an iteration that drew only the scenario anchor.scenarios leaves
+// out has no anchor, and says so with weight 0; its step is then the step of the same run
+// without an anchor (weight 0), bit for bit. The anchor to the BC start has no gradient at
+// the start, so the first steps agree either way and the second iteration tells. Over four
+// seeds both kinds of iteration occur.
+TEST(Gail, AnIterationThatDrewNoAnchoredScenarioHasNoAnchorAndSaysSo) {
+  GailInputs two = small_inputs();
+  two.worlds.push_back(two.worlds.front());
+  two.worlds.back().scenario.name = "walk_far";
+  const auto run = [&](int seed, const std::string& anchor_weight, std::vector<IterationMetrics>& history) {
+    std::string yaml = small_gail(2, "socnav").source;
+    for (const auto& [from, to] :
+         {std::pair<std::string, std::string>{"seed: 3", "seed: " + std::to_string(seed)},
+          {"draws: 4", "draws: 1"},
+          {"weight: 1.0", "weight: " + anchor_weight},
+          {"batch_size: 128}", "batch_size: 128, scenarios: [walk_far]}"}}) {
+      ASSERT_NE(yaml.find(from), std::string::npos) << from;
+      yaml.replace(yaml.find(from), from.size(), to);
+    }
+    const std::string dir = (small_world().root / ("one_draw_" + std::to_string(seed) + "_" + anchor_weight)).string();
+    history = train_gail(parse_gail_config(yaml, "one draw"), two, dir, forced()).history;
+    ASSERT_EQ(history.size(), 3u);
+  };
+  const auto same_step = [](const IterationMetrics& a, const IterationMetrics& b) {
+    return a.kl == b.kl && a.entropy == b.entropy;
+  };
+  int unanchored = 0, anchored = 0;
+  for (int seed = 1; seed <= 4; ++seed) {
+    std::vector<IterationMetrics> held, unheld;
+    ASSERT_NO_FATAL_FAILURE(run(seed, "1.0", held));
+    ASSERT_NO_FATAL_FAILURE(run(seed, "0.0", unheld));
+    ASSERT_TRUE(same_step(held[1], unheld[1])) << "seed " << seed;
+    EXPECT_EQ(held[2].anchor_weight == 0.0, same_step(held[2], unheld[2]))
+        << "seed " << seed << ": weight " << held[2].anchor_weight;
+    (held[2].anchor_weight == 0.0 ? unanchored : anchored) += 1;
+  }
+  EXPECT_GT(unanchored, 0);
+  EXPECT_GT(anchored, 0);
+}
+
 // The two per-scenario options for mixed scenario sets: the critic's feature scaling and
 // TRPO's advantages, each standardised within every scenario. With the data set's one
 // scenario that is the pooled scaling, so the run is the same bit for bit. With a second
