@@ -216,6 +216,13 @@ const Fixture& fixture() {
   return f;
 }
 
+/// `text` with its first `from` replaced by `to`; a test recipe without `from` is an error.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos) throw Error("test recipe has no '" + from + "'");
+  return text.replace(at, from.size(), to);
+}
+
 GailConfig small_gail(int iterations, const std::string& recipe) {
   const std::string yaml = "iterations: " + std::to_string(iterations) + R"(
 seed: 3
@@ -234,14 +241,9 @@ checkpoint_every: 5
 GailConfig learning_gail(int iterations, const std::string& recipe) {
   GailConfig c = small_gail(iterations, recipe);
   if (recipe != "socnav") return c;
-  std::string yaml = c.source;
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"to: bc_start, weight: 1.0, decay: 0.5",
-                                                                     "to: expert_labels, weight: 0.5, decay: 0.9"},
-                                 {"time: 2.0, ", ""}}) {
-    const std::size_t at = yaml.find(from);
-    if (at == std::string::npos) throw Error("learning_gail: the socnav test recipe has no '" + from + "'");
-    yaml.replace(at, from.size(), to);
-  }
+  const std::string yaml = replaced(replaced(c.source, "to: bc_start, weight: 1.0, decay: 0.5",
+                                             "to: expert_labels, weight: 0.5, decay: 0.9"),
+                                    "time: 2.0, ", "");
   return parse_gail_config(yaml, "test learning " + recipe);
 }
 
@@ -350,7 +352,7 @@ TEST_P(Recipe, AResumedRunEqualsTheUninterruptedOneWhateverTheThreadCount) {
 TEST_P(Recipe, ResumingWithAnotherConfigOrDataIsRefused) {
   train_gail(small(1), small_inputs(), folder("refuse").string(), forced());
   GailConfig other = small(2);
-  other.source.replace(other.source.find("collision: 10"), 13, "collision: 20");
+  other.source = replaced(other.source, "collision: 10", "collision: 20");
   GailOptions resume;
   resume.resume = true;
   const std::string e = error_of([&] { train_gail(other, small_inputs(), folder("refuse").string(), resume); });
@@ -400,10 +402,8 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
   EXPECT_EQ(std::count(expert.scenario.begin(), expert.scenario.end(), 0), expert.pairs.size());
 
   GailConfig c = small_gail(1, "socnav");
-  std::string yaml = c.source;
-  const std::string critic_end = "warmup_steps: 12, chunk_size: 16}";
-  yaml.replace(yaml.find(critic_end), critic_end.size(),
-               "warmup_steps: 12, chunk_size: 16, expert_pairs: same_scenario}");
+  std::string yaml = replaced(c.source, "warmup_steps: 12, chunk_size: 16}",
+                              "warmup_steps: 12, chunk_size: 16, expert_pairs: same_scenario}");
   c = parse_gail_config(yaml, "same scenario");
   ASSERT_TRUE(c.critic_same_scenario);
   const GailSummary s = train_gail(c, small_inputs(), (small_world().root / "same_scenario").string(), forced());
@@ -418,7 +418,7 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
                 .find("holds no expert pairs of scenario walk_far (it holds walk): critic.expert_pairs: "
                       "same_scenario needs them"),
             std::string::npos);
-  yaml.replace(yaml.find("same_scenario}"), 14, "scenario}");
+  yaml = replaced(yaml, "same_scenario}", "scenario}");
   EXPECT_NE(error_of([&] { parse_gail_config(yaml, "bad.yaml"); }).find("expert_pairs"), std::string::npos);
 }
 
@@ -430,10 +430,9 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
 TEST(Gail, TheAnchorHoldsOnlyTheScenariosItNames) {
   const GailConfig all_config = small_gail(2, "socnav");
   const auto anchored = [&](const std::string& names) {
-    std::string yaml = all_config.source;
-    const std::string end = "batch_size: 128}";
-    yaml.replace(yaml.find(end), end.size(), "batch_size: 128, scenarios: [" + names + "]}");
-    return parse_gail_config(yaml, "anchored " + names);
+    return parse_gail_config(
+        replaced(all_config.source, "batch_size: 128}", "batch_size: 128, scenarios: [" + names + "]}"),
+        "anchored " + names);
   };
   const auto same_steps = [](const GailSummary& a, const GailSummary& b) {
     bool same = a.history.size() == b.history.size();
@@ -457,15 +456,13 @@ TEST(Gail, TheAnchorHoldsOnlyTheScenariosItNames) {
       error_of([&] { train_gail(anchored("corridor"), two, (root / "anchor_bad").string(), forced()); });
   EXPECT_NE(error.find("anchor.scenarios names corridor"), std::string::npos) << error;
   // anchored to the expert's labels, a scenario needs the data set's pairs of it
-  std::string labels = anchored("walk_far").source;
-  labels.replace(labels.find("to: bc_start"), 12, "to: expert_labels");
+  const std::string labels = replaced(anchored("walk_far").source, "to: bc_start", "to: expert_labels");
   const std::string missing = error_of([&] {
     train_gail(parse_gail_config(labels, "labels"), two, (root / "anchor_labels").string(), forced());
   });
   EXPECT_NE(missing.find("holds no expert pairs of scenario walk_far"), std::string::npos) << missing;
-  std::string held = anchored("walk").source, unfiltered = all_config.source;
-  held.replace(held.find("to: bc_start"), 12, "to: expert_labels");
-  unfiltered.replace(unfiltered.find("to: bc_start"), 12, "to: expert_labels");
+  const std::string held = replaced(anchored("walk").source, "to: bc_start", "to: expert_labels");
+  const std::string unfiltered = replaced(all_config.source, "to: bc_start", "to: expert_labels");
   EXPECT_TRUE(same_steps(train_gail(parse_gail_config(held, "held"), two, (root / "anchor_held").string(), forced()),
                          train_gail(parse_gail_config(unfiltered, "unfiltered"), two,
                                     (root / "anchor_unfiltered").string(), forced())));
@@ -482,14 +479,10 @@ TEST(Gail, AnIterationThatDrewNoAnchoredScenarioHasNoAnchorAndSaysSo) {
   two.worlds.back().scenario.name = "walk_far";
   const auto run = [&](int seed, const std::string& anchor_weight, std::vector<IterationMetrics>& history) {
     std::string yaml = small_gail(2, "socnav").source;
-    for (const auto& [from, to] :
-         {std::pair<std::string, std::string>{"seed: 3", "seed: " + std::to_string(seed)},
-          {"draws: 4", "draws: 1"},
-          {"weight: 1.0", "weight: " + anchor_weight},
-          {"batch_size: 128}", "batch_size: 128, scenarios: [walk_far]}"}}) {
-      ASSERT_NE(yaml.find(from), std::string::npos) << from;
-      yaml.replace(yaml.find(from), from.size(), to);
-    }
+    yaml = replaced(yaml, "seed: 3", "seed: " + std::to_string(seed));
+    yaml = replaced(yaml, "draws: 4", "draws: 1");
+    yaml = replaced(yaml, "weight: 1.0", "weight: " + anchor_weight);
+    yaml = replaced(yaml, "batch_size: 128}", "batch_size: 128, scenarios: [walk_far]}");
     const std::string dir = (small_world().root / ("one_draw_" + std::to_string(seed) + "_" + anchor_weight)).string();
     history = train_gail(parse_gail_config(yaml, "one draw"), two, dir, forced()).history;
     ASSERT_EQ(history.size(), 3u);
@@ -528,9 +521,9 @@ class PerScenario : public ::testing::TestWithParam<PerScenarioOption> {};
 TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndASecondIsScaledAsDocumented) {
   const PerScenarioOption& o = GetParam();
   const GailConfig pooled_config = small_gail(2, "socnav");
-  std::string yaml = pooled_config.source;
   const std::string end = o.block_end;
-  yaml.replace(yaml.find(end), end.size(), end.substr(0, end.size() - 1) + ", " + o.key + ": per_scenario}");
+  std::string yaml =
+      replaced(pooled_config.source, end, end.substr(0, end.size() - 1) + ", " + o.key + ": per_scenario}");
   const GailConfig per_scenario = parse_gail_config(yaml, "per scenario");
   ASSERT_TRUE(per_scenario.*o.flag);
   ASSERT_FALSE(pooled_config.*o.flag);
@@ -573,7 +566,7 @@ TEST_P(PerScenario, WithOneScenarioTheRunIsThePooledOneBitForBitAndASecondIsScal
     EXPECT_EQ(d.history[i].wasserstein, dp.history[i].wasserstein) << "listed twice, iteration " << i;
   }
 
-  yaml.replace(yaml.find("per_scenario}"), 13, "scenario}");
+  yaml = replaced(yaml, "per_scenario}", "scenario}");
   const std::string error = error_of([&] { parse_gail_config(yaml, "bad.yaml"); });
   EXPECT_NE(error.find(o.key), std::string::npos) << error;
   EXPECT_NE(error.find("per_scenario"), std::string::npos) << error;
