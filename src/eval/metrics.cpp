@@ -136,6 +136,20 @@ double social_impulse(const sim::Trajectory& t, std::size_t usable, const Metric
   return impulse;
 }
 
+std::optional<double> mean_expert_gap(const sim::Trajectory& t) {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < t.actions.size() && k < t.expert_actions.size(); ++k) {
+    const double dx = t.actions[k][0] - t.expert_actions[k][0], dy = t.actions[k][1] - t.expert_actions[k][1];
+    const double gap = std::hypot(dx, dy);
+    if (!std::isfinite(gap)) continue;
+    sum += gap;
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return sum / n;
+}
+
 }  // namespace
 
 const char* to_string(Outcome outcome) {
@@ -215,6 +229,7 @@ EpisodeMetrics compute_metrics(const sim::Trajectory& t, const MetricsConfig& co
   m.seed = t.seed;
   m.collisions = t.summary.collisions;
   m.steps = int(t.frames.size()) - 1;
+  m.expert_gap = mean_expert_gap(t);
   m.duration_s = t.t_s.back() - t.t_s.front();
   if (m.outcome == Outcome::ReachedGoal) m.travel_time_s = m.duration_s;
   const std::size_t usable = finite_prefix(t);

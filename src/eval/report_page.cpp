@@ -107,43 +107,84 @@ std::string fragment_escaped(const std::string& text) {
   return out;
 }
 
-/// One row per (scenario, policy): outcomes, the two metrics and the paper's ratios; with
-/// a viewer, each policy's name links to its episodes there.
+/// "+0.052 [+0.031, +0.073]" with its verdict, from a summary's paired entry; "&ndash;" without one.
+std::string paired_cell(const nlohmann::json& paired, const char* metric, const char* f) {
+  if (!paired.is_object() || !paired.contains(metric)) return "&ndash;";
+  const nlohmann::json& d = paired.at(metric);
+  if (!d.value("mean", nlohmann::json()).is_number()) return "&ndash;";
+  std::string text = number(d.at("mean"), f);
+  if (d.value("ci95_low", nlohmann::json()).is_number()) {
+    text += " [" + number(d.at("ci95_low"), f) + ", " + number(d.at("ci95_high"), f) + "]";
+  }
+  const std::string v = paired.value("verdicts", nlohmann::json::object()).value(metric, "");
+  return v.empty() ? text : text + " " + escaped(v);
+}
+
+/// The table's rows in order: version 2 summaries list them (methods with their
+/// checkpoints), version 1 only the policies.
+std::vector<std::string> table_rows(const nlohmann::json& s) {
+  std::vector<std::string> rows;
+  for (const auto& r : s.contains("rows") ? s.at("rows") : s.at("policies")) rows.push_back(r.get<std::string>());
+  return rows;
+}
+
+/// One row per (scenario, policy or method): outcomes, the two metrics, the paper's ratios,
+/// the expert gap and the paired differences from the reference with their intervals (a
+/// method's values are its checkpoints' means); with a viewer, each policy's name links to
+/// its episodes there.
 std::string evaluation_table(const ReportEvaluation& e, const std::string& viewer_url) {
   return from_summary(e.summary_json_path, [&](const nlohmann::json& s) {
     std::ostringstream h;
     h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
       << "<th>episodes</th><th>success</th><th>collision</th><th>obstacle</th><th>timeout</th><th>min-dist (m)</th>"
-      << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th></tr></thead><tbody>\n";
+      << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th><th>expert gap</th>"
+      << "<th>&Delta; min-dist (m) [95%]</th><th>&Delta; travel time (s) [95%]</th><th>&Delta; success [95%]</th>"
+      << "</tr></thead><tbody>\n";
+    const std::vector<std::string> rows = table_rows(s);
     for (const auto& scenario : s.at("scenarios")) {
       const std::string name = scenario.get<std::string>();
       bool first = true;
-      for (const auto& policy : s.at("policies")) {
-        const std::string p = policy.get<std::string>();
+      for (const std::string& p : rows) {
         if (!s.at("results").contains(name) || !s.at("results").at(name).contains(p)) continue;
         const auto& r = s.at("results").at(name).at(p);
         const auto& m = r.at("metrics");
+        const bool method = r.contains("training_seeds");
+        const nlohmann::json& seeds = method ? r.at("training_seeds") : nlohmann::json::object();
+        const auto mean = [&](const char* metric) {
+          return method ? seeds.at(metric).value("mean", nlohmann::json())
+                        : m.contains(metric) ? m.at(metric).value("mean", nlohmann::json()) : nlohmann::json();
+        };
         const std::string policy_cell =
-            viewer_url.empty() || e.viewer_set.empty()
+            viewer_url.empty() || e.viewer_set.empty() || method
                 ? escaped(p)
                 : "<a href=\"" + escaped(viewer_url + "#" + viewer_fragment(name, p, e.viewer_set)) + "\">" +
                       escaped(p) + "</a>";
+        const nlohmann::json paired = r.value("paired", nlohmann::json());
         h << "<tr" << (first ? " class=\"first\"" : "") << "><td>" << (first ? escaped(name) : "") << "</td><td>"
-          << policy_cell << "</td><td>" << r.at("episodes").get<int>() << "</td><td>"
-          << number(r.at("rates").at("success"), "%.2f") << "</td><td>"
-          << number(r.at("rates").at("collision"), "%.2f") << "</td><td>"
+          << policy_cell << "</td><td>"
+          << (method ? std::to_string(seeds.at("n").get<int>()) + " seeds" : std::to_string(r.at("episodes").get<int>()))
+          << "</td><td>" << number(method ? seeds.at("success").at("mean") : r.at("rates").at("success"), "%.2f")
+          << "</td><td>" << number(method ? seeds.at("collision").at("mean") : r.at("rates").at("collision"), "%.2f")
+          << "</td><td>"
           // summaries written before obstacles existed have no such rate: none happened
           << number(r.at("rates").value("obstacle_collision", 0.0), "%.2f") << "</td><td>"
-          << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>"
-          << number(m.at("min_dist_m").value("mean", nlohmann::json()), "%.3f") << "</td><td>"
-          << number(m.at("travel_time_s").value("mean", nlohmann::json()), "%.2f") << "</td><td>"
+          << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>" << number(mean("min_dist_m"), "%.3f")
+          << "</td><td>" << number(mean("travel_time_s"), "%.2f") << "</td><td>"
           << number(r.at("ratios").value("min_dist", nlohmann::json()), "%.3f") << "</td><td>"
-          << number(r.at("ratios").value("travel_time", nlohmann::json()), "%.3f") << "</td></tr>\n";
+          << number(r.at("ratios").value("travel_time", nlohmann::json()), "%.3f") << "</td><td>"
+          << number(mean("expert_gap"), "%.3f") << "</td><td>" << paired_cell(paired, "min_dist_m", "%+.3f")
+          << "</td><td>" << paired_cell(paired, "travel_time_s", "%+.2f") << "</td><td>"
+          << paired_cell(paired, "success", "%+.2f") << "</td></tr>\n";
         first = false;
       }
     }
     h << "</tbody></table>\n<p class=\"note\">Ratios: the policy's mean over the mean of <b>"
-      << escaped(s.value("reference_policy", "")) << "</b> on the same scenario (the paper's Fig. 7).</p>\n";
+      << escaped(s.value("reference_policy", "")) << "</b> on the same scenario (the paper's Fig. 7). &Delta;: the "
+      << "mean paired difference from it (this minus it, episodes of the same seed; over training seeds for a "
+      << "method) with its 95% t-interval: <i>more</i> or <i>less</i> where the interval excludes 0, <i>tie</i> "
+      << "where it holds 0. A method's row (&ldquo;N seeds&rdquo;): the mean of its checkpoints' values. Expert gap: "
+      << "the mean distance between the executed action and the expert's in the states the policy visited "
+      << "(fractions of top speed).</p>\n";
     return h.str();
   });
 }
@@ -184,6 +225,29 @@ window.addEventListener('load', function () {
 
 }  // namespace
 
+namespace {
+
+/// How many scenarios a policy's paired difference in one metric reads more, less and tie.
+struct Verdicts {
+  int more = 0, less = 0, tie = 0;
+  int total() const { return more + less + tie; }
+  void add(const nlohmann::json& entry, const char* metric) {
+    const std::string v =
+        entry.value("paired", nlohmann::json::object()).value("verdicts", nlohmann::json::object()).value(metric, "");
+    more += v == "more", less += v == "less", tie += v == "tie";
+  }
+  /// "more in 5 of 6 scenarios, tie in 1 (paired 95% intervals)"
+  std::string text(const char* more_word, const char* less_word) const {
+    std::string t = std::string(more_word) + " in " + std::to_string(more) + " of " + std::to_string(total()) +
+                    " scenarios";
+    if (less > 0) t += ", " + std::string(less_word) + " in " + std::to_string(less);
+    if (tie > 0) t += ", tie in " + std::to_string(tie);
+    return t + " by the paired 95% intervals";
+  }
+};
+
+}  // namespace
+
 std::vector<std::string> outcome_sentences(const std::string& summary_json_path, const std::vector<std::string>& policies,
                                            const std::string& where) {
   return from_summary(summary_json_path, [&](const nlohmann::json& s) {
@@ -193,6 +257,7 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
     for (const std::string& p : policies) {
       double dist_sum = 0, time_sum = 0, success = 0, collision = 0, ref_success = 0, ref_collision = 0;
       int dist_n = 0, time_n = 0, farther = 0, slower = 0, scenarios = 0;
+      Verdicts dist_verdicts, time_verdicts;
       for (const auto& scenario : s.at("scenarios")) {
         const std::string name = scenario.get<std::string>();
         if (!results.contains(name) || !results.at(name).contains(p) || !results.at(name).contains(reference)) continue;
@@ -203,6 +268,8 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
                              t = r.at("ratios").value("travel_time", nlohmann::json());
         if (d.is_number()) dist_sum += d.get<double>(), ++dist_n, farther += d.get<double>() > 1.0;
         if (t.is_number()) time_sum += t.get<double>(), ++time_n, slower += t.get<double>() > 1.0;
+        dist_verdicts.add(r, "min_dist_m");
+        time_verdicts.add(r, "travel_time_s");
         // a collision of either kind: with a person or wall, or with an obstacle
         const auto collided = [](const nlohmann::json& rates) {
           return rates.value("collision", 0.0) + rates.value("obstacle_collision", 0.0);
@@ -215,16 +282,21 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
       if (dist_n > 0) {
         const double ratio = dist_sum / dist_n;
         const std::string change = percent_change(ratio, "more", "less");
+        // summaries before paired differences (version 1) count the ratios above 1
+        const std::string counted = dist_verdicts.total() > 0 ? dist_verdicts.text("more", "less")
+                                                              : "more in " + std::to_string(farther) + " of " +
+                                                                    std::to_string(dist_n) + " scenarios";
         text += (change.empty() ? " keeps as much distance as " : " keeps " + change + " distance than ") + reference +
-                " on average (mean min-dist ratio " + format("%.2f", ratio) + "; more in " + std::to_string(farther) +
-                " of " + std::to_string(dist_n) + " scenarios)";
+                " on average (mean min-dist ratio " + format("%.2f", ratio) + "; " + counted + ")";
       }
       if (time_n > 0) {
         const double ratio = time_sum / time_n;
         const std::string change = percent_change(ratio, "slower", "faster");
+        const std::string counted = time_verdicts.total() > 0 ? time_verdicts.text("slower", "faster")
+                                                              : "slower in " + std::to_string(slower) + " of " +
+                                                                    std::to_string(time_n);
         text += std::string(dist_n > 0 ? " and" : "") + " is " + (change.empty() ? std::string("as fast") : change) +
-                " (mean travel-time ratio " + format("%.2f", ratio) + "; slower in " + std::to_string(slower) + " of " +
-                std::to_string(time_n) + ")";
+                " (mean travel-time ratio " + format("%.2f", ratio) + "; " + counted + ")";
       }
       text += "; success " + format("%.2f", success / scenarios) + " against " + reference + "'s " +
               format("%.2f", ref_success / scenarios) + ", collisions " + format("%.2f", collision / scenarios) +

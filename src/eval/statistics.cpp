@@ -94,4 +94,24 @@ double quantile(const std::vector<double>& sorted_values, double p) {
   return sorted_values[below] + (h - double(below)) * (sorted_values[below + 1] - sorted_values[below]);
 }
 
+Verdict verdict(const Stats& difference) {
+  const std::optional<double> low = difference.ci95_low(), high = difference.ci95_high();
+  if (!low || !high) return Verdict::Tie;
+  if (*low > 0.0) return Verdict::More;
+  if (*high < 0.0) return Verdict::Less;
+  return Verdict::Tie;
+}
+
+const char* to_string(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::More:
+      return "more";
+    case Verdict::Less:
+      return "less";
+    case Verdict::Tie:
+      break;
+  }
+  return "tie";
+}
+
 }  // namespace socnav::eval

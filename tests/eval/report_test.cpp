@@ -177,16 +177,24 @@ TEST(Report, BadSetsAreRefused) {
 namespace socnav::eval {
 namespace {
 
+EpisodeMetrics seeded(EpisodeMetrics m, std::uint64_t seed) {
+  m.seed = seed;
+  return m;
+}
+
 TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
-  // gail over bc: min-dist ratios 1.2 (passing) and 0.9 (crossing): 5% more on average,
-  // more in 1 of 2; travel-time ratios 0.9 and 1.3: 10% slower on average, slower in 1 of 2;
-  // success 1 and 0.5 (mean 0.75) against bc's 1 and 1; one collision in crossing
-  const std::vector<EpisodeMetrics> episodes = {episode("bc", "passing", Outcome::ReachedGoal, 1.0, 10.0),
-                                                episode("gail", "passing", Outcome::ReachedGoal, 1.2, 9.0),
-                                                episode("bc", "crossing", Outcome::ReachedGoal, 2.0, 10.0),
-                                                episode("bc", "crossing", Outcome::ReachedGoal, 2.0, 10.0),
-                                                episode("gail", "crossing", Outcome::ReachedGoal, 1.8, 13.0),
-                                                episode("gail", "crossing", Outcome::PedestrianCollision, 1.8, 2.0)};
+  // gail over bc: min-dist ratios 1.2 (passing) and 0.9 (crossing): 5% more on average;
+  // travel-time ratios 0.9 and 1.3: 10% slower on average; success 1 and 0.5 (mean 0.75)
+  // against bc's 1 and 1; one collision in crossing. Paired by seed: passing has one pair
+  // (no interval: a tie), crossing two, each 0.2 m closer (an interval of width 0: less),
+  // and one travel-time pair (a tie)
+  const std::vector<EpisodeMetrics> episodes = {
+      seeded(episode("bc", "passing", Outcome::ReachedGoal, 1.0, 10.0), 1),
+      seeded(episode("gail", "passing", Outcome::ReachedGoal, 1.2, 9.0), 1),
+      seeded(episode("bc", "crossing", Outcome::ReachedGoal, 2.0, 10.0), 2),
+      seeded(episode("bc", "crossing", Outcome::ReachedGoal, 2.0, 10.0), 3),
+      seeded(episode("gail", "crossing", Outcome::ReachedGoal, 1.8, 13.0), 2),
+      seeded(episode("gail", "crossing", Outcome::PedestrianCollision, 1.8, 2.0), 3)};
   Evaluation ev;
   ev.policies = {"bc", "gail"};
   ev.scenarios = {"passing", "crossing"};
@@ -197,6 +205,17 @@ TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
   const std::vector<std::string> s = outcome_sentences(dir.file("summary.json"), {"gail"}, "On the test seeds, ");
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0],
+            "On the test seeds, gail keeps 5% more distance than bc on average (mean min-dist ratio 1.05; more in 0 of "
+            "2 scenarios, less in 1, tie in 1 by the paired 95% intervals) and is 10% slower (mean travel-time ratio "
+            "1.10; slower in 0 of 2 scenarios, tie in 2 by the paired 95% intervals); success 0.75 against bc's 1.00, "
+            "collisions 0.25 against 0.00 (means over 2 scenarios).");
+  // a summary from before paired differences (version 1) counts the ratios beyond 1
+  nlohmann::json old = nlohmann::json::parse(read_file(dir.file("summary.json")));
+  for (auto& [scenario, policies] : old["results"].items()) {
+    for (auto& [policy, entry] : policies.items()) entry.erase("paired");
+  }
+  write_file_atomically(dir.file("summary.json"), old.dump());
+  EXPECT_EQ(outcome_sentences(dir.file("summary.json"), {"gail"}, "On the test seeds, ")[0],
             "On the test seeds, gail keeps 5% more distance than bc on average (mean min-dist ratio 1.05; more in 1 of "
             "2 scenarios) and is 10% slower (mean travel-time ratio 1.10; slower in 1 of 2); success 0.75 against "
             "bc's 1.00, collisions 0.25 against 0.00 (means over 2 scenarios).");

@@ -73,6 +73,12 @@ struct EpisodeMetrics {
   /// pedestrians, m/s. The force of each step is taken at its start frame, as the
   /// simulator integrates it.
   double social_impulse_mps = 0.0;
+  /// The closed-loop expert gap: the mean over steps of the Euclidean distance between
+  /// the executed action and the social-force expert's label in the same state (both as
+  /// fractions of the top speed, robot frame), in the states the policy itself visited;
+  /// absent when the trajectory recorded no actions. Steps with a non-finite action or
+  /// label are left out; absent when none is left.
+  std::optional<double> expert_gap;
 };
 
 /// The outcome of a finished trajectory. A collision is a pedestrian or a wall one by the

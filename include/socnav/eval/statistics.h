@@ -26,6 +26,16 @@ struct Stats {
 /// Statistics of `values` (all finite; asserted).
 Stats describe(const std::vector<double>& values);
 
+/// How a paired difference (this minus the reference) reads: `More` when its whole 95%
+/// interval lies above 0, `Less` below, `Tie` when the interval holds 0 or cannot be
+/// estimated (fewer than two pairs).
+enum class Verdict { More, Less, Tie };
+
+Verdict verdict(const Stats& difference);
+
+/// "more", "less", "tie".
+const char* to_string(Verdict verdict);
+
 /// The 0.975 quantile of Student's t distribution with `dof` >= 1 degrees of freedom
 /// (12.706 for 1, 2.262 for 9, 1.960 in the limit), to about 1e-9.
 double t_quantile_975(int dof);
