@@ -46,13 +46,14 @@ socnav_test(data_test SOURCES data/dataset_test.cpp LIBS socnav::data socnav::da
 socnav_test(rollout_test SOURCES rollout/rollout_test.cpp
             LIBS socnav::rollout socnav::collect socnav::data socnav::expert)
 socnav_test(eval_test SOURCES eval/metrics_test.cpp eval/statistics_test.cpp eval/report_test.cpp eval/figures_test.cpp
+                             eval/paired_test.cpp
             LIBS socnav::eval nlohmann_json::nlohmann_json PkgConfig::CAIRO)
 socnav_test(view_test SOURCES view/view_test.cpp
             LIBS socnav::view socnav::rollout socnav::eval socnav::sim nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
 target_compile_definitions(view_test PRIVATE SOCNAV_BROWSER_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/browser"
                                              SOCNAV_SCREENSHOT_DIR="${CMAKE_CURRENT_BINARY_DIR}/view_screenshots")
 add_dependencies(view_test socnav socnav-learn)
-socnav_test(gail_test SOURCES gail/gail_test.cpp
+socnav_test(gail_test SOURCES gail/gail_test.cpp gail/seed_sets_test.cpp
             LIBS socnav::gail socnav::rollout socnav::collect socnav::learn socnav::data)
 socnav_test(deploy_test SOURCES deploy/depth_preprocessor_test.cpp deploy/navigator_test.cpp deploy/policy_file_test.cpp
             LIBS socnav::deploy socnav::learn socnav::sensors Threads::Threads)

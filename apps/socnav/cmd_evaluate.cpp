@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <regex>
+#include <glob.h>
 
 #include "commands.h"
 #include "front_end.h"
@@ -21,6 +22,7 @@
 #include "socnav/eval/report.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/rollout/engine.h"
+#include "socnav/rollout/seed_sets.h"
 #include "trained_platform.h"
 
 namespace socnav::app {
@@ -28,35 +30,88 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// randomized evaluation episodes draw from their own stream, apart from collection's
-constexpr std::uint64_t kRandomSeedBase = 0x5eed0e7a1ull;
-
-/// `seeds` randomized seeds per world, none of them a test seed.
-std::vector<rollout::EpisodeRequest> randomized(const std::vector<sim::WorldSpec>& worlds, int seeds) {
-  std::vector<rollout::EpisodeRequest> requests;
-  for (std::size_t w = 0; w < worlds.size(); ++w) {
-    const auto& test = worlds[w].scenario.test_seeds;
-    for (int k = 0; k < seeds; ++k) {
-      std::uint64_t seed = Rng::derive(Rng::derive(kRandomSeedBase, w), std::uint64_t(k));
-      while (std::find(test.begin(), test.end(), seed) != test.end()) seed = Rng::derive(seed, 1);
-      requests.push_back({w, seed});
-    }
-  }
-  return requests;
-}
-
-std::vector<rollout::EpisodeRequest> test_episodes(const std::vector<sim::WorldSpec>& worlds) {
-  std::vector<rollout::EpisodeRequest> requests;
-  for (std::size_t w = 0; w < worlds.size(); ++w) {
-    for (const std::uint64_t seed : worlds[w].scenario.test_seeds) requests.push_back({w, seed});
-  }
-  return requests;
-}
-
-/// A --policy: `NAME=SOURCE` names it, else its name comes from the source.
+/// A --policy: `NAME=SOURCE` names it, else its name comes from the source. A source with
+/// a wildcard, or a name given with several checkpoints, is a method: one checkpoint per
+/// training seed (`labels`: what each path holds where the others differ, e.g. "1" for
+/// runs/paper/seed_1/gail/best.pt).
 struct PolicySpec {
   std::string name, source;
+  std::vector<std::string> checkpoints, labels;
 };
+
+/// The text each path holds where the others differ: the paths less their common prefix
+/// and suffix (whole path components' characters), or 1, 2, ... where that leaves a label
+/// that cannot stand in a policy name.
+std::vector<std::string> differing_parts(const std::vector<std::string>& paths) {
+  std::size_t prefix = paths.front().size(), suffix = paths.front().size();
+  for (const std::string& p : paths) {
+    prefix = std::min(prefix, std::size_t(std::mismatch(p.begin(), p.begin() + long(std::min(p.size(), prefix)),
+                                                        paths.front().begin()).first - p.begin()));
+    std::size_t same = 0;
+    while (same < std::min(suffix, std::min(p.size(), paths.front().size())) &&
+           p[p.size() - 1 - same] == paths.front()[paths.front().size() - 1 - same]) {
+      ++same;
+    }
+    suffix = same;
+  }
+  static const std::regex label("[A-Za-z0-9][A-Za-z0-9_.-]{0,31}");
+  std::vector<std::string> labels;
+  for (const std::string& p : paths) {
+    const std::size_t take = p.size() >= prefix + suffix ? p.size() - prefix - suffix : 0;
+    labels.push_back(p.substr(prefix, take));
+    if (!std::regex_match(labels.back(), label)) {
+      labels.clear();
+      for (std::size_t i = 0; i < paths.size(); ++i) labels.push_back(std::to_string(i + 1));
+      break;
+    }
+  }
+  return labels;
+}
+
+/// The checkpoints a wildcard source names, sorted; refuses one that names none.
+std::vector<std::string> expand(const std::string& name, const std::string& pattern) {
+  glob_t found{};
+  const int rc = ::glob(pattern.c_str(), 0, nullptr, &found);
+  std::vector<std::string> paths;
+  for (std::size_t i = 0; rc == 0 && i < found.gl_pathc; ++i) {
+    if (fs::is_regular_file(found.gl_pathv[i])) paths.push_back(found.gl_pathv[i]);
+  }
+  ::globfree(&found);
+  if (paths.empty()) throw Error("--policy " + name + "=" + pattern + ": no checkpoint matches the pattern");
+  return paths;
+}
+
+bool has_wildcard(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+/// A name given more than once gathers its checkpoints into one method (`--policy
+/// gail=a/best.pt --policy gail=b/best.pt`), as a pattern does; a baseline cannot be.
+std::vector<PolicySpec> merge_repeated_names(std::vector<PolicySpec> specs) {
+  std::vector<PolicySpec> merged;
+  for (PolicySpec& s : specs) {
+    const auto same = std::find_if(merged.begin(), merged.end(),
+                                   [&](const PolicySpec& m) { return !s.name.empty() && m.name == s.name; });
+    if (same == merged.end()) {
+      merged.push_back(std::move(s));
+      continue;
+    }
+    for (PolicySpec* p : {&*same, &s}) {
+      if (p->checkpoints.empty() && !fs::is_regular_file(p->source)) {
+        throw Error("--policy " + s.name + "=...: the name is given twice, which gathers checkpoint files into one "
+                    "method (one per training seed), and '" + p->source + "' is none; give each policy its own name");
+      }
+      if (p->checkpoints.empty()) p->checkpoints = {p->source};
+    }
+    same->checkpoints.insert(same->checkpoints.end(), s.checkpoints.begin(), s.checkpoints.end());
+  }
+  for (PolicySpec& m : merged) {
+    if (m.checkpoints.size() == 1) {
+      m.source = m.checkpoints.front();
+      m.checkpoints.clear();
+    }
+    if (!m.checkpoints.empty()) m.labels = differing_parts(m.checkpoints);
+  }
+  return merged;
+}
 
 std::vector<PolicySpec> parse_policy_specs(const std::vector<std::string>& given) {
   static const std::regex named("([A-Za-z0-9_.-]+)=(.+)");
@@ -65,19 +120,46 @@ std::vector<PolicySpec> parse_policy_specs(const std::vector<std::string>& given
     std::smatch m;
     // an existing file whose name holds '=' is a path, not a name
     if (!fs::is_regular_file(g) && std::regex_match(g, m, named)) {
-      specs.push_back({m[1], m[2]});
+      specs.push_back({m[1], m[2], {}, {}});
     } else {
-      specs.push_back({"", g});
+      specs.push_back({"", g, {}, {}});
+    }
+    PolicySpec& s = specs.back();
+    if (fs::is_regular_file(s.source) || !has_wildcard(s.source)) continue;
+    if (s.name.empty()) {
+      throw Error("--policy " + s.source + ": a pattern of several checkpoints needs a name (NAME=" + s.source + ")");
+    }
+    s.checkpoints = expand(s.name, s.source);
+  }
+  return merge_repeated_names(std::move(specs));
+}
+
+/// One policy per checkpoint: a method's as NAME.LABEL, each other spec as itself.
+struct Expanded {
+  std::vector<PolicySpec> policies;
+  std::vector<eval::Method> methods;
+};
+
+Expanded expand_methods(const std::vector<PolicySpec>& specs) {
+  Expanded e;
+  for (const PolicySpec& s : specs) {
+    if (s.checkpoints.empty()) {
+      e.policies.push_back(s);
+      continue;
+    }
+    eval::Method m{s.name, {}, s.labels};
+    for (std::size_t i = 0; i < s.checkpoints.size(); ++i) {
+      m.members.push_back(s.name + "." + s.labels[i]);
+      e.policies.push_back({m.members.back(), s.checkpoints[i], {}, {}});
+    }
+    e.methods.push_back(std::move(m));
+  }
+  for (const eval::Method& m : e.methods) {
+    for (const PolicySpec& p : e.policies) {
+      if (p.name == m.name) throw Error("--policy " + m.name + ": a method and a policy of that name (rename one)");
     }
   }
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (!specs[i].name.empty() && specs[i].name == specs[j].name) {
-        throw Error("--policy " + specs[i].name + "=...: the name is given twice; give each policy its own");
-      }
-    }
-  }
-  return specs;
+  return e;
 }
 
 /// The policies, with names made unique for tables and folders.
@@ -112,11 +194,13 @@ struct EvaluationSetup {
   std::string sensor_yaml;
   std::vector<std::unique_ptr<rollout::Policy>> policies;
   std::vector<std::string> names, sources;
+  std::vector<eval::Method> methods;
 };
 
 /// Runs every policy on `requests` and writes the report, figures and trajectories to `folder`.
 void evaluate_into(const std::string& folder, const EvaluationSetup& setup,
-                   const std::vector<rollout::EpisodeRequest>& requests, const EvaluateRequest& o,
+                   const std::vector<rollout::EpisodeRequest>& requests, const std::string& seed_set,
+                   const EvaluateRequest& o,
                    const InterruptGuard& interrupt, const dist::Communicator& ranks) {
   const std::vector<sim::WorldSpec>& worlds = setup.worlds;
   const std::vector<std::unique_ptr<rollout::Policy>>& policies = setup.policies;
@@ -152,7 +236,8 @@ void evaluate_into(const std::string& folder, const EvaluationSetup& setup,
       if (!set.trajectories.empty()) sets.push_back(std::move(set));
     }
   }
-  eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim));
+  eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim), setup.methods);
+  ev.seed_set = seed_set;
   for (std::size_t p = 0; p < names.size(); ++p) ev.sources[names[p]] = setup.sources.at(p);
   ev.sensor_config = setup.sensor_yaml;
   for (const sim::WorldSpec& w : worlds) ev.platform_specs[w.platform.name] = sim::platform_yaml(w.platform);
@@ -203,8 +288,14 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
     }
   }
   std::vector<std::string> scenarios = o.scenarios.empty() ? paths.scenario_names() : o.scenarios;
-  const std::vector<PolicySpec> specs = parse_policy_specs(o.policies);
+  const bool final_set = o.seed_set != "test";
+  const int seeds = o.seeds >= 0 ? o.seeds : final_set ? 50 : 0;
+  // an unknown set is refused before any episode runs
+  if (final_set) rollout::final_requests({}, 0, o.seed_set);
+  Expanded expanded = expand_methods(parse_policy_specs(o.policies));
+  const std::vector<PolicySpec>& specs = expanded.policies;
   EvaluationSetup setup;
+  setup.methods = std::move(expanded.methods);
   std::vector<std::string> checkpoints;
   for (const PolicySpec& p : specs) {
     setup.sources.push_back(p.source);
@@ -224,17 +315,24 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   setup.policies = load_policies(specs, o.stochastic, setup.sensors, setup.names);
   warn_if_bound(ranks, o.threads, "evaluate");
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
-  const std::vector<rollout::EpisodeRequest> tests = test_episodes(worlds);
-  spdlog::info(
-      "evaluate: {} policies on {} scenarios ({}), {} test episodes per policy{}{}", setup.policies.size(), worlds.size(),
-      platform ? "platform " + platform->name + (o.platform.empty() ? ", the checkpoints'" : "")
-               : "each scenario's platform",
-      tests.size(), o.seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", o.seeds, o.out) : "",
-      ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
-  evaluate_into(o.out, setup, tests, o, interrupt, ranks);
-  if (o.seeds > 0) {
+  const std::vector<rollout::EpisodeRequest> first =
+      final_set ? rollout::final_requests(worlds, seeds, o.seed_set) : rollout::test_requests(worlds);
+  std::string methods;
+  for (const eval::Method& m : setup.methods) {
+    methods += fmt::format("{}{} ({} training seeds)", methods.empty() ? "" : ", ", m.name, m.members.size());
+  }
+  spdlog::info("evaluate: {} policies{} on {} scenarios ({}), {} {} episodes per policy{}{}", setup.policies.size(),
+               methods.empty() ? "" : ", methods " + methods, worlds.size(),
+               platform ? "platform " + platform->name + (o.platform.empty() ? ", the checkpoints'" : "")
+                        : "each scenario's platform",
+               first.size(), final_set ? "final-set (" + o.seed_set + ")" : std::string("test"),
+               !final_set && seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", seeds, o.out) : "",
+               ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
+  evaluate_into(o.out, setup, first, final_set ? o.seed_set : "test", o, interrupt, ranks);
+  if (!final_set && seeds > 0) {
     if (ranks.is_root()) std::cout << "\nrandomized seeds:\n";
-    evaluate_into(o.out + "/random", setup, randomized(worlds, o.seeds), o, interrupt, ranks);
+    evaluate_into(o.out + "/random", setup, rollout::randomized_requests(worlds, seeds), "randomized", o, interrupt,
+                  ranks);
   }
   const double seconds = seconds_since(start);
   spdlog::info("evaluate: done in {:.1f} s -> {}/summary.json, episodes.csv, fig7_*.png, fig8_trajectories.png",
@@ -246,12 +344,19 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
   auto* cmd = app.add_subcommand("evaluate", learning_command_description("evaluate"));
   cmd->add_option("--policy", o->policies,
                   "a checkpoint (e.g. runs/bc/best.pt), expert, straight or untrained, or NAME=one of them to name it "
-                  "in the tables; repeat for more; the first is the reference of the ratios")
+                  "in the tables, or NAME=PATTERN (e.g. 'gail=runs/paper/seed_*/gail_socnav/best.pt', quoted) for a "
+                  "method: one checkpoint per training seed, reported over its seeds; repeat for more; the first is "
+                  "the reference of the ratios and the paired differences")
       ->required();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_option("--scenario", o->scenarios, "scenario name or YAML file; repeat for more (default: every scenario in the configs folder)");
-  cmd->add_option("--seeds", o->seeds, "randomized episodes per scenario besides the test seeds, 0 to 100000")
-      ->check(CLI::Range(0, 100000))
+  cmd->add_option("--seeds", o->seeds,
+                  "randomized episodes per scenario besides the test seeds (default 0), or with --seed-set final the "
+                  "final set's episodes per scenario (default 50); 0 to 100000")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--seed-set", o->seed_set,
+                  "test: each scenario's test seeds (and --seeds randomized ones in OUT/random), both used while "
+                  "recipes were chosen; final: the untouched final set alone (docs/evaluation.md, \"Seed sets\")")
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads, 1 to 256")
       ->check(CLI::Range(1, 256))

@@ -23,6 +23,15 @@
 #include "socnav/sim/episode.h"
 
 namespace socnav::collect {
+
+std::uint64_t episode_seed(const CollectConfig& c, const std::vector<sim::WorldSpec>& worlds, std::int64_t k) {
+  std::uint64_t seed = Rng::derive(c.seed, std::uint64_t(k));
+  // never train on an episode the evaluation will use
+  const auto& test = worlds.at(std::size_t(k % std::int64_t(worlds.size()))).scenario.test_seeds;
+  while (std::find(test.begin(), test.end(), seed) != test.end()) seed = Rng::derive(seed, 1);
+  return seed;
+}
+
 namespace {
 
 /// One planned episode: the k-th of the run, scenarios taken in turn.
@@ -40,11 +49,7 @@ struct Setup {
 };
 
 Planned plan(const CollectConfig& c, const Setup& setup, std::int64_t k) {
-  Planned p{k, int(k % std::int64_t(c.scenarios.size())), Rng::derive(c.seed, std::uint64_t(k))};
-  // never train on an episode the evaluation will use
-  const auto& test = setup.worlds[p.scenario].scenario.test_seeds;
-  while (std::find(test.begin(), test.end(), p.seed) != test.end()) p.seed = Rng::derive(p.seed, 1);
-  return p;
+  return {k, int(k % std::int64_t(c.scenarios.size())), episode_seed(c, setup.worlds, k)};
 }
 
 /// Which split an episode goes to, and how many of its pairs fit the quotas.
@@ -527,10 +532,11 @@ CollectSummary collect(const CollectConfig& c, const sim::ConfigPaths& paths, co
   return summary;
 }
 
-CollectConfig load_collect_config(const std::string& path) {
-  const ConfigNode n = ConfigNode::load_file(path);
+namespace {
+
+CollectConfig collect_config_of(const ConfigNode& n, const std::string& text) {
   CollectConfig c;
-  c.source = read_file(path);
+  c.source = text;
   c.scenarios = n.references("scenarios");
   if (c.scenarios.empty()) n.fail("scenarios", "must list at least one scenario");
   c.sim_config = n.reference("sim_config", c.sim_config);
@@ -546,6 +552,17 @@ CollectConfig load_collect_config(const std::string& path) {
   c.threads = int(n.integer("threads", 1, 256));
   n.reject_unknown_keys();
   return c;
+}
+
+}  // namespace
+
+CollectConfig load_collect_config(const std::string& path) {
+  const ConfigNode n = ConfigNode::load_file(path);
+  return collect_config_of(n, read_file(path));
+}
+
+CollectConfig parse_collect_config(const std::string& text, const std::string& origin) {
+  return collect_config_of(ConfigNode::parse(text, origin), text);
 }
 
 }  // namespace socnav::collect

@@ -111,50 +111,6 @@ M from_row(const std::vector<double>& r) {
 
 // ---- episodes ----
 
-bool is_test_seed(const sim::WorldSpec& w, std::uint64_t seed) {
-  const auto& t = w.scenario.test_seeds;
-  return std::find(t.begin(), t.end(), seed) != t.end();
-}
-
-/// Held-out evaluation episodes: per world, `n` seeds of their own stream, no test seed.
-std::vector<rollout::EpisodeRequest> held_out_requests(const std::vector<sim::WorldSpec>& worlds, int n,
-                                                       std::uint64_t seed) {
-  std::vector<rollout::EpisodeRequest> r;
-  for (std::size_t w = 0; w < worlds.size(); ++w) {
-    for (int k = 0; k < n; ++k) {
-      std::uint64_t s = Rng::derive(Rng::derive(Rng::derive(seed, kHeldOutStream), w), std::uint64_t(k));
-      while (is_test_seed(worlds[w], s)) s = Rng::derive(s, 1);
-      r.push_back({w, s});
-    }
-  }
-  return r;
-}
-
-/// Algorithm 1's draws for one iteration: scenario simulations at random, episodes from
-/// each; no seed is a test seed or a held-out one.
-std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::WorldSpec>& worlds, const GailConfig& c,
-                                                       int iteration,
-                                                       const std::vector<rollout::EpisodeRequest>& held_out) {
-  Rng rng(Rng::derive(Rng::derive(c.seed, kSamplingStream), std::uint64_t(iteration)));
-  auto taken = [&](std::size_t w, std::uint64_t s) {
-    if (is_test_seed(worlds[w], s)) return true;
-    for (const auto& h : held_out) {
-      if (h.world == w && h.seed == s) return true;
-    }
-    return false;
-  };
-  std::vector<rollout::EpisodeRequest> r;
-  for (int d = 0; d < c.draws; ++d) {
-    const std::size_t w = std::size_t(rng.below(worlds.size()));
-    for (int e = 0; e < c.episodes_per_draw; ++e) {
-      std::uint64_t s = rng.next_u64();
-      while (taken(w, s)) s = Rng::derive(s, 1);
-      r.push_back({w, s});
-    }
-  }
-  return r;
-}
-
 /// What episodes did: outcome counts, closest approaches, travel times of those that
 /// reached the goal.
 struct EpisodeCounts {
@@ -299,7 +255,49 @@ Probe make_probe(const std::vector<sim::WorldSpec>& worlds, const sensors::Senso
           world_of_row};
 }
 
+bool is_test_seed(const sim::WorldSpec& w, std::uint64_t seed) {
+  const auto& t = w.scenario.test_seeds;
+  return std::find(t.begin(), t.end(), seed) != t.end();
+}
+
 }  // namespace
+
+std::vector<rollout::EpisodeRequest> held_out_requests(const std::vector<sim::WorldSpec>& worlds, int n,
+                                                       std::uint64_t seed) {
+  std::vector<rollout::EpisodeRequest> r;
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    for (int k = 0; k < n; ++k) {
+      std::uint64_t s = Rng::derive(Rng::derive(Rng::derive(seed, kHeldOutStream), w), std::uint64_t(k));
+      while (is_test_seed(worlds[w], s)) s = Rng::derive(s, 1);
+      r.push_back({w, s});
+    }
+  }
+  return r;
+}
+
+std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::WorldSpec>& worlds, const GailConfig& c,
+                                                       int iteration,
+                                                       const std::vector<rollout::EpisodeRequest>& held_out) {
+  Rng rng(Rng::derive(Rng::derive(c.seed, kSamplingStream), std::uint64_t(iteration)));
+  auto taken = [&](std::size_t w, std::uint64_t s) {
+    if (is_test_seed(worlds[w], s)) return true;
+    for (const auto& h : held_out) {
+      if (h.world == w && h.seed == s) return true;
+    }
+    return false;
+  };
+  std::vector<rollout::EpisodeRequest> r;
+  for (int d = 0; d < c.draws; ++d) {
+    const std::size_t w = std::size_t(rng.below(worlds.size()));
+    for (int e = 0; e < c.episodes_per_draw; ++e) {
+      std::uint64_t s = rng.next_u64();
+      while (taken(w, s)) s = Rng::derive(s, 1);
+      r.push_back({w, s});
+    }
+  }
+  return r;
+}
+
 
 Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const std::vector<int>& horizon_steps,
                        int height, int width) {

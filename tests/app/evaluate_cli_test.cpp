@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "run_socnav.h"
 #include "socnav/core/io.h"
@@ -81,6 +82,39 @@ TEST(EvaluateCli, WritesTheReportAndIsByteIdenticalForOneAndTwoThreads) {
   fs::create_directories(dir / "cut");
   socnav::write_file_atomically((dir / "cut" / "summary.json").string(), "{\"format\": \"socnav-evalu");
   EXPECT_TRUE(failed_as_bad_input(socnav("report " + (dir / "cut").string()), "not a readable evaluation summary"));
+}
+
+TEST(EvaluateCli, APatternIsAMethodOverTrainingSeedsAndTheFinalSetIsItsOwn) {
+  const fs::path dir = scratch("methods");
+  fs::create_directories(dir / "seed_1");
+  fs::create_directories(dir / "seed_2");
+  const std::string a = tiny_checkpoint(dir / "seed_1"), b = tiny_checkpoint(dir / "seed_2");
+  const std::string out = (dir / "final").string();
+  const CommandRun run = socnav("evaluate --policy 'bc=" + (dir / "seed_*" / "bc" / "best.pt").string() +
+                                "' --policy expert --scenario passing --seed-set final --seeds 4 --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json summary = nlohmann::json::parse(socnav::read_file(out + "/summary.json"));
+  EXPECT_EQ(summary["seed_set"], "final");
+  EXPECT_EQ(summary["methods"][0]["members"], nlohmann::json({"bc.1", "bc.2"}));
+  EXPECT_EQ(summary["sources"]["bc.2"], b);
+  EXPECT_EQ(summary["results"]["passing"]["bc"]["training_seeds"]["n"], 2);
+  EXPECT_EQ(summary["results"]["passing"]["expert"]["paired"]["unit"], "training seed");
+  // 2 checkpoints and the expert, 4 final seeds each, none of them a test seed, no random/
+  const std::string csv = socnav::read_file(out + "/episodes.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 4);
+  EXPECT_EQ(csv.find(",1001,"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out + "/random"));
+  // the same checkpoints named twice make the same method
+  const CommandRun twice = socnav("evaluate --policy bc=" + a + " --policy bc=" + b +
+                                  " --policy expert --scenario passing --seed-set final --seeds 4 --out " + out +
+                                  "2");
+  ASSERT_EQ(twice.exit_code, 0) << twice.output;
+  EXPECT_EQ(socnav::read_file(out + "2/episodes.csv"), csv);
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --seed-set finale --out " + out + "3"), "finale"));
+  EXPECT_TRUE(failed_as_bad_input(
+      socnav("evaluate --policy 'bc=" + (dir / "none_*.pt").string() + "' --out " + out + "3"), "no checkpoint"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy x=expert --policy x=straight --out " + out + "3"),
+                                  "the name is given twice"));
 }
 
 TEST(EvaluateCli, PoliciesAndScenariosItCannotUseAreOneLineErrors) {

@@ -48,8 +48,15 @@ struct CollectConfig {
   std::string source;
 };
 
+/// The seed episode k of a collection runs with: Rng::derive(config.seed, k), moved past
+/// the test seeds of its scenario, worlds[k % worlds.size()] (the config's scenarios, loaded).
+std::uint64_t episode_seed(const CollectConfig& config, const std::vector<sim::WorldSpec>& worlds, std::int64_t k);
+
 /// Reads configs/collect/*.yaml; errors name the file and key.
 CollectConfig load_collect_config(const std::string& path);
+/// The same from a config's text; `origin` names it in errors and is the folder relative
+/// references are taken from.
+CollectConfig parse_collect_config(const std::string& text, const std::string& origin);
 
 /// The worker threads each process of a run starts: the config's count, at most one per core.
 int worker_threads(const CollectConfig& config);

@@ -26,6 +26,7 @@
 #include "socnav/dist/communicator.h"
 #include "socnav/gail/returns.h"
 #include "socnav/learn/adversarial_config.h"
+#include "socnav/rollout/engine.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sim/config.h"
 
@@ -212,6 +213,18 @@ double evaluation_score(double success_rate, double collision_rate, const std::v
 /// `resume` or `force`.
 GailSummary train_gail(const GailConfig& config, const GailInputs& inputs, const std::string& out_dir,
                        const GailOptions& options = {});
+
+/// The held-out evaluation episodes of a run seeded `seed`: per world, `n` seeds of their
+/// own stream, no test seed. (Public so that tests can check that training's seeds stay
+/// apart from the evaluation's seed sets, rollout/seed_sets.h.)
+std::vector<rollout::EpisodeRequest> held_out_requests(const std::vector<sim::WorldSpec>& worlds, int n,
+                                                       std::uint64_t seed);
+
+/// Algorithm 1's draws for one iteration: scenario simulations at random, episodes from
+/// each; no seed is a test seed or one of `held_out`.
+std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::WorldSpec>& worlds, const GailConfig& c,
+                                                       int iteration,
+                                                       const std::vector<rollout::EpisodeRequest>& held_out);
 
 /// metrics.csv, written atomically.
 void write_gail_metrics_csv(const std::string& path, const std::vector<IterationMetrics>& history);
