@@ -57,7 +57,9 @@ std::string workers(int ranks, int threads) {
 
 void collect_dataset(const GlobalOptions& global, const CollectRequest& r) {
   const std::string config_path = sim::ConfigPaths{global.configs_dir}.resolve("collect", r.config);
-  collect::CollectConfig config = collect::load_collect_config(config_path);
+  collect::CollectConfig config =
+      r.seed ? collect::parse_collect_config(config_text_with_seed(config_path, r.seed), config_path)
+             : collect::load_collect_config(config_path);
   if (r.threads > 0) config.threads = r.threads;
   const dist::Communicator& ranks = global.ranks;
   // only rank 0 touches the output

@@ -109,11 +109,12 @@ void run_demo(const GlobalOptions& global, const DemoOptions& o) {
   try {
     // on --resume a finished data set is kept and an interrupted one continued
     if (!(o.resume && fs::exists(data))) {
-      collect_dataset(global, {o.collect, data, o.resume && fs::exists(data + ".partial"), false, 0});
+      collect_dataset(global, {o.collect, data, o.resume && fs::exists(data + ".partial"), false, 0, std::nullopt});
     }
     const std::string bc = o.out + "/bc";
     train_behavior_cloning(
-        {paths.resolve("train", o.train), data, bc, o.resume && fs::exists(bc + "/last.pt"), false, std::nullopt});
+        {paths.resolve("train", o.train), data, bc, o.resume && fs::exists(bc + "/last.pt"), false, std::nullopt,
+         std::nullopt});
     // the measure that counts: how the learned policy walks among people, beside the
     // expert and the blind straight line
     EvaluateRequest evaluation;

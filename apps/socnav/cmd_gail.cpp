@@ -100,7 +100,9 @@ void report(const IterationMetrics& m, int iterations, double seconds_left) {
 }  // namespace
 
 void train_gail(const GlobalOptions& global, const TrainGailRequest& r) {
-  gail::GailConfig config = gail::load_gail_config(r.config_path);
+  gail::GailConfig config = r.seed
+                                ? gail::parse_gail_config(config_text_with_seed(r.config_path, r.seed), r.config_path)
+                                : gail::load_gail_config(r.config_path);
   if (r.threads) config.threads = checked_threads(*r.threads);
   const sim::ConfigPaths paths{global.configs_dir};
   gail::GailInputs inputs;

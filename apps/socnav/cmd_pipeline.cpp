@@ -26,6 +26,7 @@
 #include "socnav/core/json.h"
 #include "socnav/core/output.h"
 #include "socnav/data/dataset.h"
+#include "socnav/eval/line_plot.h"
 #include "socnav/eval/report_page.h"
 #include "socnav/learn/checkpoint_meta.h"
 #include "socnav/sim/config.h"
@@ -113,8 +114,10 @@ std::string referenced_text(const std::string& config_path) {
   return all;
 }
 
-/// A config's text and that of every file it names.
-std::string config_inputs_text(const std::string& path) { return read_file(path) + referenced_text(path); }
+/// A stage config's own top-level `seed:`, which a chain seed moves.
+std::uint64_t config_seed(const std::string& path) {
+  return std::uint64_t(ConfigNode::load_file(path).integer("seed", 0, std::int64_t(1) << 62));
+}
 
 /// stages.json: per stage, the fingerprint of its inputs, whether it finished, its seconds
 /// and its config text. Rewritten atomically at each stage's start and end, so a stage
@@ -415,6 +418,89 @@ void add_evaluation(eval::RunReport& r, const std::string& eval, const std::vect
   }
 }
 
+/// The stage times of one run's log, into `r`'s facts (each fact's name led by `prefix`);
+/// returns their sum.
+double add_stage_times(eval::RunReport& r, const StageLog& log, const std::string& prefix) {
+  const json& stages = log.data().at("stages");
+  double total = 0;
+  for (const std::string& name : stage_names(log.data())) {
+    if (!stages.contains(name)) continue;
+    const json& s = stages.at(name);
+    const double sec = s.value("seconds", 0.0);
+    total += sec;
+    r.facts.push_back({prefix + "stage " + name, s.value("state", "") == "done" ? seconds_text(sec) : "not finished"});
+  }
+  return total;
+}
+
+/// One chain's training figures: BC's losses and each GAIL stage's curves.
+void add_training_figures(eval::RunReport& r, const std::string& dir, const std::vector<std::string>& gails,
+                          const std::string& which) {
+  r.figures.push_back({"Behavior cloning losses (the paper's Fig. 6)" + which,
+                       "mean +- one standard deviation over batches, per task and split", dir + "/bc/losses.png", {}});
+  for (const std::string& g : gails) {
+    r.figures.push_back({"GAIL training curves: " + g + which,
+                         "the critic (its Wasserstein estimate, what it tells apart and what it sees), sampled and "
+                         "held-out episodes, the TRPO step",
+                         dir + "/" + g + "/curves.png", {}});
+  }
+}
+
+/// Every held-out evaluation of one GAIL stage in every chain: its min-dist and
+/// travel-time ratios over BC against the iteration, a line per training seed, as
+/// `dir/NAME_held_out.png`. Returns the figure and, per chain, how far the last evaluated
+/// iterate's ratios fall from best.pt's (the best held-out score).
+std::pair<eval::ReportFigure, std::vector<std::string>> held_out_figure(const std::string& run_dir, const std::string& g,
+                                                                       const std::vector<std::string>& chains) {
+  eval::PlotPanel dist{"held-out min-dist ratio over BC: " + g, "iteration", "min-dist ratio", false, {}};
+  eval::PlotPanel time{"held-out travel-time ratio over BC: " + g, "iteration", "travel-time ratio", false, {}};
+  std::vector<std::string> notes;
+  for (std::size_t k = 0; k < chains.size(); ++k) {
+    const std::string csv = chains[k] + "/" + g + "/metrics.csv";
+    if (!fs::exists(csv)) continue;
+    const std::vector<std::vector<std::string>> table = read_csv_table(csv);
+    const auto column = [&](const char* name) {
+      const auto at = std::find(table.front().begin(), table.front().end(), name);
+      return at == table.front().end() ? std::string::npos : std::size_t(at - table.front().begin());
+    };
+    const std::size_t it = column("iteration"), d = column("eval_min_dist_ratio"), t = column("eval_travel_time_ratio"),
+                      score = column("eval_score");
+    if (it == std::string::npos || d == std::string::npos || t == std::string::npos || score == std::string::npos) {
+      continue;
+    }
+    // one colour per training seed, from a fixed palette
+    static const double kPalette[][3] = {{0.84, 0.15, 0.16}, {0.12, 0.47, 0.71}, {0.17, 0.63, 0.17},
+                                         {0.58, 0.40, 0.74}, {1.00, 0.50, 0.05}, {0.55, 0.34, 0.29}};
+    const double* c = kPalette[k % 6];
+    const std::string name = chains.size() > 1 ? fmt::format("training seed {}", k + 1) : g;
+    eval::Series ds{name, c[0], c[1], c[2], {}, {}, {}}, ts = ds;
+    std::size_t best = 0, last = 0;
+    double best_score = -1e300;
+    for (std::size_t row = 1; row < table.size(); ++row) {
+      if (table[row][d].empty() || table[row][t].empty() || table[row][score].empty()) continue;
+      const double x = std::stod(table[row][it]);
+      ds.x.push_back(x), ts.x.push_back(x);
+      ds.mean.push_back(std::stod(table[row][d])), ts.mean.push_back(std::stod(table[row][t]));
+      if (std::stod(table[row][score]) > best_score) best_score = std::stod(table[row][score]), best = ds.x.size() - 1;
+      last = ds.x.size() - 1;
+    }
+    if (ds.x.empty()) continue;
+    notes.push_back(fmt::format("{}{}: the last held-out evaluation (iteration {:.0f}) keeps a min-dist ratio of {:.3f} "
+                                "and a travel-time ratio of {:.3f}; the best (iteration {:.0f}) {:.3f} and {:.3f}",
+                                g, chains.size() > 1 ? fmt::format(", training seed {}", k + 1) : "", ds.x[last],
+                                ds.mean[last], ts.mean[last], ds.x[best], ds.mean[best], ts.mean[best]));
+    dist.series.push_back(std::move(ds));
+    time.series.push_back(std::move(ts));
+  }
+  const std::string png = run_dir + "/" + g + "_held_out.png";
+  if (!dist.series.empty()) eval::write_line_plot(png, {dist, time}, 2);
+  return {{"Every held-out evaluation of " + g + (chains.size() > 1 ? ", all training seeds" : ""),
+           "the ratios of each evaluated checkpoint (GAIL's held-out seeds, never the test seeds) over BC's; best.pt is "
+           "the one of the best held-out score, the last point is the last evaluated iterate",
+           png, {}},
+          notes};
+}
+
 void build_pipeline_report(const std::string& run_dir) {
   const StageLog log(run_dir + "/stages.json", false);
   const json& stages = log.data().at("stages");
@@ -422,34 +508,44 @@ void build_pipeline_report(const std::string& run_dir) {
   r.title = "socnav run " + fs::path(run_dir).filename().string();
   r.software_version = log.data().value("software", software_version());
   if (log.data().contains("preset")) r.facts.push_back({"preset", log.data().value("preset", "")});
-  const std::vector<std::string> names = stage_names(log.data());
-  double total = 0;
-  for (const std::string& name : names) {
-    if (!stages.contains(name)) continue;
-    const json& s = stages.at(name);
-    const double sec = s.value("seconds", 0.0);
-    total += sec;
-    r.facts.push_back({"stage " + name, s.value("state", "") == "done" ? seconds_text(sec) : "not finished"});
-  }
-  r.facts.push_back({"stages in all", seconds_text(total)});
   const std::vector<std::string> gails = gail_stages(log.data());
-  r.figures = {{"Behavior cloning losses (the paper's Fig. 6)",
-                "mean +- one standard deviation over batches, per task and split", run_dir + "/bc/losses.png", {}}};
-  for (const std::string& g : gails) {
-    r.figures.push_back({"GAIL training curves: " + g,
-                         "the critic (its Wasserstein estimate, what it tells apart and what it sees), sampled and "
-                         "held-out episodes, the TRPO step",
-                         run_dir + "/" + g + "/curves.png", {}});
+  // a run of `--seeds N`: its chains' stages in seed_K, the evaluation over all of them here
+  const int training_seeds = log.data().value("training_seeds", 0);
+  std::vector<std::string> chains;
+  for (int k = 1; k <= training_seeds; ++k) chains.push_back(run_dir + "/seed_" + std::to_string(k));
+  if (chains.empty()) chains.push_back(run_dir);
+  double total = 0;
+  for (std::size_t k = 0; k < chains.size() && training_seeds > 0; ++k) {
+    const std::string chain_log = chains[k] + "/stages.json";
+    if (fs::exists(chain_log)) total += add_stage_times(r, StageLog(chain_log, false), fmt::format("seed {}: ", k + 1));
   }
-  add_evaluation(r, run_dir + "/eval", gails);
+  total += add_stage_times(r, log, "");
+  r.facts.push_back({"stages in all", seconds_text(total)});
+  if (training_seeds > 0) r.facts.push_back({"training seeds", std::to_string(training_seeds)});
+  for (std::size_t k = 0; k < chains.size(); ++k) {
+    add_training_figures(r, chains[k], gails, training_seeds > 0 ? fmt::format(", training seed {}", k + 1) : "");
+  }
+  std::vector<std::string> held_out_notes;
   for (const std::string& g : gails) {
-    const std::string best = run_dir + "/" + g + "/best.pt";
-    if (fs::exists(best) && learn::read_checkpoint_meta(best).best_epoch == 0) {
-      r.outcome.push_back(g + "'s best.pt is the BC start: no GAIL iteration beat it on its held-out seeds.");
+    auto [figure, notes] = held_out_figure(run_dir, g, chains);
+    r.figures.push_back(std::move(figure));
+    held_out_notes.insert(held_out_notes.end(), notes.begin(), notes.end());
+  }
+  std::vector<std::string> stated;
+  for (const std::string& g : gails) stated.insert(stated.end(), {g, g + "_last"});
+  add_evaluation(r, run_dir + "/eval", stated);
+  r.outcome.insert(r.outcome.end(), held_out_notes.begin(), held_out_notes.end());
+  for (const std::string& chain : chains) {
+    for (const std::string& g : gails) {
+      const std::string best = chain + "/" + g + "/best.pt";
+      if (fs::exists(best) && learn::read_checkpoint_meta(best).best_epoch == 0) {
+        r.outcome.push_back((training_seeds > 0 ? best : g + "'s best.pt") +
+                            " is the BC start: no GAIL iteration beat it on its held-out seeds.");
+      }
     }
   }
   if (log.data().contains("preset_text")) r.texts.push_back({"pipeline preset", log.data().value("preset_text", "")});
-  for (const std::string& name : names) {
+  for (const std::string& name : stage_names(log.data())) {
     if (stages.contains(name)) r.texts.push_back({"stage " + name, stages.at(name).value("config", "")});
   }
   eval::write_report_page(run_dir + "/report.html", r);
@@ -506,13 +602,24 @@ struct PipelineRun {
   std::vector<std::string> gail_paths, gail_names;
   std::string world;            ///< the text of every file of the configs folders the worlds are made of
   std::optional<StageLog> log;  ///< opened once the presets are checked: a bad one leaves no folder behind
+  /// `socnav pipeline --seeds`: chain seed K runs every stage with its config's seed + K - 1
+  /// (absent: the configs' seeds, as chain seed 1).
+  std::optional<std::uint64_t> chain_seed;
 
-  PipelineRun(const GlobalOptions& g, const std::string& preset_name, const std::string& out_dir)
+  /// A stage's seed: its config's, moved by the chain seed.
+  std::optional<std::uint64_t> seed_of(std::uint64_t own) const {
+    if (!chain_seed) return std::nullopt;
+    return own + *chain_seed - 1;
+  }
+
+  PipelineRun(const GlobalOptions& g, const std::string& preset_name, const std::string& out_dir,
+              std::optional<std::uint64_t> chain = std::nullopt)
       : global(g),
         preset_path(sim::ConfigPaths{g.configs_dir}.resolve("pipeline", preset_name)),
         out(out_dir),
         data(out_dir + "/expert.h5"),
-        preset(load_preset(preset_path)) {
+        preset(load_preset(preset_path)),
+        chain_seed(chain) {
     const sim::ConfigPaths paths{global.configs_dir};
     collect_path = paths.resolve("collect", preset.collect);
     bc_path = paths.resolve("train", preset.bc);
@@ -533,6 +640,7 @@ struct PipelineRun {
     fs::create_directories(out);
     log.emplace(out + "/stages.json", true);
     log->again = "socnav pipeline --preset " + preset_name + " --out " + out;
+    if (chain_seed) log->root()["chain_seed"] = *chain_seed;
     log->root()["preset"] = preset_name;
     log->root()["preset_text"] = preset.source;
     log->root()["software"] = software_version();
@@ -548,18 +656,22 @@ struct PipelineRun {
   }
 
   std::string collect_into(const std::string& stage, const std::string& config, const std::string& file) {
-    return run_stage(*log, stage, fingerprint({"collect", config_inputs_text(config), world}), {file},
-                     read_file(config), file + ".partial", [&](bool resume) {
-                       collect_dataset(global, CollectRequest{config, file, resume, !resume, 0});
+    const std::optional<std::uint64_t> seed = seed_of(config_seed(config));
+    const std::string text = config_text_with_seed(config, seed);
+    return run_stage(*log, stage, fingerprint({"collect", text + referenced_text(config), world}), {file}, text,
+                     file + ".partial", [&](bool resume) {
+                       collect_dataset(global, CollectRequest{config, file, resume, !resume, 0, seed});
                      });
   }
 
   std::string bc(const std::string& made_collect) {
-    return run_stage(
-        *log, "bc", fingerprint({"bc", config_inputs_text(bc_path), made_collect}),
-        run_outputs(out + "/bc", "losses.png"), read_file(bc_path), out + "/bc/last.pt", [&](bool resume) {
-          train_behavior_cloning(TrainBcRequest{bc_path, data, out + "/bc", resume, !resume, std::nullopt});
-        });
+    const std::optional<std::uint64_t> seed = seed_of(config_seed(bc_path));
+    const std::string text = config_text_with_seed(bc_path, seed);
+    return run_stage(*log, "bc", fingerprint({"bc", text + referenced_text(bc_path), made_collect}),
+                     run_outputs(out + "/bc", "losses.png"), text, out + "/bc/last.pt", [&](bool resume) {
+                       train_behavior_cloning(
+                           TrainBcRequest{bc_path, data, out + "/bc", resume, !resume, std::nullopt, seed});
+                     });
   }
 
   /// Each GAIL stage from the BC start, its critic on `made_demos` (GAIL's demonstrations).
@@ -567,10 +679,12 @@ struct PipelineRun {
     std::vector<std::string> made;
     for (std::size_t k = 0; k < gail_paths.size(); ++k) {
       const std::string dir = out + "/" + gail_names[k];
+      const std::optional<std::uint64_t> seed = seed_of(config_seed(gail_paths[k]));
+      const std::string text = config_text_with_seed(gail_paths[k], seed);
       made.push_back(run_stage(
-          *log, gail_names[k], fingerprint({"gail", config_inputs_text(gail_paths[k]), world, made_demos, made_bc}),
-          run_outputs(dir, "curves.png"), read_file(gail_paths[k]), dir + "/last.pt", [&](bool resume) {
-            train_gail(global, TrainGailRequest{{gail_paths[k], gail_data, dir, resume, !resume, std::nullopt},
+          *log, gail_names[k], fingerprint({"gail", text + referenced_text(gail_paths[k]), world, made_demos, made_bc}),
+          run_outputs(dir, "curves.png"), text, dir + "/last.pt", [&](bool resume) {
+            train_gail(global, TrainGailRequest{{gail_paths[k], gail_data, dir, resume, !resume, std::nullopt, seed},
                                                 out + "/bc/best.pt"});
           }));
     }
@@ -579,9 +693,22 @@ struct PipelineRun {
 
   /// BC and every GAIL stage beside the preset's baselines, on the test and randomized seeds.
   std::string evaluate(const std::string& made_bc, const std::vector<std::string>& made_gail) {
+    std::vector<std::string> made{made_bc};
+    made.insert(made.end(), made_gail.begin(), made_gail.end());
+    return evaluate_stage(*log, {out}, made);
+  }
+
+  /// The evaluation stage of the run folders `chains` (one: this run; several: the chain
+  /// seeds of `--seeds`, each stage a method over them), into out/eval.
+  std::string evaluate_stage(StageLog& stage_log, const std::vector<std::string>& chains,
+                             const std::vector<std::string>& made) {
     EvaluateRequest e;
-    e.policies = {"bc=" + out + "/bc/best.pt"};
-    for (const std::string& g : gail_names) e.policies.push_back(g + "=" + out + "/" + g + "/best.pt");
+    for (const std::string& c : chains) e.policies.push_back("bc=" + c + "/bc/best.pt");
+    // each GAIL stage's best.pt (picked on its held-out seeds) and its last iterate beside it
+    for (const std::string& g : gail_names) {
+      for (const std::string& c : chains) e.policies.push_back(g + "=" + c + "/" + g + "/best.pt");
+      for (const std::string& c : chains) e.policies.push_back(g + "_last=" + c + "/" + g + "/last.pt");
+    }
     e.policies.insert(e.policies.end(), preset.baselines.begin(), preset.baselines.end());
     e.scenarios = preset.scenarios;
     e.out = out + "/eval";
@@ -590,14 +717,15 @@ struct PipelineRun {
     e.force = true;
     std::string scenarios_text;
     for (const std::string& s : preset.scenarios) scenarios_text += s + " ";
-    const std::string text =
-        fmt::format("policies: bc, {}, {}\nseeds: {}\nscenarios: [{}]\n", fmt::join(gail_names, ", "),
-                    fmt::join(preset.baselines, ", "), preset.seeds, scenarios_text);
-    std::vector<std::string> inputs{"evaluate", text + referenced_text(preset_path), world, made_bc};
-    inputs.insert(inputs.end(), made_gail.begin(), made_gail.end());
+    std::string text = fmt::format("policies: bc, {}, {}\nlast iterates: {}_last\nseeds: {}\nscenarios: [{}]\n",
+                                   fmt::join(gail_names, ", "), fmt::join(preset.baselines, ", "),
+                                   fmt::join(gail_names, "_last, "), preset.seeds, scenarios_text);
+    if (chains.size() > 1) text += fmt::format("training seeds: {}\n", chains.size());
+    std::vector<std::string> inputs{"evaluate", text + referenced_text(preset_path), world};
+    inputs.insert(inputs.end(), made.begin(), made.end());
     std::vector<std::string> outputs{e.out + "/summary.json", e.out + "/episodes.csv"};
     if (e.seeds > 0) outputs.insert(outputs.end(), {e.out + "/random/summary.json", e.out + "/random/episodes.csv"});
-    return run_stage(*log, "evaluate", fingerprint(inputs), outputs, text, "",
+    return run_stage(stage_log, "evaluate", fingerprint(inputs), outputs, text, "",
                      [&](bool) { evaluate_policies(global, e); });
   }
 
@@ -611,7 +739,37 @@ struct PipelineRun {
 
 }  // namespace
 
-void run_pipeline(const GlobalOptions& global, const std::string& preset_name, const std::string& out) {
+/// `--seeds N`: the chain (collect, BC, GAIL) N times into OUT/seed_K, chain seed K moving
+/// every stage's seed by K - 1 (seed_1 is the plain run), then one evaluation of them all
+/// in OUT/eval, BC and each GAIL stage a method over the N training seeds, and the report.
+void run_pipeline_seeds(const GlobalOptions& global, const std::string& preset_name, const std::string& out,
+                        int seeds) {
+  const auto start = Clock::now();
+  std::vector<std::string> chains, made;
+  for (int k = 1; k <= seeds; ++k) {
+    chains.push_back(out + "/seed_" + std::to_string(k));
+    spdlog::info("pipeline: training seed {} of {} -> {}", k, seeds, chains.back());
+    PipelineRun run(global, preset_name, chains.back(), std::uint64_t(k));
+    run.log->again = "socnav pipeline --preset " + preset_name + " --seeds " + std::to_string(seeds) + " --out " + out;
+    const std::string made_collect = run.collect();
+    const std::string made_demos = run.collect_gail(made_collect);
+    made.push_back(run.bc(made_collect));
+    for (const std::string& g : run.gail(made_demos, made.back())) made.push_back(g);
+  }
+  // the run folder's own log holds the stages over all training seeds
+  PipelineRun all(global, preset_name, out);
+  all.log->root()["training_seeds"] = seeds;
+  all.log->again = "socnav pipeline --preset " + preset_name + " --seeds " + std::to_string(seeds) + " --out " + out;
+  const std::string made_eval = all.evaluate_stage(*all.log, chains, made);
+  std::vector<std::string> inputs{"report", made_eval, all.preset.source};
+  inputs.insert(inputs.end(), made.begin(), made.end());
+  run_stage(*all.log, "report", fingerprint(inputs), {out + "/report.html"}, "", "", [&](bool) { build_report(out); });
+  spdlog::info("pipeline: {} training seeds done in {} -> {}/report.html", seeds, seconds_text(seconds_since(start)),
+               out);
+}
+
+void run_pipeline(const GlobalOptions& global, const std::string& preset_name, const std::string& out, int seeds) {
+  if (seeds > 0) return run_pipeline_seeds(global, preset_name, out, seeds);
   const auto start = Clock::now();
   PipelineRun run(global, preset_name, out);
   const std::string made_collect = run.collect();
@@ -625,12 +783,18 @@ void run_pipeline(const GlobalOptions& global, const std::string& preset_name, c
 void add_pipeline_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
     std::string preset = "quick", out;
+    int seeds = 0;
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("pipeline", learning_command_description("pipeline"));
   cmd->add_option("--preset", o->preset, "quick, paper, obstacles (configs/pipeline/) or a YAML file")->capture_default_str();
   cmd->add_option("--out", o->out, "run folder (stages whose output is there and up to date are skipped)")->required();
-  cmd->callback([o, &global] { run_pipeline(global, o->preset, o->out); });
+  cmd->add_option("--seeds", o->seeds,
+                  "training seeds, 1 to 100: the chain (collect, BC, GAIL) once per seed into OUT/seed_K, every "
+                  "stage's seed moved by K - 1, evaluated together, each method over its seeds (default: one run "
+                  "in OUT)")
+      ->check(CLI::Range(1, 100));
+  cmd->callback([o, &global] { run_pipeline(global, o->preset, o->out, o->seeds); });
 
   auto dir = std::make_shared<std::string>();
   auto* report = app.add_subcommand("report", learning_command_description("report"));

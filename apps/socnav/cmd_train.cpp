@@ -81,7 +81,8 @@ void report_start(const learn::BcStart& s, const learn::BcConfig& config) {
 }  // namespace
 
 void train_behavior_cloning(const TrainBcRequest& r) {
-  learn::BcConfig config = learn::load_bc_config(r.config_path);
+  learn::BcConfig config = r.seed ? learn::parse_bc_config(config_text_with_seed(r.config_path, r.seed), r.config_path)
+                                  : learn::load_bc_config(r.config_path);
   if (r.threads) config.threads = checked_threads(*r.threads);
   const InterruptGuard stop("train-bc: stopping after the current batch (Ctrl-C again to quit at once)");
   ProgressLine progress(2.0);

@@ -50,6 +50,7 @@ struct CollectRequest {
   bool resume = false;
   bool force = false;
   int threads = 0;  ///< 0: the config's
+  std::optional<std::uint64_t> seed;  ///< instead of the config's (written into the config the data set keeps)
 };
 
 /// The work behind `socnav collect` and `socnav train-bc`, which the demo runs too.
@@ -61,7 +62,13 @@ struct TrainingRequest {
   bool resume = false;         ///< continue the run in `out`
   bool force = false;          ///< remove the run files in `out` and start over
   std::optional<int> threads;  ///< instead of the config's
+  /// Instead of the config's, written into the config the run keeps.
+  std::optional<std::uint64_t> seed;
 };
+
+/// The text of the config at `path`, with `seed` in place of its own where given
+/// (`socnav pipeline --seeds`: the chain seed's).
+std::string config_text_with_seed(const std::string& path, const std::optional<std::uint64_t>& seed);
 using TrainBcRequest = TrainingRequest;
 void train_behavior_cloning(const TrainBcRequest& request);
 struct TrainGailRequest : TrainingRequest {
@@ -73,7 +80,10 @@ void train_gail(const GlobalOptions& global, const TrainGailRequest& request);
 struct EvaluateRequest {
   std::vector<std::string> policies, scenarios;  ///< scenarios empty: all
   std::string out, sim_config = "paper", sensor_config = "paper", platform;
-  int seeds = 0, threads = 2;
+  /// "test": the test seeds, and `seeds` randomized ones in out/random; a final set's
+  /// name (rollout/seed_sets.h): its first `seeds` (default 50) alone, in out.
+  std::string seed_set = "test";
+  int seeds = -1, threads = 2;  ///< seeds -1: 0 for test, 50 for a final set
   bool force = false, stochastic = false;
 };
 void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& request);

@@ -14,6 +14,8 @@
 #include <stdexcept>
 
 #include "socnav/core/error.h"
+#include "socnav/core/io.h"
+#include "socnav/core/output.h"
 #include "socnav/core/text.h"
 
 namespace socnav::app {
@@ -189,6 +191,12 @@ int run_on_ranks(int* argc, char*** argv, GlobalOptions& global, const std::func
   // other failure may leave the other ranks waiting for this one
   if (code != 0 && code != 130 && ranks.size() > 1) ranks.abort(code);
   return code;
+}
+
+std::string config_text_with_seed(const std::string& path, const std::optional<std::uint64_t>& seed) {
+  check_input_file(path, "a config");
+  const std::string text = read_file(path);
+  return seed ? with_seed(text, *seed, "the chain seed's (socnav pipeline --seeds)") : text;
 }
 
 void warn_if_bound(const dist::Communicator& ranks, int threads, const std::string& command) {

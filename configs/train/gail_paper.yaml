@@ -1,11 +1,21 @@
-# GAIL as the paper states it (Sec. III-B, Algorithm 1): a weight-clipped WGAN critic on
-# the depth image (Fig. 5b, RMSprop 5e-5), TRPO, 300 iterations of 3 episodes from each of
-# 6 randomly drawn scenario simulations, a collision cost. What the paper leaves open is
-# chosen here and explained in docs/gail.md: the cost's reference and the collision
-# cost's size (so that neither lingering nor crashing pays), the executed action for the
-# critic, the starting standard deviation and an entropy term, and how best.pt is picked.
-# Start it from a behavior-cloning checkpoint (--bc); --data gives the critic its demonstrations
-# (the pipeline: the noise-free configs/collect/gail_demos.yaml, docs/gail.md).
+# Paper-like GAIL: the paper's stated recipe (Sec. III-B, Algorithm 1) where it states one,
+# a weight-clipped WGAN critic on the depth image (Fig. 5b, RMSprop 5e-5), TRPO, 300
+# iterations of 3 episodes from each of 6 randomly drawn scenario simulations, a collision
+# cost. It is not the paper's recipe: where the paper is silent or its recipe failed here,
+# it deviates (each explained in docs/gail.md, "Two recipes"):
+#   - the cost is softplus((score - held-out expert mean) / pooled spread), not the raw score,
+#     and episodes run a fixed horizon with an absorbing state, so neither lingering nor
+#     crashing pays;
+#   - only the fully connected head is trained; the convolutional trunk stays BC's;
+#   - the Gaussian starts at std 0.07 (not BC's e^-1), with an entropy term 0.002;
+#   - a value network on BC's trunk features, the time fraction and the goal distance (the
+#     paper names none);
+#   - a collision costs 200 (the paper gives no size);
+#   - the critic reads the executed (clipped) action, and its demonstrations are noise-free
+#     expert episodes (configs/collect/gail_demos.yaml), not BC's DART set;
+#   - best.pt is the checkpoint with the best held-out min-dist / travel-time score, not the
+#     last iterate (the pipeline evaluates both).
+# Start it from a behavior-cloning checkpoint (--bc); --data gives the critic its demonstrations.
 iterations: 300
 seed: 1
 threads: 2

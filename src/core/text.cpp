@@ -28,4 +28,15 @@ std::string exact_number(double v) {
   return std::string(text, r.ptr);
 }
 
+std::string with_seed(const std::string& text, std::uint64_t seed, const std::string& why) {
+  const std::string line = "seed: " + std::to_string(seed) + "  # " + why;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    if (text.compare(start, 5, "seed:") == 0) return text.substr(0, start) + line + text.substr(end);
+    start = end + 1;
+  }
+  return text + (text.empty() || text.back() == '\n' ? "" : "\n") + line + "\n";
+}
+
 }  // namespace socnav

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "run_socnav.h"
@@ -187,6 +188,52 @@ TEST_F(PipelineStages, RunsEveryStageThenSkipsThemAndRerunsOnlyWhatAChangeReache
 // a full disk (a file size limit the process meets as EFBIG) while GAIL writes its first
 // checkpoint: one line naming the file and the cause, exit 2, the stages before it kept; run
 // again with room, the pipeline finishes with the evaluation an uninterrupted run gives
+/// The rows of `policy` in an episodes.csv, less the policy column.
+std::vector<std::string> rows_of(const std::string& csv_path, const std::string& policy) {
+  std::vector<std::string> rows;
+  std::istringstream in(socnav::read_file(csv_path));
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind(policy + ",", 0) == 0) rows.push_back(line.substr(policy.size()));
+  }
+  return rows;
+}
+
+TEST_F(PipelineStages, TrainingSeedsRunTheChainOncePerSeedAndAreEvaluatedTogether) {
+  const std::string plain = path("plain"), seeds = path("seeds");
+  ASSERT_EQ(pipeline(plain).exit_code, 0);
+  const CommandRun run = socnav("pipeline --preset " + path("tiny.yaml") + " --seeds 2 --out " + seeds);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  // chain seed 1 is the plain run: the same episodes, bit for bit
+  const auto bc_plain = rows_of(plain + "/eval/episodes.csv", "bc"), bc_1 = rows_of(seeds + "/eval/episodes.csv", "bc.1");
+  ASSERT_FALSE(bc_plain.empty());
+  EXPECT_EQ(bc_1, bc_plain);
+  EXPECT_EQ(rows_of(seeds + "/eval/episodes.csv", "gail.1"), rows_of(plain + "/eval/episodes.csv", "gail"));
+  // chain seed 2 moves every stage's seed by one, and the configs it keeps say so
+  const nlohmann::json log = nlohmann::json::parse(socnav::read_file(seeds + "/seed_2/stages.json"));
+  EXPECT_NE(log["stages"]["collect"]["config"].get<std::string>().find("seed: 4  # the chain seed's"), std::string::npos);
+  EXPECT_NE(log["stages"]["bc"]["config"].get<std::string>().find("seed: 2  # the chain seed's"), std::string::npos);
+  EXPECT_NE(log["stages"]["gail"]["config"].get<std::string>().find("seed: 2  # the chain seed's"), std::string::npos);
+  EXPECT_NE(rows_of(seeds + "/eval/episodes.csv", "bc.2"), bc_1) << "another training seed, another policy";
+  // one evaluation of both, each stage a method over its training seeds
+  const nlohmann::json summary = nlohmann::json::parse(socnav::read_file(seeds + "/eval/summary.json"));
+  // bc, gail's best.pt and its last iterate
+  ASSERT_EQ(summary["methods"].size(), 3u);
+  EXPECT_EQ(summary["methods"][0]["name"], "bc");
+  EXPECT_EQ(summary["methods"][1]["members"], nlohmann::json({"gail.1", "gail.2"}));
+  EXPECT_EQ(summary["methods"][2]["members"], nlohmann::json({"gail_last.1", "gail_last.2"}));
+  EXPECT_EQ(summary["sources"]["gail_last.2"], seeds + "/seed_2/gail/last.pt");
+  const auto& gail = summary["results"]["passing"]["gail"];
+  EXPECT_EQ(gail["training_seeds"]["n"], 2);
+  EXPECT_EQ(gail["paired"]["unit"], "training seed");
+  EXPECT_EQ(gail["paired"]["min_dist_m"]["n"], 2);
+  EXPECT_NE(run.output.find("gail         2 seeds"), std::string::npos) << run.output;
+  EXPECT_TRUE(fs::exists(seeds + "/report.html"));
+  // and a second run skips every stage of every chain
+  const CommandRun again = socnav("pipeline --preset " + path("tiny.yaml") + " --seeds 2 --out " + seeds);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_FALSE(std::regex_search(again.output, std::regex("pipeline: \\w+ +runs"))) << again.output;
+}
+
 TEST_F(PipelineStages, AFullDiskStopsThePipelineInOneLineAndARunWithRoomFinishesAsIfUninterrupted) {
   const std::string whole = path("whole"), full = path("full");
   ASSERT_EQ(pipeline(whole).exit_code, 0);

@@ -3,6 +3,7 @@
 /// Small text helpers for messages users read.
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace socnav {
@@ -14,5 +15,10 @@ std::size_t edit_distance(const std::string& a, const std::string& b);
 /// The shortest decimal text that reads back as exactly `v` (0.26, not 0.26000000000000001),
 /// for files that must round-trip and people read.
 std::string exact_number(double v);
+
+/// A YAML config's `text` with its top-level `seed:` line (the first at column 0) set to
+/// `seed`, followed by `# why`, or such a line appended where there is none: the config a
+/// run stores then says which seed it ran with.
+std::string with_seed(const std::string& text, std::uint64_t seed, const std::string& why);
 
 }  // namespace socnav
