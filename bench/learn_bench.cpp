@@ -49,14 +49,19 @@ void BM_TrainStep(benchmark::State& state) {
                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// One forward pass deciding for `range(0)` frames at once, on one thread: the cost per
+/// decision against the block size of a batched closed loop.
 void BM_Decision(benchmark::State& state) {
   torch::set_num_threads(1);
   Generator g(GeneratorConfig{});
   g->eval();
   torch::NoGradGuard no_grad;
-  const torch::Tensor depth = torch::rand({1, 1, 50, 80}) * 3.5, desired = torch::rand({1, 2});
+  const int batch = int(state.range(0));
+  const torch::Tensor depth = torch::rand({batch, 1, 50, 80}) * 3.5, desired = torch::rand({batch, 2});
   for (auto _ : state) benchmark::DoNotOptimize(g->forward(depth, desired).action_mean.data_ptr<float>());
-  state.SetItemsProcessed(state.iterations());
+  state.SetItemsProcessed(state.iterations() * batch);
+  state.counters["us_per_decision"] =
+      benchmark::Counter(double(state.iterations() * batch) / 1e6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 namespace fs = std::filesystem;
@@ -183,7 +188,7 @@ BENCHMARK(BM_TrainStep)
     ->Args({128, 2, 24})
     ->Args({64, 2, 16})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Decision)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Decision)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 int main(int argc, char** argv) {
   // as the socnav binary does: keep freed activation buffers instead of returning them
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);

@@ -1,8 +1,9 @@
 // The closed loop with rendering and inference: a generator (the paper's size, untrained
 // weights cost the same as trained ones) driving the robot from its own 80 x 50 depth
-// frames on all six scenarios' test seeds, on 1 and 2 worker threads. Target (issue 8):
-// at least 2,500 closed-loop steps per second on the 2-core machine; and the expert
-// (no rendering, no network) for the simulator's share.
+// frames on every scenario's test seeds, on 1 and 2 worker threads, one episode at a time
+// and in blocks of 4, 8 and 16 decided in one forward pass. Targets: at least 2,500
+// closed-loop steps per second on the 2-core machine (issue 8), 10,000 batched (issue 38);
+// and the expert (no rendering, no network) for the simulator's share.
 
 #include <benchmark/benchmark.h>
 
@@ -24,6 +25,7 @@ void run(benchmark::State& state, const std::string& policy_name) {
   const std::unique_ptr<rollout::Policy> policy = rollout::make_policy(policy_name);
   rollout::RolloutOptions options;
   options.threads = int(state.range(0));
+  options.block_episodes = int(state.range(1));
   std::int64_t steps = 0;
   for (auto _ : state) {
     for (const rollout::EpisodeResult& r : rollout::run_rollouts(worlds, sensors, *policy, requests, options)) {
@@ -40,6 +42,11 @@ void BM_ClosedLoopExpert(benchmark::State& state) { run(state, "expert"); }
 
 }  // namespace
 
-BENCHMARK(BM_ClosedLoopGenerator)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_ClosedLoopExpert)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// (threads, episodes per block): one at a time as before batching, and the block sizes
+BENCHMARK(BM_ClosedLoopGenerator)
+    ->ArgsProduct({{1, 2}, {1, 4, 8, 16}})
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_ClosedLoopExpert)->ArgsProduct({{1, 2}, {1, 8}})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -42,6 +42,11 @@ GailConfig parse_gail_config(const std::string& text, const std::string& origin)
   c.cost.progress = cost.number("progress", 0.0, 1e6, c.cost.progress);
   c.cost.gamma = cost.number("gamma", 0.0, 1.0);
   c.cost.lambda = cost.number("lambda", 0.0, 1.0);
+  if (cost.has("critic_gate")) {
+    const std::string gate = cost.text("critic_gate");
+    if (gate != "auc" && gate != "none") cost.fail("critic_gate", "'" + gate + "' is not one of none, auc");
+    c.cost.critic_gate = gate == "auc";
+  }
   cost.reject_unknown_keys();
   if (n.has("anchor")) {
     const ConfigNode a = n.child("anchor");

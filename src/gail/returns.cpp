@@ -50,7 +50,12 @@ ScoreReference score_reference(const std::vector<double>& policy_scores, const s
   all.insert(all.end(), expert_scores.begin(), expert_scores.end());
   const double expert_mean = mean_and_std(expert_scores).first;
   const auto [mean, sd] = mean_and_std(all);
-  return {expert_mean, varies(mean, sd) ? sd : 1.0};
+  return {expert_mean, varies(mean, sd) ? sd : 1.0, 1.0};
+}
+
+double critic_gain(double auc) {
+  if (!std::isfinite(auc)) return 0.0;
+  return std::clamp((std::abs(auc - 0.5) - 0.05) / 0.05, 0.0, 1.0);
 }
 
 std::vector<double> step_costs(const std::vector<double>& critic_scores, const ScoreReference& reference,
@@ -62,7 +67,7 @@ std::vector<double> step_costs(const std::vector<double>& critic_scores, const S
   }
   std::vector<double> cost(critic_scores.size());
   for (std::size_t i = 0; i < cost.size(); ++i) {
-    const double z = (critic_scores[i] - reference.expert_mean) / reference.scale;
+    const double z = reference.gain * (critic_scores[i] - reference.expert_mean) / reference.scale;
     // softplus, without overflow for large z
     cost[i] = config.critic_weight * (z > 30 ? z : std::log1p(std::exp(z))) + config.time -
               config.progress * progress_m[i];

@@ -567,8 +567,10 @@ class Run {
     measure_sensitivity(m);
     m.critic_s = seconds_since(t);
     const Samples& steps = samples.steps;
-    const std::vector<double> costs = step_costs(scores, score_reference(scores, to_vector(expert_scores)),
-                                                 steps.collision, steps.min_dist_m, steps.progress_m, config_.cost);
+    ScoreReference reference = score_reference(scores, to_vector(expert_scores));
+    if (config_.cost.critic_gate) reference.gain = critic_gain(m.critic_auc);
+    const std::vector<double> costs =
+        step_costs(scores, reference, steps.collision, steps.min_dist_m, steps.progress_m, config_.cost);
     m.critic_score = mean_of(scores);
     m.mean_cost = mean_of(costs);
     return costs;

@@ -48,30 +48,61 @@ class GeneratorPolicy : public Policy {
     const torch::Tensor desired =
         torch::from_blob(const_cast<float*>(observation.desired_force.data()), {1, 2}, torch::kFloat32);
     const torch::Tensor mean = model_->forward(depth, desired).action_mean.contiguous();
+    return decide(mean.data_ptr<float>(), rng_, world);
+  }
+
+  bool batches() const override { return true; }
+
+  void begin_slot(std::size_t slot, std::uint64_t seed) override {
+    if (slot >= slot_rngs_.size()) slot_rngs_.resize(slot + 1, Rng(0));
+    slot_rngs_[slot] = Rng(Rng::derive(seed, 0x5eed));
+  }
+
+  void act_batch(const std::vector<std::size_t>& slots, const std::vector<const sensors::Observation*>& observations,
+                 const std::vector<const sim::World*>& worlds, std::vector<Decision>& out) override {
+    torch::NoGradGuard no_grad;
+    const std::int64_t n = std::int64_t(slots.size()), pixels = std::int64_t(input_height()) * input_width();
+    out.resize(slots.size());
+    if (n == 0) return;
+    // the block's frames side by side in buffers kept between steps
+    depth_.resize(std::size_t(n * pixels));
+    desired_.resize(std::size_t(2 * n));
+    for (std::int64_t i = 0; i < n; ++i) {
+      std::copy(observations[i]->depth.begin(), observations[i]->depth.end(), depth_.begin() + i * pixels);
+      std::copy(observations[i]->desired_force.begin(), observations[i]->desired_force.end(), desired_.begin() + 2 * i);
+    }
+    const torch::Tensor depth = torch::from_blob(depth_.data(), {n, 1, input_height(), input_width()}, torch::kFloat32);
+    const torch::Tensor desired = torch::from_blob(desired_.data(), {n, 2}, torch::kFloat32);
+    const torch::Tensor mean = model_->forward(depth, desired).action_mean.contiguous();
     const float* m = mean.data_ptr<float>();
+    for (std::int64_t i = 0; i < n; ++i) out[i] = decide(m + 2 * i, slot_rngs_.at(slots[i]), *worlds[i]);
+  }
+
+ private:
+  /// The decision of one frame from the Gaussian's mean `m`: the mean, or a draw of `rng`.
+  Decision decide(const float* m, Rng& rng, const sim::World& world) const {
     Decision d{{m[0], m[1]}, 0.0f, {}};
-    if (!stochastic_) {
-      d.command = to_command(d.action, world.spec().platform);
-      return d;
+    if (stochastic_) {
+      const torch::Tensor log_std = model_->log_std().contiguous();
+      const float* ls = log_std.data_ptr<float>();
+      double log_prob = 0.0;
+      for (int i = 0; i < 2; ++i) {
+        const double z = rng.normal();
+        d.action[i] = float(m[i] + std::exp(double(ls[i])) * z);
+        log_prob += -0.5 * z * z - double(ls[i]) - 0.5 * std::log(2.0 * M_PI);
+      }
+      d.log_prob = float(log_prob);
     }
-    const torch::Tensor log_std = model_->log_std().contiguous();
-    const float* ls = log_std.data_ptr<float>();
-    double log_prob = 0.0;
-    for (int i = 0; i < 2; ++i) {
-      const double z = rng_.normal();
-      d.action[i] = float(m[i] + std::exp(double(ls[i])) * z);
-      log_prob += -0.5 * z * z - double(ls[i]) - 0.5 * std::log(2.0 * M_PI);
-    }
-    d.log_prob = float(log_prob);
     d.command = to_command(d.action, world.spec().platform);
     return d;
   }
 
- private:
   learn::Generator model_;
   std::string name_;
   bool stochastic_;
   Rng rng_{0};
+  std::vector<Rng> slot_rngs_;
+  std::vector<float> depth_, desired_;
 };
 
 /// "bc" for runs/bc/best.pt, the file's stem for anything else.

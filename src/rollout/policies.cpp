@@ -37,6 +37,14 @@ class StraightPolicy : public Policy {
 
 }  // namespace
 
+void Policy::begin_slot(std::size_t, std::uint64_t episode_seed) { begin_episode(episode_seed); }
+
+void Policy::act_batch(const std::vector<std::size_t>& slots, const std::vector<const sensors::Observation*>& observations,
+                       const std::vector<const sim::World*>& worlds, std::vector<Decision>& out) {
+  out.resize(slots.size());
+  for (std::size_t i = 0; i < slots.size(); ++i) out[i] = act(*observations[i], *worlds[i]);
+}
+
 Action executed_action(const Action& action) {
   const double x = action[0], y = action[1], norm = std::hypot(x, y);
   if (!std::isfinite(norm)) return {0.0f, 0.0f};

@@ -108,8 +108,8 @@ EpisodeSummary summarise(const WorldState& s) {
   return {s.outcome, s.collisions, s.done() ? s.travel_time_s : s.t_s, s.min_dist_m, s.step};
 }
 
-EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& controller, Trajectory* trajectory) {
-  const WorldState* s = &world.reset(seed);
+const WorldState& start_episode(World& world, std::uint64_t seed, Trajectory* trajectory) {
+  const WorldState& s = world.reset(seed);
   require_valid_start(world, seed);
   if (trajectory) {
     *trajectory = Trajectory{};
@@ -118,17 +118,26 @@ EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& c
     trajectory->dt_s = world.spec().sim.control_dt_s;
     trajectory->platform = world.spec().platform.name;
     trajectory->walls = world.spec().scenario.walls;
-    trajectory->obstacles = s->obstacles;
-    trajectory->t_s.push_back(s->t_s);
-    trajectory->frames.push_back(s->agents);
+    trajectory->obstacles = s.obstacles;
+    trajectory->t_s.push_back(s.t_s);
+    trajectory->frames.push_back(s.agents);
   }
-  while (!s->done()) {
-    s = &world.step(controller(world));
-    if (trajectory) {
-      trajectory->t_s.push_back(s->t_s);
-      trajectory->frames.push_back(s->agents);
-    }
+  return s;
+}
+
+const WorldState& advance_episode(World& world, const VelocityCommand& command, Trajectory* trajectory) {
+  const WorldState& s = world.step(command);
+  if (trajectory) {
+    trajectory->t_s.push_back(s.t_s);
+    trajectory->frames.push_back(s.agents);
+    if (s.done()) trajectory->summary = summarise(s);
   }
+  return s;
+}
+
+EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& controller, Trajectory* trajectory) {
+  const WorldState* s = &start_episode(world, seed, trajectory);
+  while (!s->done()) s = &advance_episode(world, controller(world), trajectory);
   const EpisodeSummary summary = summarise(*s);
   if (trajectory) trajectory->summary = summary;
   return summary;

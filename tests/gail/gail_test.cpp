@@ -17,6 +17,7 @@
 #include "socnav/collect/collector.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/rng.h"
 #include "socnav/gail/returns.h"
 #include "socnav/gail/samples.h"
 #include "socnav/learn/behavior_cloning.h"
@@ -52,7 +53,7 @@ TEST(Returns, CostsAreSoftplusOfTheScoreAboveTheExpertPlusCollisionProximityTime
   // (score - 2) / 0.5: -2, 0, 4
   const std::vector<double> progress{0.1, 0.0, -0.05};
   const std::vector<double> cost =
-      step_costs({1, 2, 4}, {2.0, 0.5}, {false, false, true}, {inf, 0.6, 2.0}, progress, c);
+      step_costs({1, 2, 4}, {2.0, 0.5, 1.0}, {false, false, true}, {inf, 0.6, 2.0}, progress, c);
   // 0.1269: more expert-like than the expert, still > 0, 0.1 m closer to the goal; the
   // expert's level, 0.4 m inside the range; a collision, out of the range, 5 cm back;
   // each with the time cost
@@ -61,8 +62,65 @@ TEST(Returns, CostsAreSoftplusOfTheScoreAboveTheExpertPlusCollisionProximityTime
   EXPECT_NEAR(cost[2], std::log(1 + std::exp(4.0)) + 100 + 0.25 + 2 * 0.05, 1e-12);
   // a score's offset and scale mean nothing once referenced
   const std::vector<double> moved =
-      step_costs({-9, -5, 3}, {-5.0, 2.0}, {false, false, true}, {inf, 0.6, 2.0}, progress, c);
+      step_costs({-9, -5, 3}, {-5.0, 2.0, 1.0}, {false, false, true}, {inf, 0.6, 2.0}, progress, c);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(moved[std::size_t(i)], cost[std::size_t(i)], 1e-12);
+}
+
+/// The share of (policy, expert) pairs where the policy scores higher, ties half: the
+/// AUC, counted pair by pair (apart from learn::roc_auc).
+double counted_auc(const std::vector<double>& policy, const std::vector<double>& expert) {
+  double above = 0;
+  for (const double p : policy) {
+    for (const double e : expert) above += p > e ? 1.0 : p == e ? 0.5 : 0.0;
+  }
+  return above / double(policy.size() * expert.size());
+}
+
+double spread_of(const std::vector<double>& v) {
+  double mean = 0, sq = 0;
+  for (const double x : v) mean += x / double(v.size());
+  for (const double x : v) sq += (x - mean) * (x - mean) / double(v.size());
+  return std::sqrt(sq);
+}
+
+TEST(Returns, WithTheGateACriticThatCannotTellExpertFromPolicyCostsAConstant) {
+  const std::size_t n = 1000, m = 100;
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<bool> no_collision(n, false);
+  const std::vector<double> far(n, inf), still(n, 0.0);
+  CostConfig c;
+  Rng rng(7);
+  const auto normals = [&](std::size_t k, double mean) {
+    std::vector<double> v(k);
+    for (double& x : v) x = mean + rng.normal();
+    return v;
+  };
+  const auto costs = [&](const std::vector<double>& policy, const std::vector<double>& expert, bool gate) {
+    ScoreReference r = score_reference(policy, expert);
+    if (gate) r.gain = critic_gain(counted_auc(policy, expert));
+    return step_costs(policy, r, no_collision, far, still, c);
+  };
+  // a blind critic: both sides' scores are the same noise. Divided by its own spread, the
+  // noise becomes a cost of unit size (softplus of a standard normal: spread about 0.4 a
+  // step, a sixth of gail_socnav's time cost) that TRPO follows as if it meant something
+  const std::vector<double> blind_policy = normals(n, 0.0), blind_expert = normals(m, 0.0);
+  const double auc = counted_auc(blind_policy, blind_expert);
+  EXPECT_NEAR(auc, 0.5, 0.05);
+  EXPECT_GT(spread_of(costs(blind_policy, blind_expert, false)), 0.3);
+  for (const double x : costs(blind_policy, blind_expert, true)) EXPECT_NEAR(x, std::log(2.0), 1e-12);
+  // a constant critic costs log 2 a step either way
+  const std::vector<double> constant(n, 5.0);
+  for (const double x : costs(constant, std::vector<double>(m, 5.0), false)) EXPECT_NEAR(x, std::log(2.0), 1e-12);
+  // a critic that tells them apart (AUC about 0.76) is left as it is
+  const std::vector<double> seeing = normals(n, 1.0), expert = normals(m, 0.0);
+  EXPECT_GT(counted_auc(seeing, expert), 0.7);
+  EXPECT_EQ(costs(seeing, expert, true), costs(seeing, expert, false));
+  // the ramp between
+  EXPECT_EQ(critic_gain(0.53), 0.0);
+  EXPECT_NEAR(critic_gain(0.575), 0.5, 1e-12);
+  EXPECT_NEAR(critic_gain(0.425), 0.5, 1e-12);
+  EXPECT_EQ(critic_gain(0.9), 1.0);
+  EXPECT_EQ(critic_gain(std::nan("")), 0.0);
 }
 
 TEST(Returns, AdvantagesAreHandComputedGae) {

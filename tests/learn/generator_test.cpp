@@ -75,6 +75,28 @@ TEST(Generator, FastInferencePathMatchesTrainingPath) {
   EXPECT_TRUE(torch::allclose(with_grad, inference, 1e-5, 1e-6)) << with_grad << inference;
 }
 
+// the batched closed loop decides for a block of episodes in one pass: a frame's action
+// may depend on the frames beside it, by rounding only (the kernels LibTorch picks change
+// with the batch size), which is why the engine keeps each block's composition fixed
+TEST(Generator, AFramesActionDependsOnTheFramesBesideItByRoundingOnly) {
+  at::set_num_threads(1);
+  torch::manual_seed(3);
+  Generator g(GeneratorConfig{});
+  g->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor depth = torch::rand({16, 1, 50, 80}) * 3.5, desired = torch::rand({16, 2});
+  std::vector<torch::Tensor> alone;
+  for (std::int64_t i = 0; i < 16; ++i) {
+    alone.push_back(g->forward(depth.slice(0, i, i + 1), desired.slice(0, i, i + 1)).action_mean);
+  }
+  const torch::Tensor each = torch::cat(alone);
+  for (const std::int64_t n : {2, 3, 8, 15, 16}) {
+    const torch::Tensor part = g->forward(depth.slice(0, 0, n), desired.slice(0, 0, n)).action_mean;
+    EXPECT_TRUE(torch::allclose(part, each.slice(0, 0, n), 0.0, 1e-6))
+        << n << " frames: max difference " << (part - each.slice(0, 0, n)).abs().max().item<float>();
+  }
+}
+
 TEST(Generator, RejectsBadConfig) {
   GeneratorConfig c;
   c.hidden = 0;

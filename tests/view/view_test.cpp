@@ -114,8 +114,18 @@ TEST_F(View, TheServedFrameIsTheDepthTheRolloutSawBitForBit) {
   options.record_actions = true;
   const std::vector<sim::WorldSpec> worlds{sim::load_world_spec(kPaths, "passing"),
                                            sim::load_world_spec(kPaths, "pillar_corridor")};
-  const std::vector<rollout::EpisodeResult> results =
-      rollout::run_rollouts(worlds, sensors, *policy, {{0, 1003}, {0, 1007}, {1, 7001}, {1, 7004}}, options);
+  // the evaluation's own requests, in its order: a batched episode's decisions depend (by
+  // rounding) on the episodes of its block, so the same list gives the same episodes
+  std::vector<rollout::EpisodeRequest> requests;
+  for (std::size_t w = 0; w < worlds.size(); ++w) {
+    for (const std::uint64_t seed : worlds[w].scenario.test_seeds) requests.push_back({w, seed});
+  }
+  std::vector<rollout::EpisodeResult> results;
+  for (rollout::EpisodeResult& r : rollout::run_rollouts(worlds, sensors, *policy, requests, options)) {
+    const std::uint64_t seed = r.request.seed;
+    if (seed == 1003 || seed == 1007 || seed == 7001 || seed == 7004) results.push_back(std::move(r));
+  }
+  ASSERT_EQ(results.size(), 4u);
   for (const rollout::EpisodeResult& r : results) {
     const std::string id = "test/untrained/" + worlds[r.request.world].scenario.name + "/" +
                            std::to_string(r.request.seed);

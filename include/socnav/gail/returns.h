@@ -45,6 +45,11 @@ struct CostConfig {
   double progress = 0.0;
   double gamma = 0.995;
   double lambda = 0.97;
+  /// `critic_gate: auc`: the critic's deviation from the expert mean is weighed by how
+  /// well it tells the iteration's policy pairs from held-out expert pairs (critic_gain of
+  /// its AUC), so that a critic that cannot tell them apart costs a constant log 2 instead
+  /// of its noise divided by the noise's own spread. Off (the frozen recipes): weight 1.
+  bool critic_gate = false;
 };
 
 /// Where the critic's scores stand: the mean score of held-out expert pairs, and the
@@ -52,12 +57,21 @@ struct CostConfig {
 struct ScoreReference {
   double expert_mean = 0.0;
   double scale = 1.0;
+  /// The weight of the standardised deviation (CostConfig::critic_gate; 1 without it).
+  double gain = 1.0;
 };
+
+/// How much of the critic's word to take from its AUC (policy pairs against held-out
+/// expert pairs): 0 while |AUC - 0.5| <= 0.05, rising linearly to 1 at |AUC - 0.5| = 0.10
+/// and beyond. Over about 1,000 policy and 100 expert pairs a blind critic's AUC lies
+/// within 0.5 +- 0.03 (its standard error), and the critics of the recipes that learn
+/// reach 0.6-0.7 within their first iterations. 0 for a NaN AUC.
+double critic_gain(double auc);
 
 /// The reference of an iteration's scores; a spread at rounding level counts as 1.
 ScoreReference score_reference(const std::vector<double>& policy_scores, const std::vector<double>& expert_scores);
 
-/// Per-step costs: critic_weight * softplus((score - expert_mean) / scale), plus `collision` on each step
+/// Per-step costs: critic_weight * softplus(gain * (score - expert_mean) / scale), plus `collision` on each step
 /// with a collision, plus proximity_weight * max(0, proximity_range_m - min_dist_m), plus
 /// `time`, minus progress * progress_m.
 std::vector<double> step_costs(const std::vector<double>& critic_scores, const ScoreReference& reference,

@@ -2,10 +2,13 @@
 /// @file
 /// The closed loop: the robot's camera renders a frame, the policy turns it and the
 /// desired force into a command, the world steps. Episodes run on worker threads, each
-/// with its own worlds, observation builder and policy copy (learned policies infer on
-/// one LibTorch thread per worker); every episode's result depends only on its scenario
-/// and seed, never on the thread count or on the MPI ranks sharing the requests. Each
-/// step keeps what GAIL needs, so sampling and evaluation share this one engine.
+/// advancing a block of episodes in lockstep with its own worlds, observation builders and
+/// policy copy, deciding for the whole block in one forward pass (learned policies infer on
+/// one LibTorch thread per worker). An episode's result depends on its scenario and seed
+/// and, by rounding only, on the episodes batched beside it (the chunk of requests it falls
+/// in: RolloutOptions::block_episodes); never on the thread count or on the MPI ranks
+/// sharing the requests. Each step keeps what GAIL needs, so sampling and evaluation share
+/// this one engine.
 
 #include <cstdint>
 #include <functional>
@@ -49,6 +52,14 @@ struct EpisodeResult {
 
 struct RolloutOptions {
   int threads = 1;
+  /// Episodes each worker advances in lockstep, rendering their frames and deciding for
+  /// all of them in one forward pass (1: one episode at a time). The requests are cut into
+  /// chunks of `chunk_blocks` x `block_episodes` consecutive ones; a worker runs a chunk as
+  /// one block whose ending episodes leave their slot to the chunk's next. The chunks do
+  /// not depend on the thread or rank count, so neither do the results. The default is
+  /// measured (docs/benchmarks.md, rollout_bench).
+  int block_episodes = 8;
+  int chunk_blocks = 2;
   /// Keep every step's observation and decision (GAIL; the evaluation needs only trajectories).
   bool keep_steps = false;
   /// Record every step's action and the expert's label in the same state into the

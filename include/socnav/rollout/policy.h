@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "socnav/sensors/observation.h"
 #include "socnav/sim/world.h"
@@ -48,6 +49,21 @@ class Policy {
   virtual int input_width() const { return 0; }
   virtual int input_height() const { return 0; }
   virtual Decision act(const sensors::Observation& observation, const sim::World& world) = 0;
+
+  /// The batched closed loop: the engine advances a block of episodes in lockstep, each
+  /// in a slot of its own. `begin_slot` starts slot `slot`'s episode (as begin_episode
+  /// does the single one); `act_batch` decides for the episodes of `slots` at once,
+  /// observations[i] and worlds[i] being slot slots[i]'s, into `out` (resized to fit).
+  /// Learned policies decide in one forward pass. The defaults call begin_episode and act
+  /// one by one, which is right for policies that keep nothing between an episode's steps
+  /// (the expert, straight).
+  virtual void begin_slot(std::size_t slot, std::uint64_t episode_seed);
+  /// True when act_batch decides a block at once; the engine advances other policies'
+  /// episodes one at a time (a block would only spread their worlds over more memory).
+  virtual bool batches() const { return false; }
+  virtual void act_batch(const std::vector<std::size_t>& slots,
+                         const std::vector<const sensors::Observation*>& observations,
+                         const std::vector<const sim::World*>& worlds, std::vector<Decision>& out);
 };
 
 /// What the robot executes of `action`: the action itself within the unit disc (the

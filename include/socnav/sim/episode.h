@@ -60,6 +60,13 @@ void require_valid_start(const World& world, std::uint64_t seed);
 EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& controller,
                            Trajectory* trajectory = nullptr);
 
+/// run_episode's two halves, for a driver that advances several episodes in lockstep (the
+/// batched rollout engine): `start_episode` resets, checks the start and records the first
+/// frame; `advance_episode` steps with `command`, records the frame and, once the episode
+/// has ended, its summary. `trajectory` may be null.
+const WorldState& start_episode(World& world, std::uint64_t seed, Trajectory* trajectory);
+const WorldState& advance_episode(World& world, const VelocityCommand& command, Trajectory* trajectory);
+
 EpisodeSummary summarise(const WorldState& state);
 
 }  // namespace socnav::sim
