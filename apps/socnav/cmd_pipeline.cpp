@@ -114,9 +114,10 @@ std::string referenced_text(const std::string& config_path) {
   return all;
 }
 
-/// A stage config's own top-level `seed:`, which a chain seed moves.
+/// A stage config's own top-level `seed:` (its base's, for a variant), which a chain seed moves.
 std::uint64_t config_seed(const std::string& path) {
-  return std::uint64_t(ConfigNode::load_file(path).integer("seed", 0, std::int64_t(1) << 62));
+  const ConfigNode n = ConfigNode::parse(resolve_base(read_file(path), path), path);
+  return std::uint64_t(n.integer("seed", 0, std::int64_t(1) << 62));
 }
 
 /// stages.json: per stage, the fingerprint of its inputs, whether it finished, its seconds

@@ -381,6 +381,48 @@ void collect_references(const YAML::Node& node, const std::string& file, std::ve
 
 }  // namespace
 
+namespace {
+
+/// `over` laid over `base`: maps merged key by key, anything else replaced.
+YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& entry : over) {
+    const std::string key = entry.first.Scalar();
+    out[key] = out[key] ? merged(out[key], entry.second) : YAML::Clone(entry.second);
+  }
+  return out;
+}
+
+YAML::Node resolved_node(const std::string& text, const std::string& origin, std::vector<std::string>& chain) {
+  YAML::Node node = load_yaml(text, origin);
+  require_map(node, origin);
+  if (!node["base"]) return node;
+  if (!node["base"].IsScalar()) throw Error(origin + ": base must name one config file");
+  const std::string file = relative_to_file(node["base"].Scalar(), origin);
+  const std::string normal = std::filesystem::path(file).lexically_normal().string();
+  if (std::find(chain.begin(), chain.end(), normal) != chain.end()) {
+    throw Error(origin + ": base " + node["base"].Scalar() + " leads back to itself");
+  }
+  if (!std::filesystem::is_regular_file(file)) {
+    throw Error(origin + ": base " + node["base"].Scalar() + " is no file (" + file + ")");
+  }
+  chain.push_back(normal);
+  const YAML::Node below = resolved_node(read_file(file, kMaxYamlBytes), file, chain);
+  node.remove("base");
+  return merged(below, node);
+}
+
+}  // namespace
+
+std::string resolve_base(const std::string& text, const std::string& origin) {
+  if (!load_yaml(text, origin)["base"]) return text;
+  std::vector<std::string> chain{std::filesystem::path(origin).lexically_normal().string()};
+  YAML::Emitter out;
+  out << resolved_node(text, origin, chain);
+  return std::string(out.c_str()) + "\n";
+}
+
 std::vector<std::string> referenced_files(const std::string& path) {
   // the file itself counts as seen, so that a file naming it back ends the walk
   const std::string self = std::filesystem::path(path).lexically_normal().string();

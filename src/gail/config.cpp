@@ -7,7 +7,9 @@
 
 namespace socnav::gail {
 
-GailConfig parse_gail_config(const std::string& text, const std::string& origin) {
+GailConfig parse_gail_config(const std::string& given, const std::string& origin) {
+  // a variant (`base: gail_socnav.yaml` and what it changes) is the whole config it makes
+  const std::string text = resolve_base(given, origin);
   const ConfigNode n = ConfigNode::parse(text, origin);
   GailConfig c;
   c.source = text;

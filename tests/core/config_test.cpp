@@ -127,6 +127,37 @@ TEST(Config, MissingFileIsNamed) {
 }
 
 // A scenario in <dir>/scenarios names its platform as ../plat/mybot.yaml: that is
+// an ablation states only what it changes: its base with its keys laid over, maps merged
+TEST(Config, ABaseIsTheConfigItNamesWithTheOtherKeysLaidOver) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("socnav_config_base_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "variants");
+  write_file_atomically((dir / "recipe.yaml").string(),
+                        "seed: 1\ncost: {critic_weight: 1.0, time: 2.0}\nlist: [1, 2, 3]\n");
+  const std::string variant = (dir / "variants" / "no_critic.yaml").string();
+  const std::string text = "base: ../recipe.yaml\ncost: {critic_weight: 0.0}\nlist: [4]\n";
+  write_file_atomically(variant, text);
+  const ConfigNode n = ConfigNode::parse(resolve_base(text, variant), variant);
+  EXPECT_EQ(n.integer("seed", 0, 10), 1) << "from the base";
+  EXPECT_EQ(n.child("cost").number("critic_weight", 0, 10), 0.0) << "the variant's own";
+  EXPECT_EQ(n.child("cost").number("time", 0, 10), 2.0) << "the map merged key by key";
+  EXPECT_EQ(n.integers("list", 0, 10), std::vector<std::int64_t>{4}) << "a list replaced whole";
+  EXPECT_FALSE(n.has("base"));
+  // and the fingerprint of a pipeline stage follows the base: editing it reruns the variant
+  EXPECT_EQ(referenced_files(variant), std::vector<std::string>{(dir / "recipe.yaml").string()});
+  // a text without base comes back as it is; a missing base and a loop are one line each
+  EXPECT_EQ(resolve_base("seed: 1 # kept\n", variant), "seed: 1 # kept\n");
+  EXPECT_NE(error_of([&] { resolve_base("base: ../none.yaml\n", variant); }).find("base ../none.yaml is no file"),
+            std::string::npos);
+  write_file_atomically((dir / "a.yaml").string(), "base: b.yaml\n");
+  write_file_atomically((dir / "b.yaml").string(), "base: a.yaml\n");
+  EXPECT_NE(error_of([&] { resolve_base(read_file((dir / "a.yaml").string()), (dir / "a.yaml").string()); })
+                .find("leads back to itself"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
 // <dir>/plat/mybot.yaml wherever the command runs, and the fingerprint follows the chain.
 TEST(Config, RelativePathsAreTakenFromTheFileThatNamesThem) {
   namespace fs = std::filesystem;

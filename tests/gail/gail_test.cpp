@@ -123,6 +123,35 @@ TEST(Returns, WithTheGateACriticThatCannotTellExpertFromPolicyCostsAConstant) {
   EXPECT_EQ(critic_gain(std::nan("")), 0.0);
 }
 
+// each ablation is its frozen recipe with one cost changed, nothing else
+TEST(Ablations, EachIsItsRecipeWithOnlyTheNamedCostsChanged) {
+  const std::string train = std::string(SOCNAV_CONFIGS_DIR) + "/train/";
+  struct Case {
+    const char* file;
+    const char* base;
+    double critic_weight, proximity_weight;
+  };
+  for (const Case& k : {Case{"ablations/gail_socnav_no_critic.yaml", "gail_socnav.yaml", 0.0, 2.0},
+                        Case{"ablations/gail_socnav_no_proximity.yaml", "gail_socnav.yaml", 1.0, 0.0},
+                        Case{"ablations/gail_socnav_no_critic_no_proximity.yaml", "gail_socnav.yaml", 0.0, 0.0},
+                        Case{"ablations/gail_paper_no_critic.yaml", "gail_paper.yaml", 0.0, 0.0}}) {
+    const GailConfig a = load_gail_config(train + k.file), b = load_gail_config(train + k.base);
+    EXPECT_EQ(a.cost.critic_weight, k.critic_weight) << k.file;
+    EXPECT_EQ(a.cost.proximity_weight, k.proximity_weight) << k.file;
+    // the rest as the base: its text less the two keys parses to the same config
+    GailConfig same = a;
+    same.cost.critic_weight = b.cost.critic_weight;
+    same.cost.proximity_weight = b.cost.proximity_weight;
+    EXPECT_EQ(same.seed, b.seed) << k.file;
+    EXPECT_EQ(same.iterations, b.iterations) << k.file;
+    EXPECT_EQ(same.cost.time, b.cost.time) << k.file;
+    EXPECT_EQ(same.cost.collision, b.cost.collision) << k.file;
+    EXPECT_EQ(same.anchor_weight, b.anchor_weight) << k.file;
+    EXPECT_EQ(same.critic.learning_rate, b.critic.learning_rate) << k.file;
+    EXPECT_EQ(same.draws * same.episodes_per_draw, b.draws * b.episodes_per_draw) << k.file;
+  }
+}
+
 TEST(Returns, AdvantagesAreHandComputedGae) {
   // one episode of three steps, then one of two; gamma 0.9, lambda 0.5
   const std::vector<double> r{1, 0, 2, -1, 3}, v{0.5, 0.2, 0.1, 1.0, 0.0};

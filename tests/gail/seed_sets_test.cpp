@@ -68,8 +68,15 @@ Episodes collection() {
 /// iteration's sampled ones.
 std::pair<Episodes, Episodes> gail_sampling_and_held_out() {
   Episodes sampled, held_out;
-  for (const std::string& file : files_in(std::string(SOCNAV_CONFIGS_DIR) + "/train")) {
-    if (fs::path(file).filename().string().rfind("gail_", 0) != 0) continue;
+  // the recipes and their ablations (train/ablations)
+  std::vector<std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(std::string(SOCNAV_CONFIGS_DIR) + "/train")) {
+    if (entry.is_regular_file() && entry.path().filename().string().rfind("gail_", 0) == 0) {
+      files.push_back(entry.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& file : files) {
     gail::GailConfig c = gail::load_gail_config(file);
     const std::vector<sim::WorldSpec> worlds = worlds_of(c.scenarios.empty() ? kPaths.scenario_names() : c.scenarios);
     const std::uint64_t base = c.seed;

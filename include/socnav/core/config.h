@@ -90,6 +90,15 @@ bool is_file_reference(const std::string& name_or_path);
 /// fingerprint of a config must cover them: a changed scenario file changes the result.
 std::vector<std::string> referenced_files(const std::string& path);
 
+/// YAML text with its top-level `base: FILE` resolved, for a variant of a recipe that
+/// states only what it changes: FILE's settings (its own base resolved first) with this
+/// text's other keys laid over them, maps merged key by key, every other value (numbers,
+/// texts, lists) replaced. FILE is taken relative to `origin`'s folder. The result is the
+/// whole config as YAML, what a run then records; text without `base` comes back as it
+/// is. Throws socnav::Error naming `origin` for a base that does not load, is not a map,
+/// or leads back to itself.
+std::string resolve_base(const std::string& text, const std::string& origin);
+
 /// Where two YAML documents hold different data: comments, key order and number
 /// formatting (1 vs 1.0) do not count. `key` is the dotted path ("" for the whole
 /// document), `first`/`second` the values there ("(absent)" when missing).

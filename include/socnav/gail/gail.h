@@ -109,11 +109,13 @@ struct GailConfig {
   double score_travel_time_slack = 0.03;
   int checkpoint_every = 10;
 
-  /// The YAML text the config came from.
+  /// The YAML text the config came from (a variant's: the whole config its `base` makes).
   std::string source;
 };
 
-/// Reads configs/train/gail_*.yaml; errors name the file and key.
+/// Reads configs/train/gail_*.yaml; errors name the file and key. A config with `base:
+/// FILE` is FILE with its other keys laid over it (core/config.h, resolve_base): how the
+/// ablations state only what they change.
 GailConfig load_gail_config(const std::string& path);
 GailConfig parse_gail_config(const std::string& text, const std::string& origin);
 
