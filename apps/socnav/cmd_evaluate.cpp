@@ -210,6 +210,7 @@ void evaluate_into(const std::string& folder, const EvaluationSetup& setup,
   for (std::size_t p = 0; p < policies.size(); ++p) {
     rollout::RolloutOptions ro;
     ro.threads = o.threads;
+    ro.block_episodes = o.block_episodes;
     ro.record_actions = true;
     ro.should_stop = [&] { return interrupt.requested(); };
     // the episodes are shared among the ranks; rank 0 receives them all and writes
@@ -359,6 +360,11 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
                   "recipes were chosen; final: the untouched final set alone (docs/evaluation.md, \"Seed sets\")")
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads, 1 to 256")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--block-episodes", o->block_episodes,
+                  "episodes each worker advances in lockstep, decided in one forward pass, 1 to 256 (1: one at a "
+                  "time; the episodes' numbers depend on it by rounding)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--sim-config", o->sim_config, "pedestrian model preset or YAML file")->capture_default_str();

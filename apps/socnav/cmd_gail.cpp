@@ -42,7 +42,9 @@ void write_curves(const std::string& path, const std::vector<IterationMetrics>& 
                         "iteration",
                         "ROC AUC",
                         false,
-                        {series("policy vs held-out expert pairs", 0.1, 0.45, 0.8, h, &M::critic_auc)}};
+                        {series("policy vs held-out expert pairs", 0.1, 0.45, 0.8, h, &M::critic_auc),
+                         series("the same, before its steps (pairs it never trained on)", 0.9, 0.4, 0.1, h,
+                                &M::critic_auc_unseen)}};
   eval::PlotPanel sees{"what the critic sees (probe)",
                        "iteration",
                        "mean score change",

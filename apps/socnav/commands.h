@@ -84,6 +84,7 @@ struct EvaluateRequest {
   /// name (rollout/seed_sets.h): its first `seeds` (default 50) alone, in out.
   std::string seed_set = "test";
   int seeds = -1, threads = 2;  ///< seeds -1: 0 for test, 50 for a final set
+  int block_episodes = 8;        ///< rollout::RolloutOptions::block_episodes
   bool force = false, stochastic = false;
 };
 void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& request);

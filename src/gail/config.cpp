@@ -27,6 +27,7 @@ GailConfig parse_gail_config(const std::string& given, const std::string& origin
   const ConfigNode s = n.child("sampling");
   c.draws = int(s.integer("draws", 1, 100000));
   c.episodes_per_draw = int(s.integer("episodes_per_draw", 1, 100000));
+  c.block_episodes = int(s.integer("block_episodes", 1, 256, c.block_episodes));
   c.horizon_s = s.number("horizon_s", 0.0, 1e6, c.horizon_s);
   s.reject_unknown_keys();
   if (n.has("policy")) {

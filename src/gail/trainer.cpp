@@ -85,7 +85,8 @@ const std::vector<std::pair<const char*, double M::*>>& real_columns() {
       {"depth_sensitivity", &M::depth_sensitivity},
       {"action_sensitivity", &M::action_sensitivity},
       {"anchor_weight", &M::anchor_weight},
-      {"features_s", &M::features_s}};
+      {"features_s", &M::features_s},
+      {"critic_auc_unseen", &M::critic_auc_unseen}};
   return c;
 }
 
@@ -450,6 +451,7 @@ class Run {
     const auto driver = rollout::make_generator_policy(policy_, "gail", false);
     rollout::RolloutOptions ro;
     ro.threads = config_.threads;
+    ro.block_episodes = config_.block_episodes;
     ro.ranks = ranks_;
     EpisodeCounts all;
     std::vector<EpisodeCounts> per_world(worlds_.size());
@@ -560,6 +562,8 @@ class Run {
   /// critic's numbers in `m`).
   std::vector<double> judge(const IterationSamples& samples, int iteration, IterationMetrics& m) {
     const auto t = Clock::now();
+    // before its steps the critic has seen none of this iteration's policy pairs
+    m.critic_auc_unseen = learn::roc_auc(critic_.score(samples.critic_pairs), critic_.score(critic_held_out_));
     m.wasserstein = train_critic(samples.critic_pairs, samples.steps.world, iteration);
     const std::vector<double> scores = to_vector(critic_.score(samples.critic_pairs));
     const torch::Tensor expert_scores = critic_.score(critic_held_out_);
@@ -618,6 +622,7 @@ class Run {
     const auto sampler = rollout::make_generator_policy(policy_, "gail", true);
     rollout::RolloutOptions ro;
     ro.threads = config_.threads;
+    ro.block_episodes = config_.block_episodes;
     ro.keep_steps = true;
     ro.should_stop = should_stop;
     ro.ranks = ranks_;
@@ -1011,6 +1016,7 @@ IterationMetrics bc_start_row(Run& run) {
   start.wasserstein = start.critic_score = start.mean_cost = start.kl = start.entropy = start.surrogate_gain = kNaN;
   start.success_rate = start.collision_rate = start.timeout_rate = start.mean_min_dist_m = kNaN;
   start.critic_auc = start.depth_sensitivity = start.action_sensitivity = start.anchor_weight = kNaN;
+  start.critic_auc_unseen = kNaN;
   run.evaluate(start);
   return start;
 }

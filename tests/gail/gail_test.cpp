@@ -374,6 +374,17 @@ TEST_P(Recipe, ClosesMostOfTheGapBetweenAWeakBcStartAndTheExpert) {
   const double gail = progress(*rollout::make_policy(out + "/last.pt"));
   EXPECT_GT(expert - bc, 0.5) << "the BC start is meant to be weak: bc " << bc << ", expert " << expert;
   EXPECT_GT(gail - bc, 0.6 * (expert - bc)) << "bc " << bc << ", gail " << gail << ", expert " << expert;
+  // the critic's AUC on policy pairs it has not trained on: none at the BC start, a
+  // fraction after, and above chance for both critics here (0.86 and 0.72 when written:
+  // this weak start is easy to tell from the expert)
+  EXPECT_TRUE(std::isnan(s.history.front().critic_auc_unseen));
+  double unseen = 0;
+  for (std::size_t i = 1; i < s.history.size(); ++i) {
+    EXPECT_GE(s.history[i].critic_auc_unseen, 0.0);
+    EXPECT_LE(s.history[i].critic_auc_unseen, 1.0);
+    unseen += s.history[i].critic_auc_unseen / double(s.history.size() - 1);
+  }
+  EXPECT_GT(unseen, 0.55) << "the mean AUC on unseen policy pairs";
   // every iteration's step stayed within the trust region (iteration 0 is the BC start)
   ASSERT_EQ(s.history.front().iteration, 0);
   for (std::size_t i = 1; i < s.history.size(); ++i) EXPECT_LE(s.history[i].kl, 0.05 + 1e-9) << "iteration " << i;

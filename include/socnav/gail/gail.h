@@ -47,6 +47,9 @@ struct GailConfig {
   /// replacement), `episodes_per_draw` episodes from each.
   int draws = 6;
   int episodes_per_draw = 3;
+  /// Episodes advanced in lockstep and decided in one forward pass, when sampling and in
+  /// the held-out evaluation (rollout::RolloutOptions::block_episodes).
+  int block_episodes = 8;
   /// Fixed horizon, seconds; 0: each scenario's own time limit.
   double horizon_s = 0.0;
 
@@ -156,6 +159,10 @@ struct IterationMetrics {
   /// the action drops from full to half speed (signed: above 0 it calls the slower action
   /// more policy-like, a cost on dawdling). The probe is described in docs/gail.md.
   double critic_auc = 0.0, depth_sensitivity = 0.0, action_sensitivity = 0.0;
+  /// The same AUC before the critic's steps of this iteration: of policy pairs it has never
+  /// trained on (this iteration's samples are new to it), against held-out expert pairs.
+  /// Above 0.5 it generalises what tells the two apart rather than fitting its batch.
+  double critic_auc_unseen = 0.0;
   /// The anchor's weight in this iteration's TRPO objective.
   double anchor_weight = 0.0;
   double features_s = 0.0;  ///< seconds, of total_s: the trunk's pass over the samples
