@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -40,8 +41,8 @@ struct PolicySpec {
 };
 
 /// The text each path holds where the others differ: the paths less their common prefix
-/// and suffix (whole path components' characters), or 1, 2, ... where that leaves a label
-/// that cannot stand in a policy name.
+/// and suffix, each cut back to a letter or digit's edge (seed_1 and seed_10 give 1 and 10),
+/// or 1, 2, ... where that leaves a label that cannot stand in a policy name.
 std::vector<std::string> differing_parts(const std::vector<std::string>& paths) {
   std::size_t prefix = paths.front().size(), suffix = paths.front().size();
   for (const std::string& p : paths) {
@@ -54,6 +55,10 @@ std::vector<std::string> differing_parts(const std::vector<std::string>& paths) 
     }
     suffix = same;
   }
+  const std::string& first = paths.front();
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; };
+  while (prefix > 0 && word(first[prefix - 1])) --prefix;
+  while (suffix > 0 && word(first[first.size() - suffix])) --suffix;
   static const std::regex label("[A-Za-z0-9][A-Za-z0-9_.-]{0,31}");
   std::vector<std::string> labels;
   for (const std::string& p : paths) {

@@ -416,7 +416,9 @@ YAML::Node resolved_node(const std::string& text, const std::string& origin, std
 }  // namespace
 
 std::string resolve_base(const std::string& text, const std::string& origin) {
-  if (!load_yaml(text, origin)["base"]) return text;
+  const YAML::Node top = load_yaml(text, origin);
+  // anything but a map is for the parser after this to refuse
+  if (!top.IsMap() || !top["base"]) return text;
   std::vector<std::string> chain{std::filesystem::path(origin).lexically_normal().string()};
   YAML::Emitter out;
   out << resolved_node(text, origin, chain);

@@ -86,17 +86,18 @@ TEST(EvaluateCli, WritesTheReportAndIsByteIdenticalForOneAndTwoThreads) {
 
 TEST(EvaluateCli, APatternIsAMethodOverTrainingSeedsAndTheFinalSetIsItsOwn) {
   const fs::path dir = scratch("methods");
+  // seed_1 and seed_10: the labels are whole numbers, not what follows a shared "1"
   fs::create_directories(dir / "seed_1");
-  fs::create_directories(dir / "seed_2");
-  const std::string a = tiny_checkpoint(dir / "seed_1"), b = tiny_checkpoint(dir / "seed_2");
+  fs::create_directories(dir / "seed_10");
+  const std::string a = tiny_checkpoint(dir / "seed_1"), b = tiny_checkpoint(dir / "seed_10");
   const std::string out = (dir / "final").string();
   const CommandRun run = socnav("evaluate --policy 'bc=" + (dir / "seed_*" / "bc" / "best.pt").string() +
                                 "' --policy expert --scenario passing --seed-set final --seeds 4 --out " + out);
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json summary = nlohmann::json::parse(socnav::read_file(out + "/summary.json"));
   EXPECT_EQ(summary["seed_set"], "final");
-  EXPECT_EQ(summary["methods"][0]["members"], nlohmann::json({"bc.1", "bc.2"}));
-  EXPECT_EQ(summary["sources"]["bc.2"], b);
+  EXPECT_EQ(summary["methods"][0]["members"], nlohmann::json({"bc.1", "bc.10"}));
+  EXPECT_EQ(summary["sources"]["bc.10"], b);
   EXPECT_EQ(summary["results"]["passing"]["bc"]["training_seeds"]["n"], 2);
   EXPECT_EQ(summary["results"]["passing"]["expert"]["paired"]["unit"], "training seed");
   // 2 checkpoints and the expert, 4 final seeds each, none of them a test seed, no random/
