@@ -135,7 +135,7 @@ std::vector<std::string> table_rows(const nlohmann::json& s) {
 std::string evaluation_table(const ReportEvaluation& e, const std::string& viewer_url) {
   return from_summary(e.summary_json_path, [&](const nlohmann::json& s) {
     std::ostringstream h;
-    h << "<h3>" << escaped(e.title) << "</h3>\n<table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
+    h << "<h3>" << escaped(e.title) << "</h3>\n<div class=\"wide\"><table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
       << "<th>episodes</th><th>success</th><th>collision</th><th>obstacle</th><th>timeout</th><th>min-dist (m)</th>"
       << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th><th>expert gap</th>"
       << "<th>&Delta; min-dist (m) [95%]</th><th>&Delta; travel time (s) [95%]</th><th>&Delta; success [95%]</th>"
@@ -178,7 +178,7 @@ std::string evaluation_table(const ReportEvaluation& e, const std::string& viewe
         first = false;
       }
     }
-    h << "</tbody></table>\n<p class=\"note\">Ratios: the policy's mean over the mean of <b>"
+    h << "</tbody></table></div>\n<p class=\"note\">Ratios: the policy's mean over the mean of <b>"
       << escaped(s.value("reference_policy", "")) << "</b> on the same scenario (the paper's Fig. 7). &Delta;: the "
       << "mean paired difference from it (this minus it, episodes of the same seed; over training seeds for a "
       << "method) with its 95% t-interval: <i>more</i> or <i>less</i> where the interval excludes 0, <i>tie</i> "
@@ -197,6 +197,7 @@ td, th { padding: .25em .7em; text-align: right; border-bottom: 1px solid #eee; 
 td:first-child, th:first-child, td:nth-child(2), th:nth-child(2) { text-align: left; }
 tr.first td { border-top: 1px solid #bbb; }
 table.facts td { text-align: left; }
+.wide { overflow-x: auto; } table.results td { white-space: nowrap; }
 figure { margin: 1em 0; } figure img { display: block; max-width: 100%; border: 1px solid #ddd; }
 .panels { position: relative; display: inline-block; max-width: 100%; }
 .panels a.panel { position: absolute; } .panels a.panel:hover { outline: 3px solid #36c; outline-offset: -3px; }
