@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -479,10 +480,19 @@ std::pair<eval::ReportFigure, std::vector<std::string>> held_out_figure(const st
     double best_score = -1e300;
     for (std::size_t row = 1; row < table.size(); ++row) {
       if (table[row][d].empty() || table[row][t].empty() || table[row][score].empty()) continue;
-      const double x = std::stod(table[row][it]);
-      ds.x.push_back(x), ts.x.push_back(x);
-      ds.mean.push_back(std::stod(table[row][d])), ts.mean.push_back(std::stod(table[row][t]));
-      if (std::stod(table[row][score]) > best_score) best_score = std::stod(table[row][score]), best = ds.x.size() - 1;
+      const auto number = [&](std::size_t c) {
+        const std::string& f = table[row][c];
+        char* end = nullptr;
+        const double v = std::strtod(f.c_str(), &end);
+        if (end == f.c_str() || *end != '\0') {
+          throw Error(csv + ": line " + std::to_string(row + 1) + ": " + table.front()[c] + " '" + f +
+                      "' is not a number");
+        }
+        return v;
+      };
+      ds.x.push_back(number(it)), ts.x.push_back(number(it));
+      ds.mean.push_back(number(d)), ts.mean.push_back(number(t));
+      if (number(score) > best_score) best_score = number(score), best = ds.x.size() - 1;
       last = ds.x.size() - 1;
     }
     if (ds.x.empty()) continue;
