@@ -74,12 +74,12 @@ class Worker {
     }
     while (!live.empty() && !stop()) {
       decide(live);
-      std::vector<std::size_t> still;
+      still_.clear();
       for (std::size_t i = 0; i < live.size(); ++i) {
         Slot& slot = slots_[live[i]];
         const sim::WorldState& after = sim::advance_episode(*slot.world, decisions_[i].command, &slot.result.trajectory);
         if (!after.done()) {
-          still.push_back(live[i]);
+          still_.push_back(live[i]);
           continue;
         }
         if (stop()) break;
@@ -89,10 +89,10 @@ class Worker {
         finished(slot.index, std::move(slot.result));
         if (next < chunk.size()) {
           start(live[i], chunk[next++]);
-          still.push_back(live[i]);
+          still_.push_back(live[i]);
         }
       }
-      live = std::move(still);
+      live.swap(still_);
     }
   }
 
@@ -166,6 +166,8 @@ class Worker {
   std::unique_ptr<Policy> policy_;
   const bool sees_;
   std::vector<Slot> slots_;
+  /// The slots that go on after a step (kept between steps, as the buffers below).
+  std::vector<std::size_t> still_;
   std::vector<const sensors::Observation*> observations_;
   std::vector<const sim::World*> worlds_;
   std::vector<Decision> decisions_;

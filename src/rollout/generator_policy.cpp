@@ -48,7 +48,8 @@ class GeneratorPolicy : public Policy {
     const torch::Tensor desired =
         torch::from_blob(const_cast<float*>(observation.desired_force.data()), {1, 2}, torch::kFloat32);
     const torch::Tensor mean = model_->forward(depth, desired).action_mean.contiguous();
-    return decide(mean.data_ptr<float>(), rng_, world);
+    const torch::Tensor log_std = model_->log_std().contiguous();
+    return decide(mean.data_ptr<float>(), log_std.data_ptr<float>(), rng_, world);
   }
 
   bool batches() const override { return true; }
@@ -74,17 +75,19 @@ class GeneratorPolicy : public Policy {
     const torch::Tensor depth = torch::from_blob(depth_.data(), {n, 1, input_height(), input_width()}, torch::kFloat32);
     const torch::Tensor desired = torch::from_blob(desired_.data(), {n, 2}, torch::kFloat32);
     const torch::Tensor mean = model_->forward(depth, desired).action_mean.contiguous();
+    const torch::Tensor log_std = model_->log_std().contiguous();
     const float* m = mean.data_ptr<float>();
-    for (std::int64_t i = 0; i < n; ++i) out[i] = decide(m + 2 * i, slot_rngs_.at(slots[i]), *worlds[i]);
+    for (std::int64_t i = 0; i < n; ++i) {
+      out[i] = decide(m + 2 * i, log_std.data_ptr<float>(), slot_rngs_.at(slots[i]), *worlds[i]);
+    }
   }
 
  private:
-  /// The decision of one frame from the Gaussian's mean `m`: the mean, or a draw of `rng`.
-  Decision decide(const float* m, Rng& rng, const sim::World& world) const {
+  /// The decision of one frame from the Gaussian's mean `m` and log standard deviation
+  /// `ls`: the mean, or a draw of `rng`.
+  Decision decide(const float* m, const float* ls, Rng& rng, const sim::World& world) const {
     Decision d{{m[0], m[1]}, 0.0f, {}};
     if (stochastic_) {
-      const torch::Tensor log_std = model_->log_std().contiguous();
-      const float* ls = log_std.data_ptr<float>();
       double log_prob = 0.0;
       for (int i = 0; i < 2; ++i) {
         const double z = rng.normal();
