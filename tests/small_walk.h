@@ -1,7 +1,7 @@
 #pragma once
-// A small imitation task that the GAIL tests share: walk to a goal 4 m ahead on an open
-// floor, seen in 16 x 10 depth frames; the expert's data set and a behavior-cloning start
-// trained so briefly that it barely moves.
+// Small imitation tasks that the GAIL tests share, seen in 16 x 10 depth frames: walk to a
+// goal 4 m ahead on an open floor, or 5 m past a person standing beside the straight line;
+// the expert's data set and a behavior-cloning start trained so briefly that it barely moves.
 
 #include <filesystem>
 #include <fstream>
@@ -14,7 +14,7 @@
 namespace socnav::testing {
 
 /// Writes the task's configs into `root` (emptied first): sim/ and platforms/ as shipped,
-/// sensors/small.yaml (16 x 10) and scenarios/walk.yaml.
+/// sensors/small.yaml (16 x 10), scenarios/walk.yaml and scenarios/detour.yaml.
 inline void write_small_walk(const std::filesystem::path& root) {
   namespace fs = std::filesystem;
   fs::remove_all(root);
@@ -41,27 +41,58 @@ robot:
   goal: {x: 2.0, y: 0.0}
 test_seeds: [11, 12, 13]
 )yaml";
+  // the person's goal is where it stands, at the slowest speed a scenario allows: it stays
+  // put but for a nudge; the straight line passes it at 0.8 m (contact is at 0.55 m)
+  std::ofstream(root / "scenarios" / "detour.yaml") << R"yaml(name: detour
+label: "(d)"
+description: "walk to a goal 5 m ahead past a person standing 0.8 m beside the straight line"
+timeout_s: 9
+layout:
+  walls:
+    - [-9, -4, 9, -4]
+    - [-9, 4, 9, 4]
+robot:
+  platform: sim_agent
+  start: {x: [-2.6, -2.4], y: [-0.1, 0.1], heading_deg: [-10, 10]}
+  goal: {x: 2.5, y: 0.0}
+pedestrians:
+  - start: {x: 0.0, y: 0.8, heading_deg: 180}
+    goal: {x: 0.0, y: 0.8}
+    speed_mps: 0.05
+test_seeds: [21, 22, 23]
+)yaml";
 }
 
-/// Collects the expert's 600 pairs into `data` and trains the weak BC start into `bc_dir`
-/// (1 epoch at learning rate 1e-6), with the configs of `root`.
-inline void make_small_walk_start(const std::filesystem::path& root, const std::string& data,
-                                  const std::string& bc_dir) {
+/// Trains a behavior-cloning start at the small tasks' size into `bc_dir` from `data`, with
+/// bc_quick's recipe but `epochs` at `learning_rate`.
+inline void train_small_bc(const std::string& data, const std::string& bc_dir, int epochs, double learning_rate) {
+  learn::BcConfig b = learn::parse_bc_config(read_file(std::string(SOCNAV_CONFIGS_DIR) + "/train/bc_quick.yaml"),
+                                             "bc_quick.yaml");
+  b.epochs = epochs;
+  b.learning_rate = learning_rate;
+  b.model.width_px = 16;
+  b.model.height_px = 10;
+  learn::train_bc(b, data, bc_dir);
+}
+
+/// Collects the expert's 600 pairs of `scenario` into `data`, with the configs of `root`.
+inline void collect_small(const std::filesystem::path& root, const std::string& data, const std::string& scenario) {
   collect::CollectConfig c;
-  c.scenarios = {"walk"};
+  c.scenarios = {scenario};
   c.sensor_config = "small";
   c.pairs = 600;
   c.eval_pairs = 100;
   c.pedestrian_perspectives = 0;
-  c.source = "small walk test task";
+  c.source = "small " + scenario + " test task";
   collect::collect(c, sim::ConfigPaths{root.string()}, data);
-  learn::BcConfig b = learn::parse_bc_config(read_file(std::string(SOCNAV_CONFIGS_DIR) + "/train/bc_quick.yaml"),
-                                             "bc_quick.yaml");
-  b.epochs = 1;
-  b.learning_rate = 1e-6;
-  b.model.width_px = 16;
-  b.model.height_px = 10;
-  learn::train_bc(b, data, bc_dir);
+}
+
+/// Collects the walk's expert data into `data` and trains the weak BC start into `bc_dir`
+/// (1 epoch at learning rate 1e-6).
+inline void make_small_walk_start(const std::filesystem::path& root, const std::string& data,
+                                  const std::string& bc_dir) {
+  collect_small(root, data, "walk");
+  train_small_bc(data, bc_dir, 1, 1e-6);
 }
 
 /// The two GAIL recipes at the small task's scale, the YAML of their policy, cost, critic,

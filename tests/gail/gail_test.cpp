@@ -390,6 +390,102 @@ TEST_P(Recipe, ClosesMostOfTheGapBetweenAWeakBcStartAndTheExpert) {
   for (std::size_t i = 1; i < s.history.size(); ++i) EXPECT_LE(s.history[i].kl, 0.05 + 1e-9) << "iteration " << i;
 }
 
+// ---- a toy task where imitation and speed disagree ----
+
+/// The detour task (tests/small_walk.h): the expert bends around a person standing 0.8 m
+/// beside the straight line; the time and progress costs pay for the straight line, which
+/// passes the person close. The critic meets the expert's detours; the start is BC trained
+/// on the open-floor walk, which knows only the straight line.
+struct Detour {
+  fs::path root = small_world().root;
+  std::string data = (root / "detour_expert.h5").string(), bc = (root / "detour_bc" / "best.pt").string();
+  Detour() {
+    socnav::testing::collect_small(root, data, "detour");
+    socnav::testing::train_small_bc(fixture().data, (root / "detour_bc").string(), 10, 1e-3);
+  }
+  GailInputs inputs() const {
+    return {{sim::load_world_spec(small_world().paths, "detour")}, small_world().sensors(), bc, data};
+  }
+};
+
+const Detour& detour() {
+  static const Detour d;
+  return d;
+}
+
+/// How a policy walks the detour task on fixed held-out seeds.
+struct DetourWalk {
+  double reached = 0, min_dist_m = 0, expert_gap = 0;  // fraction, means over episodes
+};
+
+DetourWalk walk_detour(const rollout::Policy& policy) {
+  std::vector<rollout::EpisodeRequest> requests;
+  for (std::uint64_t s = 600; s < 616; ++s) requests.push_back({0, s});
+  rollout::RolloutOptions o;
+  o.threads = 2;
+  o.record_actions = true;
+  DetourWalk w;
+  const auto results = rollout::run_rollouts(detour().inputs().worlds, small_world().sensors(), policy, requests, o);
+  const double n = double(results.size());
+  for (const auto& r : results) {
+    const sim::Trajectory& t = r.trajectory;
+    w.reached += (t.summary.outcome == sim::EpisodeOutcome::ReachedGoal) / n;
+    w.min_dist_m += t.summary.min_dist_m / n;
+    double gap = 0;
+    for (std::size_t k = 0; k < t.actions.size(); ++k) {
+      gap += std::hypot(t.actions[k][0] - t.expert_actions[k][0], t.actions[k][1] - t.expert_actions[k][1]);
+    }
+    w.expert_gap += gap / double(t.actions.size()) / n;
+  }
+  return w;
+}
+
+std::string describe(const DetourWalk& w) {
+  return "reached " + std::to_string(w.reached) + ", min-dist " + std::to_string(w.min_dist_m) + " m, expert gap " +
+         std::to_string(w.expert_gap);
+}
+
+/// GAIL on the detour task, 30 iterations with `critic_weight`: the socnav recipe without
+/// its proximity cost (which would pay for the detour itself), with a progress reward and
+/// a collision cost above what a crash saves in time, so that a run without the critic
+/// learns to walk to the goal too.
+DetourWalk gail_on_detour(int seed, const std::string& critic_weight) {
+  std::string yaml = small_gail(30, "socnav").source;
+  yaml = replaced(yaml, "seed: 3", "seed: " + std::to_string(seed));
+  yaml = replaced(yaml, "collision: 10", "collision: 300");
+  yaml = replaced(yaml, "proximity_weight: 2.0", "proximity_weight: 0.0, progress: 10.0, critic_weight: " + critic_weight);
+  yaml = replaced(yaml, "time: 2.0", "time: 0.5");
+  const std::string out = (small_world().root / ("detour_" + std::to_string(seed) + "_" + critic_weight)).string();
+  train_gail(parse_gail_config(yaml, "detour, critic weight " + critic_weight), detour().inputs(), out, forced());
+  return walk_detour(*rollout::make_policy(out + "/last.pt"));
+}
+
+// The recipe tests above pass with any critic: the anchor and the costs teach the walk.
+// Here only the critic knows that the expert bends around the person. Same seed, same
+// start, with and without it: the runs with it keep 0.21-0.29 m more distance (seeds 3-5
+// when written; 1.08-1.22 m, beyond the expert's 0.98 m: GAIL overshoots the detour), the
+// runs without it 0.84-1.01 m, near the straight line's 0.81 m. With the critic's sign
+// flipped (in step_costs) the runs keep 0.77-0.88 m and the test fails.
+TEST(Gail, OnATaskWhereImitationAndSpeedDisagreeTheCriticMakesTheRunFollowTheExpertsDetour) {
+  const DetourWalk expert = walk_detour(*rollout::make_policy("expert"));
+  const DetourWalk straight = walk_detour(*rollout::make_policy("straight"));
+  ASSERT_EQ(expert.reached, 1.0);
+  ASSERT_GT(expert.min_dist_m - straight.min_dist_m, 0.1) << "the task has no detour to follow: expert "
+                                                           << describe(expert) << ", straight " << describe(straight);
+  double more_m = 0;
+  for (int seed : {3, 4, 5}) {
+    const DetourWalk critic = gail_on_detour(seed, "1.0"), blind = gail_on_detour(seed, "0.0");
+    const std::string both = "seed " + std::to_string(seed) + ": with the critic " + describe(critic) +
+                             "; without " + describe(blind) + "; expert " + describe(expert);
+    // both walk to the goal: the difference is the path, not whether they move
+    EXPECT_GE(critic.reached, 0.9) << both;
+    EXPECT_GE(blind.reached, 0.9) << both;
+    EXPECT_GT(critic.min_dist_m - blind.min_dist_m, 0.05) << both;
+    more_m += (critic.min_dist_m - blind.min_dist_m) / 3;
+  }
+  EXPECT_GT(more_m, 0.15) << "the mean distance the critic adds, m";
+}
+
 std::vector<double> parameters_of(const std::string& checkpoint) {
   learn::Generator g = learn::load_generator(checkpoint);
   std::vector<double> v;
