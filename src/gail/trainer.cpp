@@ -303,8 +303,15 @@ std::vector<rollout::EpisodeRequest> sampling_requests(const std::vector<sim::Wo
 Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const std::vector<int>& horizon_steps,
                        int height, int width) {
   std::int64_t n = 0;
-  for (const auto& r : results) n += std::int64_t(r.steps.size());
+  bool all_features = true;
+  for (const auto& r : results) {
+    n += std::int64_t(r.steps.size());
+    for (const auto& step : r.steps) all_features = all_features && !step.image_features.empty();
+  }
   Samples s;
+  const std::int64_t feature_size =
+      all_features && n > 0 ? std::int64_t(results.front().steps.front().image_features.size()) : 0;
+  if (feature_size > 0) s.image_features = torch::empty({n, feature_size});
   const std::int64_t pixels = std::int64_t(height) * width;
   s.pairs.image = torch::empty({n, 1, height, width});
   s.pairs.desired_force = torch::empty({n, 2});
@@ -326,6 +333,13 @@ Samples gather_samples(const std::vector<rollout::EpisodeResult>& results, const
       const rollout::Action a = rollout::executed_action(step.decision.action);
       std::memcpy(executed + 2 * i, a.data(), 2 * sizeof(float));
       std::memcpy(drawn + 2 * i, step.decision.action.data(), 2 * sizeof(float));
+      if (feature_size > 0) {
+        if (std::int64_t(step.image_features.size()) != feature_size) {
+          throw Error("internal error: sampled steps kept image features of different sizes");
+        }
+        std::memcpy(s.image_features.data_ptr<float>() + i * feature_size, step.image_features.data(),
+                    std::size_t(feature_size) * sizeof(float));
+      }
       value_inputs[2 * i] = float(double(t) / h);
       value_inputs[2 * i + 1] = float(step.goal_distance_m / 10.0);
       s.collision.push_back(step.collision);
@@ -619,7 +633,9 @@ class Run {
 
   std::optional<std::vector<rollout::EpisodeResult>> sample(int iteration, const std::function<bool()>& should_stop) {
     const std::vector<rollout::EpisodeRequest> requests = sampling_requests(worlds_, config_, iteration, held_out_);
-    const auto sampler = rollout::make_generator_policy(policy_, "gail", true);
+    // with the trunk frozen the sampler's trunk is the BC start's: its features are the
+    // ones the updates read (prepare_inputs), kept instead of computed a second time
+    const auto sampler = rollout::make_generator_policy(policy_, "gail", true, uses_features() && !config_.train_trunk);
     rollout::RolloutOptions ro;
     ro.threads = config_.threads;
     ro.block_episodes = config_.block_episodes;
@@ -632,10 +648,14 @@ class Run {
     return results;
   }
 
-  /// One pass of the BC trunk over the samples when a part reads its features.
+  /// The BC trunk's features of the samples when a part reads them: the sampler's own
+  /// where it kept them, else one pass of the trunk.
   void prepare_inputs(IterationSamples& s) const {
     torch::Tensor features;
-    if (uses_features()) features = trunk_features(bc_, s.steps.pairs.image, pool_);
+    if (uses_features()) {
+      features = s.steps.image_features.defined() ? s.steps.image_features
+                                                   : trunk_features(bc_, s.steps.pairs.image, pool_);
+    }
     s.critic_pairs = s.steps.pairs;
     if (critic_reads_features()) s.critic_pairs.image = scaled(features, scaling_groups(s.steps.world));
     s.value_image = value_reads_features() ? features : s.steps.pairs.image;

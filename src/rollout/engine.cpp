@@ -138,8 +138,11 @@ class Worker {
       const Decision& d = decisions_[i];
       if (options_.record_actions) record_action(d, *slot.world, slot.result.trajectory);
       if (options_.keep_steps) {
-        slot.result.steps.push_back({slot.seen, d});
-        slot.result.steps.back().goal_distance_m = goal_distance_m(slot.world->state());
+        StepRecord& step = slot.result.steps.emplace_back();
+        step.observation = slot.seen;
+        step.decision = d;
+        step.goal_distance_m = goal_distance_m(slot.world->state());
+        step.image_features = policy_->image_features(i);
       }
     }
   }

@@ -21,10 +21,11 @@ void single_torch_thread() {
 }
 
 /// A generator deciding one frame at a time: the Gaussian's mean, or a draw from it.
+/// With `keep_features` it keeps the trunk's features of act_batch's frames.
 class GeneratorPolicy : public Policy {
  public:
-  GeneratorPolicy(learn::Generator model, std::string name, bool stochastic)
-      : model_(std::move(model)), name_(std::move(name)), stochastic_(stochastic) {
+  GeneratorPolicy(learn::Generator model, std::string name, bool stochastic, bool keep_features = false)
+      : model_(std::move(model)), name_(std::move(name)), stochastic_(stochastic), keep_features_(keep_features) {
     model_->eval();
   }
 
@@ -32,7 +33,7 @@ class GeneratorPolicy : public Policy {
   std::unique_ptr<Policy> clone() const override {
     torch::NoGradGuard no_grad;
     learn::Generator copy(std::dynamic_pointer_cast<learn::GeneratorImpl>(model_->clone()));
-    return std::make_unique<GeneratorPolicy>(copy, name_, stochastic_);
+    return std::make_unique<GeneratorPolicy>(copy, name_, stochastic_, keep_features_);
   }
   void prepare_thread() override { single_torch_thread(); }
   void begin_episode(std::uint64_t seed) override { rng_ = Rng(Rng::derive(seed, 0x5eed)); }
@@ -74,12 +75,25 @@ class GeneratorPolicy : public Policy {
     }
     const torch::Tensor depth = torch::from_blob(depth_.data(), {n, 1, input_height(), input_width()}, torch::kFloat32);
     const torch::Tensor desired = torch::from_blob(desired_.data(), {n, 2}, torch::kFloat32);
-    const torch::Tensor mean = model_->forward(depth, desired).action_mean.contiguous();
+    torch::Tensor mean;
+    if (keep_features_) {
+      features_ = model_->trunk(depth).contiguous();
+      mean = model_->action_mean_of_trunk(features_, desired).contiguous();
+    } else {
+      mean = model_->forward(depth, desired).action_mean.contiguous();
+    }
     const torch::Tensor log_std = model_->log_std().contiguous();
     const float* m = mean.data_ptr<float>();
     for (std::int64_t i = 0; i < n; ++i) {
       out[i] = decide(m + 2 * i, log_std.data_ptr<float>(), slot_rngs_.at(slots[i]), *worlds[i]);
     }
+  }
+
+  std::vector<float> image_features(std::size_t i) const override {
+    if (!features_.defined()) return {};
+    const std::int64_t size = features_.size(1);
+    const float* row = features_.data_ptr<float>() + std::int64_t(i) * size;
+    return {row, row + size};
   }
 
  private:
@@ -102,7 +116,8 @@ class GeneratorPolicy : public Policy {
 
   learn::Generator model_;
   std::string name_;
-  bool stochastic_;
+  bool stochastic_, keep_features_;
+  torch::Tensor features_;
   Rng rng_{0};
   std::vector<Rng> slot_rngs_;
   std::vector<float> depth_, desired_;
@@ -123,11 +138,12 @@ std::unique_ptr<Policy> make_generator_policy(const std::string& checkpoint, con
   return std::make_unique<GeneratorPolicy>(learn::load_generator(checkpoint), name_of(checkpoint), options.stochastic);
 }
 
-std::unique_ptr<Policy> make_generator_policy(const learn::Generator& model, const std::string& name, bool stochastic) {
+std::unique_ptr<Policy> make_generator_policy(const learn::Generator& model, const std::string& name, bool stochastic,
+                                              bool keep_features) {
   single_torch_thread();
   torch::NoGradGuard no_grad;
   learn::Generator copy(std::dynamic_pointer_cast<learn::GeneratorImpl>(model->clone()));
-  return std::make_unique<GeneratorPolicy>(copy, name, stochastic);
+  return std::make_unique<GeneratorPolicy>(copy, name, stochastic, keep_features);
 }
 
 std::unique_ptr<Policy> make_untrained_generator(const PolicyOptions& options) {

@@ -110,6 +110,7 @@ dist::Bytes pack_results(const std::vector<EpisodeResult>& results) {
       w.put(s.done);
       w.put(s.collision);
       w.put(s.absorbing);
+      w.put_vector(s.image_features);
     }
   }
   return w.take();
@@ -133,6 +134,7 @@ std::vector<EpisodeResult> unpack_results(const dist::Bytes& block) {
       s.done = r.get<bool>();
       s.collision = r.get<bool>();
       s.absorbing = r.get<bool>();
+      s.image_features = r.get_vector<float>();
     }
   }
   if (!r.done()) throw Error("internal error: a block of episode results from another rank has trailing bytes");

@@ -804,6 +804,40 @@ TEST(Samples, SampledStepsExecuteWithinTheTopSpeed) {
   EXPECT_GT(beyond, 0) << "no draw left the disc: the check above saw nothing";
 }
 
+// GAIL's updates read the BC trunk's features of the sampled frames; with the trunk
+// frozen the sampler keeps its own instead of a second pass. They are the trunk's of the
+// step's frame, and drive as the sampler that keeps none does.
+TEST(Samples, KeptImageFeaturesAreTheTrunksOfEachStepsFrame) {
+  learn::Generator bc = learn::load_generator(fixture().bc);
+  const auto keeping = rollout::make_generator_policy(bc, "bc", true, true);
+  const auto plain = rollout::make_generator_policy(bc, "bc", true);
+  rollout::RolloutOptions o;
+  o.threads = 2;
+  o.keep_steps = true;
+  const std::vector<rollout::EpisodeRequest> requests{{0, 81}, {0, 82}, {0, 83}};
+  const auto kept = rollout::run_rollouts({small_world().world()}, small_world().sensors(), *keeping, requests, o);
+  const auto none = rollout::run_rollouts({small_world().world()}, small_world().sensors(), *plain, requests, o);
+  const int h = small_world().sensors().camera.height_px, w = small_world().sensors().camera.width_px;
+  torch::NoGradGuard no_grad;
+  std::size_t steps = 0;
+  for (std::size_t e = 0; e < kept.size(); ++e) {
+    ASSERT_EQ(kept[e].steps.size(), none[e].steps.size());
+    for (std::size_t t = 0; t < kept[e].steps.size(); ++t, ++steps) {
+      const rollout::StepRecord& step = kept[e].steps[t];
+      EXPECT_TRUE(none[e].steps[t].image_features.empty());
+      EXPECT_EQ(step.decision.action, none[e].steps[t].decision.action) << "episode " << e << " step " << t;
+      std::vector<float> depth = step.observation.depth;
+      const torch::Tensor trunk = bc->trunk(torch::from_blob(depth.data(), {1, 1, h, w})).reshape({-1});
+      ASSERT_EQ(std::int64_t(step.image_features.size()), trunk.numel());
+      EXPECT_TRUE(torch::allclose(torch::tensor(step.image_features), trunk, 1e-5, 1e-6)) << "episode " << e << " step " << t;
+    }
+  }
+  ASSERT_GT(steps, 30u);
+  const Samples s = gather_samples(kept, {70}, h, w);
+  ASSERT_EQ(s.image_features.size(0), std::int64_t(steps));
+  EXPECT_FALSE(gather_samples(none, {70}, h, w).image_features.defined());
+}
+
 TEST(Gail, StochasticSamplingIsTheSameForAnyThreadCount) {
   const auto policy = rollout::make_generator_policy(learn::load_generator(fixture().bc), "bc", true);
   std::vector<rollout::EpisodeRequest> requests;

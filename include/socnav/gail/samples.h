@@ -30,6 +30,9 @@ struct Samples {
   /// Closest robot-pedestrian centre distance after each step (infinite without
   /// pedestrians), and how much closer to its goal each step brought the robot.
   std::vector<double> min_dist_m, progress_m;
+  /// The sampler's trunk features of `pairs.image`, N x F, where every step kept them
+  /// (StepRecord::image_features); undefined otherwise.
+  torch::Tensor image_features;
 };
 
 /// The steps of `results` laid end to end; `horizon_steps[w]` is world w's horizon in

@@ -42,6 +42,9 @@ struct StepRecord {
   /// The episode ended by its own rule (goal or collision) rather than by the timeout:
   /// what follows is an absorbing state, not a cut-off trajectory.
   bool absorbing = false;
+  /// The policy's image features of the observation, where it keeps them
+  /// (`Policy::image_features`); empty otherwise.
+  std::vector<float> image_features;
 };
 
 struct EpisodeResult {

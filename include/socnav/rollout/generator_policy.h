@@ -14,7 +14,11 @@ namespace socnav::rollout {
 
 std::unique_ptr<Policy> make_generator_policy(const std::string& checkpoint, const PolicyOptions& options);
 std::unique_ptr<Policy> make_untrained_generator(const PolicyOptions& options);
-/// Drives with a copy of `model`'s current parameters (later changes to `model` do not reach it).
-std::unique_ptr<Policy> make_generator_policy(const learn::Generator& model, const std::string& name, bool stochastic);
+/// Drives with a copy of `model`'s current parameters (later changes to `model` do not reach
+/// it). With `keep_features` each batched step keeps its trunk features
+/// (`Policy::image_features`, StepRecord::image_features): GAIL reads them instead of
+/// passing the frames through the same trunk again.
+std::unique_ptr<Policy> make_generator_policy(const learn::Generator& model, const std::string& name, bool stochastic,
+                                              bool keep_features = false);
 
 }  // namespace socnav::rollout

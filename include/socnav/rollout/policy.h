@@ -64,6 +64,9 @@ class Policy {
   virtual void act_batch(const std::vector<std::size_t>& slots,
                          const std::vector<const sensors::Observation*>& observations,
                          const std::vector<const sim::World*>& worlds, std::vector<Decision>& out);
+  /// The image features of frame `i` of the last act_batch (a generator's trunk output),
+  /// for a caller that would compute them again; empty for policies that keep none.
+  virtual std::vector<float> image_features(std::size_t /*i*/) const { return {}; }
 };
 
 /// What the robot executes of `action`: the action itself within the unit disc (the
