@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "front_end.h"
 #include "socnav/core/error.h"
+#include "socnav/core/names.h"
 #include "socnav/core/output.h"
 #include "socnav/eval/trajectory_figure.h"
 #include "socnav/eval/trajectory_io.h"
@@ -46,7 +47,7 @@ void expert_episodes(const sim::ConfigPaths& paths, const std::string& out, cons
       sim::Trajectory& t = all.back().emplace_back();
       const sim::EpisodeSummary s = sim::run_episode(
           world, seed, [&](const sim::World& w) { return expert.command(w); }, &t);
-      eval::write_trajectory(fmt::format("{}/trajectories/{}_{}.json", out, name, seed), t);
+      eval::write_trajectory(path_inside(out, fmt::format("trajectories/{}_{}.json", name, seed)), t);
       ++row.episodes;
       row.reached += s.outcome == sim::EpisodeOutcome::ReachedGoal;
       row.collisions += s.collisions;

@@ -17,6 +17,7 @@
 #include "socnav/core/clock.h"
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
+#include "socnav/core/names.h"
 #include "socnav/core/output.h"
 #include "socnav/core/rng.h"
 #include "socnav/eval/figures.h"
@@ -126,6 +127,9 @@ std::vector<PolicySpec> parse_policy_specs(const std::vector<std::string>& given
     // an existing file whose name holds '=' is a path, not a name
     if (!fs::is_regular_file(g) && std::regex_match(g, m, named)) {
       specs.push_back({m[1], m[2], {}, {}});
+      if (const std::string problem = path_name_problem(m[1]); !problem.empty()) {
+        throw Error("--policy " + g + ": the name " + problem);
+      }
     } else {
       specs.push_back({"", g, {}, {}});
     }
@@ -185,6 +189,10 @@ std::vector<std::unique_ptr<rollout::Policy>> load_policies(const std::vector<Po
       continue;
     }
     const std::string base = policies.back()->name();
+    if (const std::string problem = path_name_problem(base); !problem.empty()) {
+      throw Error("--policy " + s.source + ": the name it would get from its path " + problem +
+                  "; name it: --policy NAME=" + s.source);
+    }
     const int n = ++seen[base];
     names.push_back(n == 1 ? base : fmt::format("{}_{}", base, n));
   }
@@ -255,7 +263,8 @@ void evaluate_into(const std::string& folder, const EvaluationSetup& setup,
   }
   for (const eval::EpisodeSet& s : sets) {
     for (const sim::Trajectory& t : s.trajectories) {
-      eval::write_trajectory(fmt::format("{}/trajectories/{}/{}_{}.json", folder, s.policy, s.scenario, t.seed), t);
+      eval::write_trajectory(path_inside(folder, fmt::format("trajectories/{}/{}_{}.json", s.policy, s.scenario, t.seed)),
+                             t);
     }
   }
   std::cout << eval::summary_table(ev) << std::flush;

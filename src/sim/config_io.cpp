@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "socnav/core/error.h"
+#include "socnav/core/names.h"
 #include "socnav/core/text.h"
 #include "socnav/sim/config.h"
 
@@ -115,6 +116,13 @@ Segment parse_wall(const ConfigNode& layout, std::size_t i, const std::vector<do
   return s;
 }
 
+/// The `name` key of a scenario or platform: it names the files of its episodes.
+std::string path_name(const ConfigNode& n) {
+  const std::string name = n.text("name");
+  if (const std::string problem = path_name_problem(name); !problem.empty()) n.fail("name", problem);
+  return name;
+}
+
 }  // namespace
 
 SimConfig parse_sim_config(const ConfigNode& root) {
@@ -138,7 +146,7 @@ PlatformSpec load_platform(const std::string& path) { return parse_platform(Conf
 
 PlatformSpec parse_platform(const ConfigNode& n) {
   PlatformSpec p;
-  p.name = n.text("name");
+  p.name = path_name(n);
   p.max_speed_mps = n.number("max_speed_mps", 0.01, 10.0);
   p.max_turn_rate_rps = n.number("max_turn_rate_rps", 0.01, 50.0);
   p.max_accel_mps2 = n.number("max_accel_mps2", 0.01, 100.0);
@@ -178,7 +186,7 @@ CameraMount parse_camera_mount(const ConfigNode& n) {
 
 ScenarioSpec parse_scenario(const ConfigNode& root) {
   ScenarioSpec s;
-  s.name = root.text("name");
+  s.name = path_name(root);
   s.description = root.text("description");
   root.text("label", "");  // the paper's (a)-(f), read by scenario_names() for ordering
   s.timeout_s = root.number("timeout_s", 0.1, 3600.0);

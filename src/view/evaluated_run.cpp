@@ -14,6 +14,7 @@
 #include "socnav/core/config.h"
 #include "socnav/core/csv.h"
 #include "socnav/core/json.h"
+#include "socnav/core/names.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sensors/scene.h"
@@ -98,11 +99,18 @@ std::vector<EpisodeEntry> episodes_of(const std::string& folder, const std::stri
       }
       return int(v);
     };
+    // the policy, scenario and seed name the episode's trajectory file
+    const auto name = [&](std::size_t c) {
+      if (const std::string problem = path_name_problem(f[c]); !problem.empty()) {
+        throw Error(path + ": line " + std::to_string(row + 1) + ": " + header[c] + " " + problem);
+      }
+      return f[c];
+    };
     EpisodeEntry e;
     e.set = set;
-    e.policy = f[policy];
-    e.scenario = f[scenario];
-    e.seed = f[seed];
+    e.policy = name(policy);
+    e.scenario = name(scenario);
+    e.seed = name(seed);
     e.outcome = f[outcome];
     e.collisions = count(collisions);
     e.steps = count(steps);

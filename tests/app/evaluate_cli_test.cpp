@@ -140,4 +140,21 @@ TEST(EvaluateCli, PoliciesAndScenariosItCannotUseAreOneLineErrors) {
   EXPECT_FALSE(fs::exists(dir / "e" / "summary.json"));
 }
 
+// Policy names become folders (trajectories/NAME/): "." and ".." would put the episodes in
+// --out itself or beside it, whether given or taken from a checkpoint's path.
+TEST(EvaluateCli, APolicyNameThatCannotBeAFolderNameIsRefused) {
+  const fs::path dir = scratch("names");
+  const std::string out = " --out " + (dir / "e").string();
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy ..=expert" + out),
+                                  "--policy ..=expert: the name '..' does not start with a letter or digit"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy .=expert" + out), "the name '.'"));
+  fs::create_directories(dir / "..weird");
+  const std::string odd = (dir / "..weird" / "best.pt").string();
+  fs::copy_file(tiny_checkpoint(dir), odd);
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy " + odd + out),
+                                  "the name it would get from its path '..weird' does not start with a letter"));
+  EXPECT_FALSE(fs::exists(dir / "e" / "trajectories"));
+  EXPECT_FALSE(fs::exists(dir / "trajectories"));
+}
+
 }  // namespace

@@ -9,10 +9,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
 #include "socnav/core/csv.h"
 #include "error_of.h"
 #include "socnav/core/error.h"
+#include "socnav/core/names.h"
 #include "socnav/core/sectioned_file.h"
 #include "socnav/core/text.h"
 
@@ -21,6 +23,23 @@ namespace {
 
 namespace fs = std::filesystem;
 using socnav::testing::error_of;
+
+TEST(PathNames, ALetterOrDigitThenLettersDigitsUnderscoresDotsAndDashes) {
+  for (const std::string& good : std::vector<std::string>{"passing", "bc.10", "zara-1", "A_b.c-d", std::string(64, 'x')}) {
+    EXPECT_EQ(socnav::path_name_problem(good), "") << good;
+  }
+  for (const std::string& bad : std::vector<std::string>{"", ".", "..", "../x", "a/b", "-x", "_x", "a b", std::string("a\0b", 3), std::string(65, 'x')}) {
+    EXPECT_NE(socnav::path_name_problem(bad), "") << bad;
+  }
+}
+
+TEST(PathNames, APathInsideAFolderStaysThereOrIsRefused) {
+  EXPECT_EQ(socnav::path_inside("out", "trajectories/bc/passing_1.json"), "out/trajectories/bc/passing_1.json");
+  EXPECT_EQ(socnav::path_inside("out/", "a/../b.json"), "out/b.json");
+  for (const std::string bad : {"../x.json", "a/../../x.json", "/etc/passwd", "", "."}) {
+    EXPECT_THROW(socnav::path_inside("out", bad), socnav::Error) << bad;
+  }
+}
 
 TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
   const fs::path dir = fs::temp_directory_path() / "socnav_io_test";

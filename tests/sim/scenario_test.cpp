@@ -77,6 +77,24 @@ TEST(Scenarios, BadFilesGiveClearErrors) {
             "bad.yaml: pedestrians[0].speed_mps[1] = 9 is outside the allowed range [0.05, 5]");
 }
 
+// A scenario's name names its episodes' files (trajectories/POLICY/NAME_SEED.json): one that
+// could lead out of the output folder, or send every seed to one file, is refused on load.
+TEST(Scenarios, ANameThatCannotBeAFileNameIsRefused) {
+  const auto named = [](const std::string& name) {
+    std::string yaml = kMinimal;
+    return yaml.replace(0, 7, "name: " + name);
+  };
+  EXPECT_EQ(error_of_scenario(named("zara-1.b_2")), "");
+  EXPECT_EQ(error_of_scenario(named("\"../../../pwned_scn\"")),
+            "bad.yaml: name '../../../pwned_scn' does not start with a letter or digit (allowed: a letter or digit "
+            "first, then letters, digits, '_', '.' and '-', at most 64 characters)");
+  for (const char* bad : {"a/b", "\"a\\0b\"", "\"..\"", "\"a b\"", "\"\""}) {
+    EXPECT_NE(error_of_scenario(named(bad)).find("bad.yaml: name "), std::string::npos) << bad;
+  }
+  EXPECT_NE(error_of_scenario(named("\"a\\0b\"")).find("'a\\x00b' holds a character"), std::string::npos);
+  EXPECT_NE(error_of_scenario(named(std::string(65, 'a'))).find("has 65 characters"), std::string::npos);
+}
+
 TEST(Scenarios, SimConfigRangeErrorNamesFileAndKey) {
   const std::string path = kPaths.sim("paper");
   std::string text;

@@ -241,6 +241,13 @@ TEST_F(View, ABrokenEvaluationFolderIsOneLineNamingTheFileAndTheLine) {
   write_file_atomically(broken + "/episodes.csv", "policy,scenario,seed\nbc,passing,1\n");
   EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }),
             broken + "/episodes.csv: has no column 'outcome'");
+  // a row's policy, scenario and seed name its trajectory file: none may lead out of the folder
+  table = read_file(dir_ + "/eval/episodes.csv");
+  table.replace(row, table.find(',', row) - row, "../../..");
+  write_file_atomically(broken + "/episodes.csv", table);
+  EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }).rfind(
+                broken + "/episodes.csv: line 2: policy '../../..' does not start with a letter or digit", 0),
+            0u);
   write_file_atomically(broken + "/summary.json", "{\"format\": \"socnav-evaluation-summary\"}");
   const std::string message = error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); });
   EXPECT_EQ(message.rfind(broken + "/summary.json: ", 0), 0u) << message;
