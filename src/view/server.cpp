@@ -1,6 +1,7 @@
 #include "socnav/view/server.h"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -104,6 +105,13 @@ void serve(const EvaluatedRun& run, const ServeOptions& options, const std::func
   // a frame's headers and body go out as two writes: with Nagle's algorithm the second
   // waits for the client's delayed acknowledgement, 20-40 ms a frame
   server.set_tcp_nodelay(true);
+  // cpp-httplib's default, SO_REUSEPORT, lets a second viewer listen on the same port and
+  // the kernel split the requests between the two; SO_REUSEADDR alone only allows a
+  // restart while the last run's connections linger
+  server.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   int port = options.port;
   if (port == 0) {
     port = server.bind_to_any_port(options.host);

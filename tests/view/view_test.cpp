@@ -194,6 +194,16 @@ TEST_F(View, EveryRouteAnswersOverLoopback) {
   }
 }
 
+TEST_F(View, ASecondViewerOnABusyPortFailsWithInUse) {
+  const RunningServer first(*run_);
+  const std::string e = error_of([&] {
+    serve(*run_, {"127.0.0.1", first.port()}, [](int) {}, [] { return true; });
+  });
+  EXPECT_NE(e.find("cannot listen on 127.0.0.1:" + std::to_string(first.port()) + " (in use"), std::string::npos) << e;
+  const httplib::Result r = first.get("/api/episodes");
+  EXPECT_TRUE(r && r->status == 200);
+}
+
 TEST_F(View, BadRequestsGetAFourHundredAndAMessageAndTheServerGoesOn) {
   const RunningServer server(*run_);
   const std::string frame = "/api/frame?id=test/straight/passing/1004";
