@@ -31,7 +31,7 @@ std::string replaced(std::string page, const std::string& line, const std::strin
   return page.replace(at, line.size(), by);
 }
 
-/// Keeps a `</script` inside embedded text from ending the script element around it.
+/// Keeps a `</script` inside the viewer's own script from ending the element around it.
 std::string script_safe(const std::string& text) {
   std::string out;
   out.reserve(text.size());
@@ -40,6 +40,22 @@ std::string script_safe(const std::string& text) {
     if (text[i] == '<' && i + 7 < text.size() && text[i + 1] == '/' &&
         strncasecmp(text.c_str() + i + 2, "script", 6) == 0) {
       out += '\\';
+    }
+  }
+  return out;
+}
+
+/// JSON for a script element: every '<' as \u003c, so that no text in it (a folder
+/// named "<!--<script>", say) can open a comment or end the element. Outside strings JSON
+/// has no '<'.
+std::string json_in_script(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  for (const char c : json) {
+    if (c == '<') {
+      out += "\\u003c";
+    } else {
+      out += c;
     }
   }
   return out;
@@ -72,7 +88,7 @@ std::string export_page(const EvaluatedRun& run, const std::vector<std::string>&
   std::string page(assets::index_html);
   page = replaced(page, "<link rel=\"stylesheet\" href=\"viewer.css\">",
                   "<style>\n" + std::string(assets::viewer_css) + "\n</style>");
-  page = replaced(page, "<!--SOCNAV_DATA-->", "<script>window.SOCNAV_DATA = " + script_safe(embedded.dump()) + ";</script>");
+  page = replaced(page, "<!--SOCNAV_DATA-->", "<script>window.SOCNAV_DATA = " + json_in_script(embedded.dump()) + ";</script>");
   page = replaced(page, "<script src=\"viewer.js\"></script>",
                   "<script>\n" + script_safe(std::string(assets::viewer_js)) + "\n</script>");
   return page;

@@ -316,6 +316,21 @@ TEST_F(View, AnExportedPageHoldsEveryFrameOfItsEpisodesAndNeedsNoNetwork) {
             "no episode 'straight/passing/9999' (POLICY/SCENARIO/SEED) in " + dir_ + "/eval");
 }
 
+// The page embeds the evaluation folder's path: a name that opens an HTML comment and a
+// script must not blank the page. No '<' is left in the data.
+TEST_F(View, AnExportedPageKeepsItsDataWhateverTheFolderIsCalled) {
+  const std::string odd = dir_ + "/odd <!--<script>";
+  fs::copy(dir_ + "/eval", odd, fs::copy_options::recursive);
+  const EvaluatedRun run(odd, SOCNAV_CONFIGS_DIR);
+  const std::string page = export_page(run, {"straight/passing/1004"});
+  const std::string marker = "window.SOCNAV_DATA = ";
+  const std::size_t at = page.find(marker), end = page.find(";</script>", at);
+  ASSERT_NE(at, std::string::npos);
+  const std::string data = page.substr(at + marker.size(), end - at - marker.size());
+  EXPECT_EQ(data.find('<'), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(data).at("episodes").at("run"), odd);
+}
+
 /// `command`'s output and exit code.
 std::pair<std::string, int> output_of(const std::string& command) {
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");
