@@ -60,7 +60,8 @@ Rendering rendering_of(const nlohmann::json& summary, const std::string& summary
   r.sensors = sensors::parse_sensor_config(
       ConfigNode::parse(recorded->at("sensor_config").get<std::string>(), origin + "sensor_config)"));
   for (const auto& [name, yaml] : recorded->at("platforms").items()) {
-    r.platforms[name] = sim::parse_platform(ConfigNode::parse(yaml.get<std::string>(), origin + "platforms." + name + ")"));
+    r.platforms[name] =
+        sim::parse_platform(ConfigNode::parse(yaml.get<std::string>(), origin + "platforms." + name + ")"));
   }
   return r;
 }
@@ -176,8 +177,27 @@ struct EvaluatedRun::Impl {
   std::string trajectory_path(const EpisodeEntry& e) const {
     return set_folder(e.set) + "/trajectories/" + e.policy + "/" + e.scenario + "_" + e.seed + ".json";
   }
+  /// The episode's trajectory, parsed once it is checked: a file inside the folder (a
+  /// symbolic link out of it is not followed) and of a size an evaluation writes (the
+  /// parse takes about 20 times the file's size in memory).
   std::shared_ptr<const sim::Trajectory> trajectory(const EpisodeEntry& e) const {
-    return trajectories.get(trajectory_path(e));
+    namespace fs = std::filesystem;
+    constexpr std::uintmax_t kMaxBytes = 16u << 20;
+    const std::string path = trajectory_path(e);
+    std::error_code ec;
+    const fs::path real = fs::canonical(path, ec);
+    if (!ec) {
+      const fs::path within = real.lexically_relative(fs::canonical(dir, ec));
+      if (ec || within.empty() || *within.begin() == "..") {
+        throw Error(path + ": leads out of the evaluation folder (a symbolic link?): not served");
+      }
+      const std::uintmax_t bytes = fs::file_size(real, ec);
+      if (!ec && bytes > kMaxBytes) {
+        throw Error(path + ": " + std::to_string(bytes >> 20) + " MB, more than the viewer reads (" +
+                    std::to_string(kMaxBytes >> 20) + " MB)");
+      }
+    }
+    return trajectories.get(path);
   }
   /// The episode table as `/api/episodes` serves it (made once: the run does not change).
   std::string table_json() const {
@@ -198,12 +218,9 @@ struct EvaluatedRun::Impl {
     for (const EpisodeEntry& e : episodes) {
       if (std::find(outcomes.begin(), outcomes.end(), e.outcome) == outcomes.end()) outcomes.push_back(e.outcome);
     }
-    const ordered_json j = {{"run", dir},
-                            {"camera", camera_json(rendering.sensors.camera)},
-                            {"policies", policies},
-                            {"scenarios", scenarios},
-                            {"outcomes", outcomes},
-                            {"episodes", std::move(list)}};
+    const ordered_json j = {{"run", dir},           {"camera", camera_json(rendering.sensors.camera)},
+                            {"policies", policies}, {"scenarios", scenarios},
+                            {"outcomes", outcomes}, {"episodes", std::move(list)}};
     return j.dump();
   }
 };

@@ -65,8 +65,7 @@ std::string json_in_script(const std::string& json) {
 
 std::string export_page(const EvaluatedRun& run, const std::vector<std::string>& episodes) {
   nlohmann::json table = nlohmann::json::parse(run.episodes_json());
-  nlohmann::json chosen = nlohmann::json::array(), data = nlohmann::json::object(),
-                 frames = nlohmann::json::object();
+  nlohmann::json chosen = nlohmann::json::array(), data = nlohmann::json::object(), frames = nlohmann::json::object();
   for (const std::string& name : episodes) {
     const EpisodeEntry& e = run.find(name);
     if (data.contains(e.id)) continue;
@@ -83,12 +82,13 @@ std::string export_page(const EvaluatedRun& run, const std::vector<std::string>&
     frames[e.id] = {{"depth", std::move(depth)}, {"rgb", std::move(rgb)}};
   }
   table["episodes"] = std::move(chosen);
-  const nlohmann::json embedded = {{"episodes", std::move(table)}, {"episode_data", std::move(data)},
-                                   {"frames", std::move(frames)}};
+  const nlohmann::json embedded = {
+      {"episodes", std::move(table)}, {"episode_data", std::move(data)}, {"frames", std::move(frames)}};
   std::string page(assets::index_html);
   page = replaced(page, "<link rel=\"stylesheet\" href=\"viewer.css\">",
                   "<style>\n" + std::string(assets::viewer_css) + "\n</style>");
-  page = replaced(page, "<!--SOCNAV_DATA-->", "<script>window.SOCNAV_DATA = " + json_in_script(embedded.dump()) + ";</script>");
+  page = replaced(page, "<!--SOCNAV_DATA-->",
+                  "<script>window.SOCNAV_DATA = " + json_in_script(embedded.dump()) + ";</script>");
   page = replaced(page, "<script src=\"viewer.js\"></script>",
                   "<script>\n" + script_safe(std::string(assets::viewer_js)) + "\n</script>");
   return page;

@@ -83,15 +83,26 @@ void add_routes(httplib::Server& server, const EvaluatedRun& run) {
     res.set_header("X-Width", std::to_string(run.width_px()));
     res.set_header("X-Height", std::to_string(run.height_px()));
   });
+  // a Range header of many ranges would have the whole body copied once per range into a
+  // multipart answer (2,600 ranges of /api/episodes: 355 MB); one range is all a viewer asks
+  server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (req.ranges.size() <= 1) return httplib::Server::HandlerResponse::Unhandled;
+    res.status = 416;
+    res.set_content("one byte range at most, got " + std::to_string(req.ranges.size()) + "\n", "text/plain");
+    // httplib would cut this answer into the ranges too; the request is its own, not const
+    const_cast<httplib::Request&>(req).ranges.clear();
+    return httplib::Server::HandlerResponse::Handled;
+  });
   server.set_exception_handler(answer_failure);
   // routes that do not exist, and what httplib refuses itself (a URI over 8 kB: 414)
-  server.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
-    res.set_content(res.status == 404 ? "no such page: " + req.path.substr(0, 200) + "\n"
-                                      : "request refused (HTTP " + std::to_string(res.status) + ")\n",
-                    "text/plain");
-    return httplib::Server::HandlerResponse::Handled;
-  }));
+  server.set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        res.set_content(res.status == 404 ? "no such page: " + req.path.substr(0, 200) + "\n"
+                                          : "request refused (HTTP " + std::to_string(res.status) + ")\n",
+                        "text/plain");
+        return httplib::Server::HandlerResponse::Handled;
+      }));
 }
 
 }  // namespace

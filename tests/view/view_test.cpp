@@ -194,6 +194,41 @@ TEST_F(View, EveryRouteAnswersOverLoopback) {
   }
 }
 
+TEST_F(View, ARangeHeaderOfManyRangesIsRefusedNotMultiplied) {
+  const RunningServer server(*run_);
+  httplib::Client client("127.0.0.1", server.port());
+  std::string ranges = "bytes=0-";
+  for (int i = 0; i < 2600; ++i) ranges += ",0-";
+  const httplib::Result many = client.Get("/api/episodes", {{"Range", ranges}});
+  ASSERT_TRUE(many);
+  EXPECT_EQ(many->status, 416);
+  EXPECT_EQ(many->body, "one byte range at most, got 2601\n");
+  const httplib::Result one = client.Get("/api/episodes", {{"Range", "bytes=0-9"}});
+  ASSERT_TRUE(one);
+  EXPECT_EQ(one->status, 206);
+  EXPECT_EQ(one->body, server.get("/api/episodes")->body.substr(0, 10));
+}
+
+// Only files of the evaluation folder are read: a trajectory that is a symbolic link out
+// of it is refused, so is one larger than an evaluation writes (16 MB; the largest of the
+// paper preset's is 0.5 MB), before it is parsed.
+TEST_F(View, ATrajectoryLinkedFromOutsideOrTooLargeIsNotRead) {
+  const std::string copy = dir_ + "/linked";
+  fs::copy(dir_ + "/eval", copy, fs::copy_options::recursive);
+  const std::string episode = copy + "/trajectories/straight/passing_1004.json";
+  const std::string outside = dir_ + "/outside.json";
+  fs::rename(episode, outside);
+  fs::create_symlink(outside, episode);
+  const EvaluatedRun run(copy, SOCNAV_CONFIGS_DIR);
+  EXPECT_EQ(error_of([&] { run.episode_json("test/straight/passing/1004"); }),
+            episode + ": leads out of the evaluation folder (a symbolic link?): not served");
+  fs::remove(episode);
+  std::ofstream(episode) << std::string(17u << 20, ' ');
+  EXPECT_EQ(error_of([&] { run.episode_json("test/straight/passing/1004"); }),
+            episode + ": 17 MB, more than the viewer reads (16 MB)");
+  EXPECT_NO_THROW(run.episode_json("test/expert/passing/1004"));
+}
+
 TEST_F(View, ASecondViewerOnABusyPortFailsWithInUse) {
   const RunningServer first(*run_);
   const std::string e = error_of([&] {
