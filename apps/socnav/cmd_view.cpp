@@ -33,7 +33,10 @@ void serve_run(const view::EvaluatedRun& run, const ViewRequest& r) {
   view::serve(
       run, {r.host, r.port},
       [&](int port) {
-        const std::string host = r.host == "0.0.0.0" ? "this machine's address" : r.host;
+        // an IPv6 address stands in brackets in a URL (http://[::1]:8000/)
+        const std::string host = r.host == "0.0.0.0"                     ? "this machine's address"
+                                 : r.host.find(':') != std::string::npos ? "[" + r.host + "]"
+                                                                         : r.host;
         std::cout << "socnav view: " << run.episodes().size() << " episodes of " << run.dir() << " at http://" << host
                   << ":" << port << "/ (Ctrl-C stops)" << std::endl;
         if (r.host != "127.0.0.1" && r.host != "localhost" && r.host != "::1") {

@@ -385,6 +385,14 @@ std::string depth_hash(const std::string& output) {
 // collision from the table, plays it, seeks, compares, and fails on any console error;
 // then the exported page of that episode, from file:// with no server, shows the same
 // first depth frame
+// The address it prints is one a browser opens: an IPv6 host stands in brackets.
+TEST_F(View, AnIpv6HostIsPrintedInBrackets) {
+  const auto [out, code] = output_of("timeout -s INT 3 " + std::string(SOCNAV_BINARY) + " view " + dir_ +
+                                     " --host ::1 --port 0");
+  if (out.find("cannot") != std::string::npos) GTEST_SKIP() << "no IPv6 loopback here: " << out;
+  EXPECT_NE(out.find(" at http://[::1]:"), std::string::npos) << out;
+}
+
 TEST_F(View, InHeadlessChromiumACollisionPlaysSeeksAndItsExportShowsTheSameFirstFrame) {
   if (std::system("command -v chromium > /dev/null 2>&1") != 0) {
     GTEST_SKIP() << "chromium is not installed (scripts/bootstrap installs it)";
