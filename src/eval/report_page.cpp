@@ -1,5 +1,6 @@
 #include "socnav/eval/report_page.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -18,11 +19,20 @@ std::string escaped(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -60,6 +70,24 @@ nlohmann::json read_evaluation_summary(const std::string& path) {
   const nlohmann::json s = read_json_file(path, "evaluation summary");
   if (!s.is_object() || !s.contains("format") || s["format"] != "socnav-evaluation-summary") {
     throw Error(path + ": not a socnav evaluation summary");
+  }
+  // what every reader takes for granted: a table made of anything else would be empty
+  const auto names = [&](const char* key) {
+    const auto it = s.find(key);
+    const bool ok = it != s.end() && it->is_array() && !it->empty() &&
+                    std::all_of(it->begin(), it->end(), [](const nlohmann::json& v) { return v.is_string(); });
+    if (!ok) throw Error(path + ": '" + key + "' is not a list of names");
+  };
+  names("policies");
+  names("scenarios");
+  const auto results = s.find("results");
+  if (results == s.end() || !results->is_object()) throw Error(path + ": 'results' is not a map of scenarios");
+  for (const auto& scenario : s["scenarios"]) {
+    const auto r = results->find(scenario.get<std::string>());
+    if (r == results->end() || !r->is_object() ||
+        !std::all_of(r->begin(), r->end(), [](const nlohmann::json& v) { return v.is_object(); })) {
+      throw Error(path + ": 'results' has no map of policies for scenario '" + scenario.get<std::string>() + "'");
+    }
   }
   return s;
 }
@@ -135,7 +163,8 @@ std::vector<std::string> table_rows(const nlohmann::json& s) {
 std::string evaluation_table(const ReportEvaluation& e, const std::string& viewer_url) {
   return from_summary(e.summary_json_path, [&](const nlohmann::json& s) {
     std::ostringstream h;
-    h << "<h3>" << escaped(e.title) << "</h3>\n<div class=\"wide\"><table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
+    h << "<h3>" << escaped(e.title)
+      << "</h3>\n<div class=\"wide\"><table class=\"results\"><thead><tr><th>scenario</th><th>policy</th>"
       << "<th>episodes</th><th>success</th><th>collision</th><th>obstacle</th><th>timeout</th><th>min-dist (m)</th>"
       << "<th>travel time (s)</th><th>min-dist ratio</th><th>travel-time ratio</th><th>expert gap</th>"
       << "<th>&Delta; min-dist (m) [95%]</th><th>&Delta; travel time (s) [95%]</th><th>&Delta; success [95%]</th>"
@@ -151,18 +180,20 @@ std::string evaluation_table(const ReportEvaluation& e, const std::string& viewe
         const bool method = r.contains("training_seeds");
         const nlohmann::json& seeds = method ? r.at("training_seeds") : nlohmann::json::object();
         const auto mean = [&](const char* metric) {
-          return method ? seeds.at(metric).value("mean", nlohmann::json())
-                        : m.contains(metric) ? m.at(metric).value("mean", nlohmann::json()) : nlohmann::json();
+          return method               ? seeds.at(metric).value("mean", nlohmann::json())
+                 : m.contains(metric) ? m.at(metric).value("mean", nlohmann::json())
+                                      : nlohmann::json();
         };
-        const std::string policy_cell =
-            viewer_url.empty() || e.viewer_set.empty() || method
-                ? escaped(p)
-                : "<a href=\"" + escaped(viewer_url + "#" + viewer_fragment(name, p, e.viewer_set)) + "\">" +
-                      escaped(p) + "</a>";
+        const std::string policy_cell = viewer_url.empty() || e.viewer_set.empty() || method
+                                            ? escaped(p)
+                                            : "<a href=\"" +
+                                                  escaped(viewer_url + "#" + viewer_fragment(name, p, e.viewer_set)) +
+                                                  "\">" + escaped(p) + "</a>";
         const nlohmann::json paired = r.value("paired", nlohmann::json());
         h << "<tr" << (first ? " class=\"first\"" : "") << "><td>" << (first ? escaped(name) : "") << "</td><td>"
           << policy_cell << "</td><td>"
-          << (method ? std::to_string(seeds.at("n").get<int>()) + " seeds" : std::to_string(r.at("episodes").get<int>()))
+          << (method ? std::to_string(seeds.at("n").get<int>()) + " seeds"
+                     : std::to_string(r.at("episodes").get<int>()))
           << "</td><td>" << number(method ? seeds.at("success").at("mean") : r.at("rates").at("success"), "%.2f")
           << "</td><td>" << number(method ? seeds.at("collision").at("mean") : r.at("rates").at("collision"), "%.2f")
           << "</td><td>"
@@ -239,8 +270,8 @@ struct Verdicts {
   }
   /// "more in 5 of 6 scenarios, tie in 1 (paired 95% intervals)"
   std::string text(const char* more_word, const char* less_word) const {
-    std::string t = std::string(more_word) + " in " + std::to_string(more) + " of " + std::to_string(total()) +
-                    " scenarios";
+    std::string t =
+        std::string(more_word) + " in " + std::to_string(more) + " of " + std::to_string(total()) + " scenarios";
     if (less > 0) t += ", " + std::string(less_word) + " in " + std::to_string(less);
     if (tie > 0) t += ", tie in " + std::to_string(tie);
     return t + " by the paired 95% intervals";
@@ -249,8 +280,8 @@ struct Verdicts {
 
 }  // namespace
 
-std::vector<std::string> outcome_sentences(const std::string& summary_json_path, const std::vector<std::string>& policies,
-                                           const std::string& where) {
+std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
+                                           const std::vector<std::string>& policies, const std::string& where) {
   return from_summary(summary_json_path, [&](const nlohmann::json& s) {
     const std::string reference = s.value("reference_policy", "");
     const auto& results = s.at("results");
@@ -293,9 +324,9 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
       if (time_n > 0) {
         const double ratio = time_sum / time_n;
         const std::string change = percent_change(ratio, "slower", "faster");
-        const std::string counted = time_verdicts.total() > 0 ? time_verdicts.text("slower", "faster")
-                                                              : "slower in " + std::to_string(slower) + " of " +
-                                                                    std::to_string(time_n);
+        const std::string counted = time_verdicts.total() > 0
+                                        ? time_verdicts.text("slower", "faster")
+                                        : "slower in " + std::to_string(slower) + " of " + std::to_string(time_n);
         text += std::string(dist_n > 0 ? " and" : "") + " is " + (change.empty() ? std::string("as fast") : change) +
                 " (mean travel-time ratio " + format("%.2f", ratio) + "; " + counted + ")";
       }
@@ -368,7 +399,8 @@ std::string report_html(const RunReport& r) {
       << "</figcaption></figure>\n";
   }
   if (!r.texts.empty()) h << "<h2>Configuration</h2>\n";
-  for (const ReportText& t : r.texts) h << "<h3>" << escaped(t.title) << "</h3>\n<pre>" << escaped(t.text) << "</pre>\n";
+  for (const ReportText& t : r.texts)
+    h << "<h3>" << escaped(t.title) << "</h3>\n<pre>" << escaped(t.text) << "</pre>\n";
   h << "<pre id=\"layout-check\"></pre>\n</body></html>\n";
   return h.str();
 }

@@ -15,6 +15,7 @@
 #include "socnav/core/csv.h"
 #include "socnav/core/json.h"
 #include "socnav/core/names.h"
+#include "socnav/eval/report_page.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sensors/scene.h"
@@ -229,7 +230,7 @@ EvaluatedRun::EvaluatedRun(const std::string& dir, const std::string& configs_di
   Impl& m = *impl_;
   m.dir = evaluation_folder(dir);
   const std::string summary_path = m.dir + "/summary.json";
-  const nlohmann::json summary = read_json_file(summary_path, "evaluation summary");
+  const nlohmann::json summary = eval::read_evaluation_summary(summary_path);
   try {
     m.rendering = rendering_of(summary, summary_path, configs_dir);
     for (const auto& p : summary.at("policies")) m.policies.push_back(p.get<std::string>());

@@ -182,6 +182,34 @@ EpisodeMetrics seeded(EpisodeMetrics m, std::uint64_t seed) {
   return m;
 }
 
+// A summary whose results are no table of scenarios and policies is refused with the file
+// and the key, not read as an empty table.
+TEST(Report, ASummaryOfAnotherShapeIsRefused) {
+  const TempFolder dir("shape");
+  write_report(dir.path().string(), evaluate(two_policies(), MetricsConfig{}));
+  const std::string path = dir.file("summary.json");
+  const nlohmann::json good = nlohmann::json::parse(read_file(path));
+  EXPECT_NO_THROW(read_evaluation_summary(path));
+  const auto error_with = [&](const char* key, const nlohmann::json& value) {
+    nlohmann::json j = good;
+    j[key] = value;
+    write_file_atomically(path, j.dump());
+    try {
+      read_evaluation_summary(path);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const nlohmann::json& bad : {nlohmann::json("x"), nlohmann::json(1e308), nlohmann::json(nullptr)}) {
+    EXPECT_EQ(error_with("results", bad), path + ": 'results' is not a map of scenarios") << bad;
+    EXPECT_EQ(error_with("policies", bad), path + ": 'policies' is not a list of names") << bad;
+  }
+  EXPECT_EQ(error_with("results", {{"passing", "x"}}),
+            path + ": 'results' has no map of policies for scenario 'passing'");
+  EXPECT_EQ(error_with("scenarios", nlohmann::json::array()), path + ": 'scenarios' is not a list of names");
+}
+
 TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
   // gail over bc: min-dist ratios 1.2 (passing) and 0.9 (crossing): 5% more on average;
   // travel-time ratios 0.9 and 1.3: 10% slower on average; success 1 and 0.5 (mean 0.75)

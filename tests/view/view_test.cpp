@@ -293,6 +293,9 @@ TEST_F(View, ABrokenEvaluationFolderIsOneLineNamingTheFileAndTheLine) {
   EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }).rfind(
                 broken + "/episodes.csv: line 2: policy '../../..' does not start with a letter or digit", 0),
             0u);
+  write_file_atomically(broken + "/summary.json", "{\"results\": {}}");
+  EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }),
+            broken + "/summary.json: not a socnav evaluation summary");
   write_file_atomically(broken + "/summary.json", "{\"format\": \"socnav-evaluation-summary\"}");
   const std::string message = error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); });
   EXPECT_EQ(message.rfind(broken + "/summary.json: ", 0), 0u) << message;
