@@ -1,9 +1,8 @@
 #include "socnav/eval/trajectory_io.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
@@ -105,6 +104,9 @@ namespace {
 constexpr std::size_t kMaxAgents = 1000;
 constexpr std::size_t kMaxSteps = 36000;
 constexpr std::uint64_t kMaxTrajectoryBytes = 512ull << 20;
+constexpr std::size_t kMaxWalls = 10000;
+// the bounds a scenario file allows (sim/config_io.cpp), and sizes and speeds well beyond any body's
+constexpr double kMaxCoordinate_m = 1e6, kMaxSize_m = 1e3, kMaxSpeed_mps = 1e3;
 
 /// Reads the values of one trajectory file, each error naming where it is.
 class TrajectoryParser {
@@ -127,6 +129,13 @@ class TrajectoryParser {
     const nlohmann::json& v = member(object, key, where);
     if (!v.is_number() || !std::isfinite(v.get<double>())) fail(at(where, key), "is not a finite number");
     return v.get<double>();
+  }
+  /// A number in [lo, hi]: a size or a place a world can have, not merely a finite one.
+  double within(const nlohmann::json& object, const char* key, const std::string& where, double lo, double hi) const {
+    const double v = number(object, key, where);
+    if (v < lo || v > hi)
+      fail(at(where, key), "is " + exact_number(v) + ", outside [" + exact_number(lo) + ", " + exact_number(hi) + "]");
+    return v;
   }
   /// A whole number in [lo, hi] (an id, an index, a count: no int is made from 1e300).
   int whole(const nlohmann::json& object, const char* key, const std::string& where, int lo, int hi) const {
@@ -171,9 +180,9 @@ sim::AgentKind agent_kind(const TrajectoryParser& p, const std::string& kind, co
 }
 
 sim::EpisodeOutcome episode_outcome(const TrajectoryParser& p, const std::string& result) {
-  for (const sim::EpisodeOutcome o : {sim::EpisodeOutcome::Running, sim::EpisodeOutcome::ReachedGoal,
-                                      sim::EpisodeOutcome::Timeout, sim::EpisodeOutcome::Collision,
-                                      sim::EpisodeOutcome::ObstacleCollision, sim::EpisodeOutcome::NumericalError}) {
+  for (const sim::EpisodeOutcome o :
+       {sim::EpisodeOutcome::Running, sim::EpisodeOutcome::ReachedGoal, sim::EpisodeOutcome::Timeout,
+        sim::EpisodeOutcome::Collision, sim::EpisodeOutcome::ObstacleCollision, sim::EpisodeOutcome::NumericalError}) {
     if (result == sim::to_string(o)) return o;
   }
   p.fail("outcome.result", "'" + result + "' is not an outcome");
@@ -191,8 +200,8 @@ std::vector<sim::AgentState> agents_of(const TrajectoryParser& p, const nlohmann
     a.id = p.whole(list[i], "id", where, 0, int(kMaxAgents));
     if (a.id != int(i)) p.fail(where + ".id", "is " + std::to_string(a.id) + ", not its index");
     a.kind = agent_kind(p, p.text(list[i], "kind", where), where);
-    a.radius_m = p.number(list[i], "radius_m", where);
-    a.preferred_speed_mps = p.number(list[i], "preferred_speed_mps", where);
+    a.radius_m = p.within(list[i], "radius_m", where, 0.01, 10.0);
+    a.preferred_speed_mps = p.within(list[i], "preferred_speed_mps", where, 0.0, kMaxSpeed_mps);
     const nlohmann::json& group = p.member(list[i], "group", where);
     a.group = group.is_null() ? -1 : p.whole(list[i], "group", where, 0, int(kMaxAgents));
     agents.push_back(a);
@@ -209,9 +218,10 @@ std::vector<sim::Obstacle> obstacles_of(const TrajectoryParser& p, const nlohman
     const std::string shape = p.text(list[k], "shape", at);
     if (shape != "box" && shape != "cylinder") p.fail(at + ".shape", "'" + shape + "' is neither box nor cylinder");
     o.shape = shape == "box" ? sim::ObstacleShape::Box : sim::ObstacleShape::Cylinder;
-    o.centre = {p.number(list[k], "x", at), p.number(list[k], "y", at)};
+    o.centre = {p.within(list[k], "x", at, -kMaxCoordinate_m, kMaxCoordinate_m),
+                p.within(list[k], "y", at, -kMaxCoordinate_m, kMaxCoordinate_m)};
     const auto positive = [&](const char* key) {
-      const double v = p.number(list[k], key, at);
+      const double v = p.within(list[k], key, at, 0.0, kMaxSize_m);
       if (!(v > 0.0)) p.fail(at + "." + key, "is not positive");
       return v;
     };
@@ -232,17 +242,21 @@ void read_states(const TrajectoryParser& p, const nlohmann::json& step, const st
                  std::vector<sim::AgentState>& frame) {
   const nlohmann::json& states = p.list(step, "states", where, kMaxAgents);
   if (states.size() != frame.size()) {
-    p.fail(where + ".states", "has " + std::to_string(states.size()) + " agents, the file " +
-                                  std::to_string(frame.size()));
+    p.fail(where + ".states",
+           "has " + std::to_string(states.size()) + " agents, the file " + std::to_string(frame.size()));
   }
   for (std::size_t i = 0; i < states.size(); ++i) {
     const std::string at = where + ".states[" + std::to_string(i) + "]";
     sim::AgentState& a = frame[i];
     if (p.number(states[i], "id", at) != a.id) p.fail(at + ".id", "is not agent " + std::to_string(a.id) + "'s");
-    a.position = {p.number(states[i], "x", at), p.number(states[i], "y", at)};
-    a.velocity = {p.number(states[i], "vx", at), p.number(states[i], "vy", at)};
+    const auto place = [&](const char* key) {
+      return p.within(states[i], key, at, -kMaxCoordinate_m, kMaxCoordinate_m);
+    };
+    const auto speed = [&](const char* key) { return p.within(states[i], key, at, -kMaxSpeed_mps, kMaxSpeed_mps); };
+    a.position = {place("x"), place("y")};
+    a.velocity = {speed("vx"), speed("vy")};
     a.heading = p.number(states[i], "heading", at);
-    a.goal = {p.number(states[i], "goal_x", at), p.number(states[i], "goal_y", at)};
+    a.goal = {place("goal_x"), place("goal_y")};
   }
 }
 
@@ -252,7 +266,8 @@ sim::Trajectory trajectory_from_json(const std::string& text, const std::string&
   const nlohmann::json j = parse_json(text, path, "trajectory file");
   const TrajectoryParser p(path);
   const auto format = j.is_object() ? j.find("format") : j.end();
-  if (!j.is_object() || format == j.end() || *format != "socnav-trajectory") p.fail("", "is not a trajectory file (format socnav-trajectory)");
+  if (!j.is_object() || format == j.end() || *format != "socnav-trajectory")
+    p.fail("", "is not a trajectory file (format socnav-trajectory)");
   const double version = p.number(j, "version", "");
   if (version != 1 && version != 2) p.fail("version", "is " + exact_number(version) + "; this socnav reads 1 and 2");
   sim::Trajectory t;
@@ -263,13 +278,17 @@ sim::Trajectory trajectory_from_json(const std::string& text, const std::string&
   t.dt_s = p.number(j, "dt_s", "");
   if (!(t.dt_s > 0)) p.fail("dt_s", "is not positive");
   t.platform = p.text(j, "platform", "");
-  for (const nlohmann::json& w : p.list(j, "walls", "", 100000)) {
+  const nlohmann::json& walls = p.list(j, "walls", "", kMaxWalls);
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const nlohmann::json& w = walls[k];
     if (!w.is_array() || w.size() != 4 || !std::all_of(w.begin(), w.end(), [](const nlohmann::json& v) {
-          return v.is_number() && std::isfinite(v.get<double>());
+          return v.is_number() && std::abs(v.get<double>()) <= kMaxCoordinate_m;
         })) {
-      p.fail("walls", "holds a wall that is not four finite numbers");
+      p.fail("walls[" + std::to_string(k) + "]", "is not four numbers within +-" + exact_number(kMaxCoordinate_m));
     }
-    t.walls.push_back({{w[0].get<double>(), w[1].get<double>()}, {w[2].get<double>(), w[3].get<double>()}});
+    const Segment s{{w[0].get<double>(), w[1].get<double>()}, {w[2].get<double>(), w[3].get<double>()}};
+    if ((s.b - s.a).norm() < 1e-9) p.fail("walls[" + std::to_string(k) + "]", "has zero length");
+    t.walls.push_back(s);
   }
   if (j.contains("obstacles")) t.obstacles = obstacles_of(p, j);
   std::vector<sim::AgentState> frame = agents_of(p, j);

@@ -3,13 +3,13 @@
 // a message, never a crash; only loopback is bound unless told otherwise; an exported page
 // holds every frame and needs no network; broken trajectory files are one-line errors.
 
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <ifaddrs.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <sys/wait.h>
-#include <netinet/in.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -68,7 +68,8 @@ class RunningServer {
  public:
   explicit RunningServer(const EvaluatedRun& run, const std::string& host = "127.0.0.1") {
     thread_ = std::thread([&, host] {
-      serve(run, {host, 0}, [&](int port) { port_ = port; }, [&] { return stop_.load(); });
+      serve(
+          run, {host, 0}, [&](int port) { port_ = port; }, [&] { return stop_.load(); });
     });
     while (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -101,8 +102,8 @@ TEST_F(View, ListsEveryEpisodeOfBothSeedSetsWithTheEvaluationsOutcomes) {
   EXPECT_EQ(randomized, 12u);
   // driving straight at its goal, the robot runs into the pillar
   EXPECT_EQ(run_->find("straight/pillar_corridor/7001").outcome, "obstacle_collision");
-  EXPECT_EQ(error_of([&] { run_->find("bc/passing/1004"); }), "no episode 'bc/passing/1004' (POLICY/SCENARIO/SEED) in " +
-                                                                 dir_ + "/eval");
+  EXPECT_EQ(error_of([&] { run_->find("bc/passing/1004"); }),
+            "no episode 'bc/passing/1004' (POLICY/SCENARIO/SEED) in " + dir_ + "/eval");
 }
 
 // the frame is rendered again from the recorded poses: it must be what the policy saw
@@ -127,8 +128,8 @@ TEST_F(View, TheServedFrameIsTheDepthTheRolloutSawBitForBit) {
   }
   ASSERT_EQ(results.size(), 4u);
   for (const rollout::EpisodeResult& r : results) {
-    const std::string id = "test/untrained/" + worlds[r.request.world].scenario.name + "/" +
-                           std::to_string(r.request.seed);
+    const std::string id =
+        "test/untrained/" + worlds[r.request.world].scenario.name + "/" + std::to_string(r.request.seed);
     ASSERT_EQ(run_->episode(id).steps, int(r.steps.size()));
     for (std::size_t k = 0; k < r.steps.size(); ++k) {
       const std::vector<float>& seen = r.steps[k].observation.depth;
@@ -159,7 +160,8 @@ TEST_F(View, TheExpertsLabelIsWhatTheExpertDoesInTheSameState) {
   }
   // the nearest person and the speed from the recorded states
   const nlohmann::json& s = steps[5]["states"];
-  const double dx = s[1]["x"].get<double>() - s[0]["x"].get<double>(), dy = s[1]["y"].get<double>() - s[0]["y"].get<double>();
+  const double dx = s[1]["x"].get<double>() - s[0]["x"].get<double>(),
+               dy = s[1]["y"].get<double>() - s[0]["y"].get<double>();
   EXPECT_DOUBLE_EQ(steps[5]["nearest_m"].get<double>(), std::hypot(dx, dy));
   EXPECT_DOUBLE_EQ(steps[5]["speed_mps"].get<double>(), std::hypot(s[0]["vx"].get<double>(), s[0]["vy"].get<double>()));
 }
@@ -186,7 +188,8 @@ TEST_F(View, EveryRouteAnswersOverLoopback) {
   const nlohmann::json e = nlohmann::json::parse(episode->body);
   EXPECT_EQ(e.at("steps").size(), std::size_t(run_->episode(id).steps) + 1);
   EXPECT_EQ(e.at("outcome").at("result"), "collision_pedestrian");
-  for (const auto& [kind, bytes, name] : {std::tuple{FrameKind::Depth, 4, "depth"}, std::tuple{FrameKind::Rgb, 3, "rgb"}}) {
+  for (const auto& [kind, bytes, name] :
+       {std::tuple{FrameKind::Depth, 4, "depth"}, std::tuple{FrameKind::Rgb, 3, "rgb"}}) {
     const httplib::Result frame = server.get("/api/frame?id=" + id + "&step=7&kind=" + name);
     ASSERT_TRUE(frame && frame->status == 200) << name;
     EXPECT_EQ(frame->body.size(), std::size_t(80 * 50 * bytes)) << name;
@@ -232,7 +235,8 @@ TEST_F(View, ATrajectoryLinkedFromOutsideOrTooLargeIsNotRead) {
 TEST_F(View, ASecondViewerOnABusyPortFailsWithInUse) {
   const RunningServer first(*run_);
   const std::string e = error_of([&] {
-    serve(*run_, {"127.0.0.1", first.port()}, [](int) {}, [] { return true; });
+    serve(
+        *run_, {"127.0.0.1", first.port()}, [](int) {}, [] { return true; });
   });
   EXPECT_NE(e.find("cannot listen on 127.0.0.1:" + std::to_string(first.port()) + " (in use"), std::string::npos) << e;
   const httplib::Result r = first.get("/api/episodes");
@@ -290,8 +294,9 @@ TEST_F(View, ABrokenEvaluationFolderIsOneLineNamingTheFileAndTheLine) {
   table = read_file(dir_ + "/eval/episodes.csv");
   table.replace(row, table.find(',', row) - row, "../../..");
   write_file_atomically(broken + "/episodes.csv", table);
-  EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }).rfind(
-                broken + "/episodes.csv: line 2: policy '../../..' does not start with a letter or digit", 0),
+  EXPECT_EQ(error_of([&] {
+              EvaluatedRun(broken, SOCNAV_CONFIGS_DIR);
+            }).rfind(broken + "/episodes.csv: line 2: policy '../../..' does not start with a letter or digit", 0),
             0u);
   write_file_atomically(broken + "/summary.json", "{\"results\": {}}");
   EXPECT_EQ(error_of([&] { EvaluatedRun(broken, SOCNAV_CONFIGS_DIR); }),
@@ -390,8 +395,8 @@ std::string depth_hash(const std::string& output) {
 // first depth frame
 // The address it prints is one a browser opens: an IPv6 host stands in brackets.
 TEST_F(View, AnIpv6HostIsPrintedInBrackets) {
-  const auto [out, code] = output_of("timeout -s INT 3 " + std::string(SOCNAV_BINARY) + " view " + dir_ +
-                                     " --host ::1 --port 0");
+  const auto [out, code] =
+      output_of("timeout -s INT 3 " + std::string(SOCNAV_BINARY) + " view " + dir_ + " --host ::1 --port 0");
   if (out.find("cannot") != std::string::npos) GTEST_SKIP() << "no IPv6 loopback here: " << out;
   EXPECT_NE(out.find(" at http://[::1]:"), std::string::npos) << out;
 }
@@ -438,8 +443,8 @@ TEST_F(View, InHeadlessChromiumACollisionPlaysSeeksAndItsExportShowsTheSameFirst
   for (const char* shot : {"view_table.png", "view_player.png"}) EXPECT_TRUE(fs::exists(shots + "/" + shot)) << shot;
 
   const std::string page = dir_ + "/collision.html";  // SET/POLICY/SCENARIO/SEED names it too
-  const auto [exported, export_code] = output_of(std::string(SOCNAV_BINARY) + " view " + dir_ +
-                                                 " --export " + page + " --episode " + played);
+  const auto [exported, export_code] =
+      output_of(std::string(SOCNAV_BINARY) + " view " + dir_ + " --export " + page + " --episode " + played);
   ASSERT_EQ(export_code, 0) << exported;
   const auto [offline, offline_code] = output_of("node " + script + " --file " + page + " " + shots);
   EXPECT_EQ(offline_code, 0) << offline;
@@ -504,7 +509,8 @@ TEST(TrajectoryFile, BrokenFilesAreOneLineErrorsNamingTheFileAndThePlace) {
     return error_of([&] { eval::trajectory_from_json(text, "f.json"); });
   };
   EXPECT_EQ(broken("\"version\":2", "\"version\":3"), "f.json: version: is 3; this socnav reads 1 and 2");
-  EXPECT_EQ(broken("socnav-trajectory", "socnav-evaluation-summary"), "f.json: is not a trajectory file (format socnav-trajectory)");
+  EXPECT_EQ(broken("socnav-trajectory", "socnav-evaluation-summary"),
+            "f.json: is not a trajectory file (format socnav-trajectory)");
   EXPECT_EQ(broken("\"x\":0", "\"x\":\"0\""), "f.json: steps[0].states[0].x: is not a finite number");
   EXPECT_EQ(broken("\"x\":0", "\"x\":1e400"),
             "f.json: not a readable trajectory file ([json.exception.out_of_range.406] number overflow parsing "
@@ -513,17 +519,28 @@ TEST(TrajectoryFile, BrokenFilesAreOneLineErrorsNamingTheFileAndThePlace) {
   EXPECT_EQ(broken("\"kind\":\"robot\"", "\"kind\":\"pedestrian\""), "f.json: agents: does not start with the robot");
   EXPECT_EQ(broken("\"seed\":1", "\"seed\":-1"), "f.json: seed: is not a whole number >= 0");
   EXPECT_EQ(broken("\"walls\":[]", "\"walls\":{}"), "f.json: walls: is not a list");
-  EXPECT_EQ(broken("\"collisions\":0", "\"collisions\":1e300"), "f.json: outcome.collisions: is not a whole number in [0, 36000]");
+  EXPECT_EQ(broken("\"collisions\":0", "\"collisions\":1e300"),
+            "f.json: outcome.collisions: is not a whole number in [0, 36000]");
   EXPECT_EQ(broken("\"timeout\"", "\"lost\""), "f.json: outcome.result: 'lost' is not an outcome");
   EXPECT_EQ(broken("\"t_s\":0,", "\"t_s\":0,\"action\":[1],"), "f.json: steps[0].action: is not two finite numbers");
-  const std::string pillar = R"("walls":[],"obstacles":[{"shape":"cylinder","x":1,"y":0,"radius_m":0.3,"height_m":2}],)";
+  const std::string pillar =
+      R"("walls":[],"obstacles":[{"shape":"cylinder","x":1,"y":0,"radius_m":0.3,"height_m":2}],)";
   EXPECT_EQ(broken("\"walls\":[],", pillar), "");
   std::string cone = pillar;
   cone.replace(cone.find("cylinder"), 8, "cone");
   EXPECT_EQ(broken("\"walls\":[],", cone), "f.json: obstacles[0].shape: 'cone' is neither box nor cylinder");
   std::string flat = pillar;
   flat.replace(flat.find("\"radius_m\":0.3"), 14, "\"radius_m\":-1");
-  EXPECT_EQ(broken("\"walls\":[],", flat), "f.json: obstacles[0].radius_m: is not positive");
+  EXPECT_EQ(broken("\"walls\":[],", flat), "f.json: obstacles[0].radius_m: is -1, outside [0, 1000]");
+  // sizes and places a world can have, not merely finite numbers
+  EXPECT_EQ(broken("\"radius_m\":0.25", "\"radius_m\":-5"), "f.json: agents[0].radius_m: is -5, outside [0.01, 10]");
+  EXPECT_EQ(broken("\"radius_m\":0.25", "\"radius_m\":1e9"),
+            "f.json: agents[0].radius_m: is 1e+09, outside [0.01, 10]");
+  EXPECT_EQ(broken("\"x\":0", "\"x\":1e308"), "f.json: steps[0].states[0].x: is 1e+308, outside [-1e+06, 1e+06]");
+  EXPECT_EQ(broken("\"walls\":[]", "\"walls\":[[0,0,1,0],[2,2,2,2]]"), "f.json: walls[1]: has zero length");
+  std::string many = "\"walls\":[";
+  for (int i = 0; i < 10001; ++i) many += std::string(i ? "," : "") + "[0,0,1," + std::to_string(i) + "]";
+  EXPECT_EQ(broken("\"walls\":[]", many + "]"), "f.json: walls: has 10001 items, more than 10000");
   EXPECT_EQ(broken("\"walls\":[],", R"("walls":[],"obstacles":[{"shape":"box","x":1,"y":0}],)"),
             "f.json: obstacles[0]: has no 'half_x_m'");
   const std::string message = error_of([&] { eval::trajectory_from_json(good.substr(0, 100), "f.json"); });
