@@ -67,6 +67,8 @@ EpisodeRules parse_episode(const ConfigNode& n) {
   e.goal_radius_m = n.number("goal_radius_m", 0.01, 10.0);
   e.on_collision =
       n.choice("on_collision", {"end", "count"}) == "end" ? CollisionPolicy::EndEpisode : CollisionPolicy::Count;
+  e.max_recorded_agent_steps =
+      n.integer("max_recorded_agent_steps", 1, 1000000000, e.max_recorded_agent_steps);
   n.reject_unknown_keys();
   return e;
 }

@@ -95,6 +95,22 @@ std::string start_problem(const World& world) {
   return "";
 }
 
+/// Throws when recording the episode could hold more agent-steps than the sim config allows.
+void require_recordable(const World& world, std::uint64_t seed) {
+  const WorldSpec& spec = world.spec();
+  const double steps = std::ceil(episode_timeout_s(spec) / spec.sim.control_dt_s) + 1;
+  const double agent_steps = steps * double(world.state().agents.size());
+  const std::int64_t limit = spec.sim.episode.max_recorded_agent_steps;
+  if (agent_steps <= double(limit)) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "scenario '%s' seed %llu: recording its episode could take %.0f agent-steps (%zu agents, up to %.0f "
+                "steps), about %.1f GB, more than the limit of %lld (sim config episode.max_recorded_agent_steps)",
+                spec.scenario.name.c_str(), static_cast<unsigned long long>(seed), agent_steps,
+                world.state().agents.size(), steps, agent_steps * 100 / 1e9, static_cast<long long>(limit));
+  throw Error(text);
+}
+
 }  // namespace
 
 void require_valid_start(const World& world, std::uint64_t seed) {
@@ -112,6 +128,7 @@ const WorldState& start_episode(World& world, std::uint64_t seed, Trajectory* tr
   const WorldState& s = world.reset(seed);
   require_valid_start(world, seed);
   if (trajectory) {
+    require_recordable(world, seed);
     *trajectory = Trajectory{};
     trajectory->scenario = world.spec().scenario.name;
     trajectory->seed = seed;

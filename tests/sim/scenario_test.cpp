@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "error_of.h"
 #include "socnav/core/error.h"
 #include "socnav/core/rng.h"
 #include "socnav/expert/social_force_expert.h"
@@ -93,6 +94,25 @@ TEST(Scenarios, ANameThatCannotBeAFileNameIsRefused) {
   }
   EXPECT_NE(error_of_scenario(named("\"a\\0b\"")).find("'a\\x00b' holds a character"), std::string::npos);
   EXPECT_NE(error_of_scenario(named(std::string(65, 'a'))).find("has 65 characters"), std::string::npos);
+}
+
+// A scenario within every documented range can still ask for an episode too large to
+// record (10,000 walkers for an hour: 360 million agent-steps, tens of GB). A recording is
+// refused at its start, with the limit and the key that sets it; the unrecorded episode runs.
+TEST(Scenarios, AnEpisodeTooLargeToRecordIsRefusedAtItsStart) {
+  WorldSpec spec = load_world_spec(kPaths, "passing");
+  spec.scenario.timeout_s = 3600;
+  spec.sim.episode.max_recorded_agent_steps = 36001 * 2;  // the robot and its one walker, an hour at 10 Hz
+  World world(spec);
+  Trajectory t;
+  EXPECT_NO_THROW(start_episode(world, 1, &t));
+  spec.sim.episode.max_recorded_agent_steps -= 1;
+  World over(spec);
+  EXPECT_EQ(socnav::testing::error_of([&] { start_episode(over, 1, &t); }),
+            "scenario 'passing' seed 1: recording its episode could take 72002 agent-steps (2 agents, up to 36001 "
+            "steps), about 0.0 GB, more than the limit of 72001 (sim config episode.max_recorded_agent_steps)");
+  EXPECT_NO_THROW(start_episode(over, 1, nullptr));
+  EXPECT_EQ(SimConfig{}.episode.max_recorded_agent_steps, 2000000);
 }
 
 TEST(Scenarios, SimConfigRangeErrorNamesFileAndKey) {

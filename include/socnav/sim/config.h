@@ -47,6 +47,10 @@ enum class CollisionPolicy { EndEpisode, Count };
 struct EpisodeRules {
   double goal_radius_m = 0.3;
   CollisionPolicy on_collision = CollisionPolicy::EndEpisode;
+  /// The most agents x steps a recorded episode may hold (about 100 bytes each in memory,
+  /// 240 in its trajectory file): a recording that could grow past it is refused at its
+  /// start rather than filling the memory.
+  std::int64_t max_recorded_agent_steps = 2000000;
 };
 
 struct SimConfig {
