@@ -20,9 +20,14 @@ socnav=${SOCNAV:-build/apps/socnav/socnav}
 run=${RUN:-runs/final}
 out=${OUT:-$run/final_set}
 m() { echo "--policy $1=$run/seed_*/$2"; }
+# the six scenarios the policies were trained on (evaluate's default is every scenario
+# in configs/, the obstacle ones too: fixed before any result was seen, after the first
+# start showed 450 episodes a checkpoint)
+six="--scenario passing --scenario overtaking --scenario crossing --scenario group_passing_out"
+six="$six --scenario group_passing_between --scenario group_crossing"
 
 # shellcheck disable=SC2046
-"$socnav" evaluate --seed-set final --out "$out/main" \
+"$socnav" evaluate --seed-set final $six --out "$out/main" \
   $(m bc bc/best.pt) \
   $(m gail_socnav gail_socnav/best.pt) $(m gail_socnav_last gail_socnav/last.pt) \
   $(m gail_paper gail_paper/best.pt) $(m gail_paper_last gail_paper/last.pt) \
@@ -31,13 +36,13 @@ m() { echo "--policy $1=$run/seed_*/$2"; }
   --policy expert --policy straight
 
 # shellcheck disable=SC2046
-"$socnav" evaluate --seed-set final --out "$out/critic" \
+"$socnav" evaluate --seed-set final $six --out "$out/critic" \
   $(m gail_socnav gail_socnav/best.pt) $(m no_critic gail_socnav_no_critic/best.pt) \
   $(m no_proximity gail_socnav_no_proximity/best.pt) $(m neither gail_socnav_no_critic_no_proximity/best.pt) \
   $(m gail_socnav_last gail_socnav/last.pt) $(m no_critic_last gail_socnav_no_critic/last.pt)
 
 # shellcheck disable=SC2046
-"$socnav" evaluate --seed-set final --out "$out/paper" \
+"$socnav" evaluate --seed-set final $six --out "$out/paper" \
   $(m gail_paper gail_paper/best.pt) $(m paper_no_critic gail_paper_no_critic/best.pt)
 
 for e in main critic paper; do "$socnav" report "$out/$e"; done
