@@ -90,7 +90,7 @@ class GeneratorPolicy : public Policy {
   }
 
   std::vector<float> image_features(std::size_t i) const override {
-    if (!features_.defined()) return {};
+    if (!features_.defined() || std::int64_t(i) >= features_.size(0)) return {};
     const std::int64_t size = features_.size(1);
     const float* row = features_.data_ptr<float>() + std::int64_t(i) * size;
     return {row, row + size};
