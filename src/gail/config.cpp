@@ -69,6 +69,8 @@ GailConfig parse_gail_config(const std::string& given, const std::string& origin
                                       c.critic_same_scenario ? "same_scenario" : "any") == "same_scenario";
     c.critic_scale_per_scenario = k.choice("feature_scaling", {"pooled", "per_scenario"},
                                            c.critic_scale_per_scenario ? "per_scenario" : "pooled") == "per_scenario";
+    c.critic_scale_actions = k.choice("action_scaling", {"none", "expert_spread"},
+                                      c.critic_scale_actions ? "expert_spread" : "none") == "expert_spread";
     k.reject_unknown_keys();
   }
   if (n.has("trpo")) {

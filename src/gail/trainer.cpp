@@ -410,6 +410,13 @@ class Run {
         p->image = scaled(trunk_features(bc_, p->image, pool_), scaling_groups(probe_.world));
       }
     }
+    if (c.critic_scale_actions) {
+      action_scale_ = learn::FeatureScaler::fit(critic_expert_.action);
+      for (learn::PairTensors* p : {&critic_expert_, &critic_held_out_, &probe_.with_person, &probe_.without_person,
+                                    &probe_.half_speed}) {
+        p->action = action_scale_(p->action);
+      }
+    }
   }
 
   learn::Generator& policy() { return policy_; }
@@ -658,6 +665,7 @@ class Run {
     }
     s.critic_pairs = s.steps.pairs;
     if (critic_reads_features()) s.critic_pairs.image = scaled(features, scaling_groups(s.steps.world));
+    if (config_.critic_scale_actions) s.critic_pairs.action = action_scale_(s.critic_pairs.action);
     s.value_image = value_reads_features() ? features : s.steps.pairs.image;
     s.policy_image = config_.train_trunk ? s.steps.pairs.image : features;
   }
@@ -899,6 +907,8 @@ class Run {
   /// The critic's view of the features: standardised by the expert training frames' (per
   /// scenario or pooled); its expert pairs (training and held out) in that view.
   learn::FeatureScaler scale_;
+  /// The critic's view of actions with critic.action_scaling: expert_spread.
+  learn::FeatureScaler action_scale_;
   learn::PairTensors critic_expert_, critic_held_out_;
   /// With critic.expert_pairs: same_scenario, the rows of critic_expert_ of each world's
   /// scenario (else empty).

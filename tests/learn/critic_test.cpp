@@ -158,6 +158,44 @@ TEST(Critic, AGradientPenaltyCriticOnAGeneratorsTrunkFeaturesSeesAPerson) {
   EXPECT_GT(auc, 0.9);
 }
 
+/// Expert-like pairs in corridor frames (with a person or not, alike on both sides): the
+/// forward action spread as the expert's (0.92 +- 0.16 of the top speed), the lateral as its
+/// (+- 0.018), the policy's steering `lateral_offset` to the left of it.
+PairTensors steering_pairs(std::int64_t n, double lateral_offset, torch::Generator& rng) {
+  PairTensors p = corridor_pairs(n, torch::rand({1}, rng).item<double>() < 0.5, rng);
+  p.action = torch::stack({0.92 + 0.16 * torch::randn({n}, rng), lateral_offset + 0.018 * torch::randn({n}, rng)}, 1);
+  return p;
+}
+
+/// The AUC on fresh pairs of a penalised critic trained to tell a policy that steers 0.02 of
+/// the top speed further left than the expert, the size of the gaps GAIL leaves, with
+/// actions read through `action`.
+double steering_auc(const std::function<torch::Tensor(const torch::Tensor&)>& action) {
+  torch::manual_seed(7);
+  WassersteinCritic critic(penalty_critic(), 2, 7);
+  torch::Generator rng = at::detail::createCPUGenerator(8);
+  auto draw = [&](std::int64_t n, double offset) {
+    PairTensors p = steering_pairs(n, offset, rng);
+    p.action = action(p.action);
+    return p;
+  };
+  for (int step = 0; step < 300; ++step) critic.step(draw(64, 0.02), draw(64, 0.0), torch::rand({64}, rng));
+  return roc_auc(critic.score(draw(400, 0.02)), critic.score(draw(400, 0.0)));
+}
+
+// The gradient penalty bounds the score's slope along the action by about 1: in units of
+// the top speed a 0.02 difference in steering can move the score by 0.02, while the depth
+// image moves it by tens (docs/gail.md, "What the critic sees"). Standardised by the
+// expert's spread (critic.action_scaling: expert_spread), the same critic tells them apart.
+TEST(Critic, APenalisedCriticTellsASmallSteeringDifferenceOnlyInTheExpertsSpreadOfActions) {
+  torch::Generator rng = at::detail::createCPUGenerator(9);
+  const FeatureScaler spread = FeatureScaler::fit(steering_pairs(2000, 0.0, rng).action);
+  const double raw = steering_auc([](const torch::Tensor& a) { return a; });
+  const double standardised = steering_auc([&](const torch::Tensor& a) { return spread(a); });
+  EXPECT_LT(raw, 0.65) << "standardised: " << standardised;
+  EXPECT_GT(standardised, 0.7) << "raw: " << raw;
+}
+
 TEST(Critic, TheGradientPenaltyNeedsAMixPerPair) {
   WassersteinCritic critic(penalty_critic(), 1, 1);
   torch::Generator rng = at::detail::createCPUGenerator(6);

@@ -73,6 +73,13 @@ struct GailConfig {
   /// obstacles close to the camera vary more, and pooled they shrink what a person changes
   /// in the other scenarios' features (docs/gail.md, "Scenarios with obstacles in the mix").
   bool critic_scale_per_scenario = false;
+  /// `critic.action_scaling: expert_spread`: the critic reads the executed action
+  /// standardised by its spread over the expert's pairs, like the features (else in units
+  /// of the top speed). A gradient penalty bounds the score's slope along every input by
+  /// about 1, and the expert's lateral action varies by about 0.02 of the top speed: in
+  /// top-speed units no action difference can move the score by more than a few hundredths,
+  /// while a person entering the frame moves it by 20 (docs/gail.md, "What the critic sees").
+  bool critic_scale_actions = false;
   learn::TrpoConfig trpo;
   /// TRPO's advantages standardised within each scenario of the iteration's samples (else
   /// over all of them): a scenario whose episodes differ by large costs (a collision with
