@@ -798,7 +798,7 @@ void add_pipeline_command(CLI::App& app, const GlobalOptions& global) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("pipeline", learning_command_description("pipeline"));
-  cmd->add_option("--preset", o->preset, "quick, paper, obstacles, ablations (configs/pipeline/) or a YAML file")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "quick, paper, obstacles, ablations, plain_bc (configs/pipeline/) or a YAML file")->capture_default_str();
   cmd->add_option("--out", o->out, "run folder (stages whose output is there and up to date are skipped)")->required();
   cmd->add_option("--seeds", o->seeds,
                   "training seeds, 1 to 100: the chain (collect, BC, GAIL) once per seed into OUT/seed_K, every "

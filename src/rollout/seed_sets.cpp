@@ -18,7 +18,9 @@ struct FinalSet {
 
 // A final set's base is fixed before any run uses it and never reused: a new set (after
 // a recipe change) gets a new name and a new base here.
-constexpr FinalSet kFinalSets[] = {{"final", 0xf1a1'5e75'0001ull}};
+// final_2: the chain from a BC start without DART noise (configs/pipeline/plain_bc.yaml),
+// frozen at its commit before this entry was used.
+constexpr FinalSet kFinalSets[] = {{"final", 0xf1a1'5e75'0001ull}, {"final_2", 0xf1a1'5e75'0002ull}};
 
 bool is_test_seed(const sim::WorldSpec& w, std::uint64_t seed) {
   const auto& t = w.scenario.test_seeds;

@@ -128,7 +128,8 @@ TEST(SeedSets, EveryCodePathThatMakesSeedsKeepsToItsOwn) {
     const auto worlds = worlds_of(list);
     add(sets["test"], worlds, rollout::test_requests(worlds));
     add(sets["randomized"], worlds, rollout::randomized_requests(worlds, 1000));
-    add(sets["final"], worlds, rollout::final_requests(worlds, 1000));
+    for (const std::string& final_set : rollout::final_set_names())
+      add(sets[final_set], worlds, rollout::final_requests(worlds, 1000, final_set));
   }
   // bench/tuning/evaluate.sh: the variants in file order, randomized seeds
   std::vector<std::string> variants = files_in(kTuningScenarios);
@@ -137,15 +138,18 @@ TEST(SeedSets, EveryCodePathThatMakesSeedsKeepsToItsOwn) {
   add(sets["tuning variants"], variant_worlds, rollout::randomized_requests(variant_worlds, 1000));
 
   for (const auto& [name, set] : sets) EXPECT_GT(set.size(), 50u) << name;
-  // the final set: 1000 distinct seeds a scenario, in whichever list
-  EXPECT_EQ(sets["final"].size(), 9u * 1000u);
+  // each final set: 1000 distinct seeds a scenario, in whichever list
+  ASSERT_EQ(rollout::final_set_names(), (std::vector<std::string>{"final", "final_2"}));
+  for (const std::string& final_set : rollout::final_set_names()) EXPECT_EQ(sets[final_set].size(), 9u * 1000u);
   for (auto a = sets.begin(); a != sets.end(); ++a) {
     for (auto b = std::next(a); b != sets.end(); ++b) {
       EXPECT_EQ(shared(a->second, b->second), "") << a->first << " and " << b->first << " share an episode";
     }
     // not even the seed number, on another scenario
-    if (a->first != "final") {
-      EXPECT_EQ(shared_number(sets["final"], a->second), "") << "the final set and " << a->first;
+    for (const std::string& final_set : rollout::final_set_names()) {
+      if (a->first != final_set) {
+        EXPECT_EQ(shared_number(sets[final_set], a->second), "") << "the set " << final_set << " and " << a->first;
+      }
     }
   }
 }
