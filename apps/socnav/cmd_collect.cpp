@@ -43,6 +43,7 @@ void prepare_output(const CollectRequest& r) {
       throw Error(partial + " is left from an interrupted run: add --resume to continue it, or --force to start over");
     }
     fs::remove(partial, ec);
+    fs::remove(r.out + ".journal", ec);
   }
   refuse_to_replace(r.out, describe_dataset(r.out), r.force);
 }

@@ -74,8 +74,8 @@ void expert_episodes(const sim::ConfigPaths& paths, const std::string& out, cons
 namespace {
 
 // the demo's own outputs in its folder; nothing else there is touched
-const char* const kDemoOutputs[] = {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial", "bc",
-                                    "eval"};
+const char* const kDemoOutputs[] = {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial",
+                                    "expert.h5.journal", "bc", "eval"};
 
 struct DemoOptions {
   std::string out = "runs/demo", sim_config = "paper", collect = "dart", train = "bc_quick";

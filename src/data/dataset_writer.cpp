@@ -34,21 +34,25 @@
 // metadata gives an error instead of crashing the HDF5 library (damage to a chunk index
 // or to an attribute value over 64 KiB can still go unnoticed).
 //
-// Writing goes to `<path>.partial`. Pairs are kept in memory until `end_episode` (one
-// episode's worth), which appends them, flushes, then raises `committed` and flushes
-// again: between episodes the file is never touched, so a crash or kill of the process
-// loses at most the current episode (not a power cut: there is no fsync), and rows beyond
-// `committed` (a crash inside `end_episode`) are dropped by `resume`.
-// `completed_episodes()` lists the `episode` column's runs of equal ids, so `resume` can
-// rebuild it. `finish` commits pairs appended since the last `end_episode` as a last
-// episode and renames the partial file to `path`. No object header keeps a timestamp, so the
-// same appends give the same file, byte for byte (a resumed file, the same content).
+// Writing goes to `<path>.partial`, and every finished episode first to the journal
+// `<path>.journal` (journal.h): pairs are kept in memory until `end_episode` (one
+// episode's worth), which appends them to the journal as one checksummed record and syncs
+// it, then appends them to the partial file, flushes, raises `committed` and flushes again.
+// Between episodes no file is touched, so a crash or kill of the process loses at most the
+// current episode. `resume` trusts the journal alone: it keeps its intact records, cuts off
+// a torn one, and writes the partial file afresh from them (a kill inside an HDF5 append can
+// leave committed pairs damaged there). `completed_episodes()` lists the `episode` column's
+// runs of equal ids, so the collector can replay its plan. `finish` commits pairs appended
+// since the last `end_episode` as a last episode, renames the partial file to `path` and
+// removes the journal. No object header keeps a timestamp, so the same appends give the
+// same file, byte for byte (a resumed file too).
 
 #include <cassert>
 #include <cstring>
 #include <filesystem>
 #include <set>
 
+#include "journal.h"
 #include "layout.h"
 #include "socnav/core/error.h"
 #include "socnav/data/dataset.h"
@@ -134,21 +138,14 @@ void check_same_attributes(const std::string& path, const Attributes& stored, co
   }
 }
 
-void check_resumable(const std::string& path, const FileInfo& info, DatasetShape shape, const Attributes& given,
-                     const AttributeCheck& equivalent) {
-  if (info.shape.height != shape.height || info.shape.width != shape.width) {
-    fail(path, "cannot resume: the partial file has " + std::to_string(info.shape.height) + " x " +
-                   std::to_string(info.shape.width) + " images (height x width) but " + std::to_string(shape.height) +
+void check_resumable(const std::string& path, const JournalContents& journal, DatasetShape shape,
+                     const Attributes& given, const AttributeCheck& equivalent) {
+  if (journal.shape.height != shape.height || journal.shape.width != shape.width) {
+    fail(path, "cannot resume: the partial file has " + std::to_string(journal.shape.height) + " x " +
+                   std::to_string(journal.shape.width) + " images (height x width) but " + std::to_string(shape.height) +
                    " x " + std::to_string(shape.width) + " were asked for");
   }
-  check_same_attributes(path, info.attributes, given, equivalent);
-  if (!info.committed) fail(path, "cannot resume: no 'committed' attribute");
-  for (int c = 0; c < kColumnCount; ++c) {
-    if (info.rows[c] < *info.committed) {
-      fail(path, "cannot resume: dataset '" + std::string(kColumns[c].name) + "' has " + std::to_string(info.rows[c]) +
-                     " pairs but " + std::to_string(*info.committed) + " are committed");
-    }
-  }
+  check_same_attributes(path, journal.attributes, given, equivalent);
 }
 
 }  // namespace
@@ -156,7 +153,10 @@ void check_resumable(const std::string& path, const FileInfo& info, DatasetShape
 struct DatasetWriter::Impl {
   std::string path;
   std::string partial;
+  std::string journal_path;
   DatasetShape shape;
+  FaultInjection faults;
+  JournalWriter journal;
   // declared before the datasets, so they are closed first
   H5::H5File file;
   std::array<H5::DataSet, kColumnCount> datasets;
@@ -176,9 +176,12 @@ struct DatasetWriter::Impl {
     if (!open) fail(path, std::string(what) + ": the data set is already finished");
   }
 
+  void create_partial(const Attributes& attributes);
   void write_pending();
+  void commit_pending_to_partial(std::int64_t new_committed);
+  std::vector<unsigned char> pending_bytes() const;
+  void take_pending_bytes(const std::vector<unsigned char>& raw, std::int64_t pairs);
   void close();
-  static void rebuild_truncated(const std::string& partial, std::uint64_t recorded_bytes);
   void close_quietly() noexcept {
     try {
       close();
@@ -206,65 +209,67 @@ void DatasetWriter::Impl::write_pending() {
   }
 }
 
-// A write that failed half-way (a full disk, a file size limit) can leave the partial file
-// shorter than HDF5's own records of it, and HDF5 refuses to open such a file. Its committed
-// episodes were flushed before the failure, so they are read from a copy padded to the
-// recorded size and written afresh, episode by episode as the writer wrote them, into a file
-// that then replaces it. An episode that no longer reads back (its chunk was being moved by
-// the failed write) is dropped with every one after it: collect runs them again. The partial
-// file stays as it was until its replacement is complete.
-void DatasetWriter::Impl::rebuild_truncated(const std::string& partial, std::uint64_t recorded_bytes) {
-  const std::string padded = partial + ".padded", rebuilt = partial + ".rebuilt";
-  const auto remove_copies = [&] {
-    std::error_code ignored;
-    fs::remove(padded, ignored);
-    fs::remove(rebuilt + ".partial", ignored);
-  };
-  std::error_code ec;
-  fs::copy_file(partial, padded, fs::copy_options::overwrite_existing, ec);
-  if (!ec) fs::resize_file(padded, recorded_bytes, ec);
-  if (ec) {
-    remove_copies();
-    fail(partial, "cannot resume: a failed write left it short, and the copy to rebuild it from cannot be made (" +
-                      ec.message() + ")");
+/// One episode's pending pairs as the journal keeps them: every column's rows, column after column.
+std::vector<unsigned char> DatasetWriter::Impl::pending_bytes() const {
+  std::vector<unsigned char> raw;
+  for (const auto& column : pending) raw.insert(raw.end(), column.begin(), column.end());
+  return raw;
+}
+
+/// The pending pairs from a journal record's bytes.
+void DatasetWriter::Impl::take_pending_bytes(const std::vector<unsigned char>& raw, std::int64_t pairs) {
+  std::size_t at = 0;
+  for (int c = 0; c < kColumnCount; ++c) {
+    const std::size_t n = std::size_t(pairs) * row_bytes(Column(c), shape);
+    pending[c].assign(raw.begin() + std::ptrdiff_t(at), raw.begin() + std::ptrdiff_t(at + n));
+    at += n;
   }
+  pending_episodes.resize(std::size_t(pairs));
+  std::memcpy(pending_episodes.data(), pending[kEpisode].data(), pending[kEpisode].size());
+}
+
+/// The pending pairs into the partial file, flushed before the count that vouches for them.
+void DatasetWriter::Impl::commit_pending_to_partial(std::int64_t new_committed) {
+  write_pending();
+  faults.count();
+  file.flush(H5F_SCOPE_GLOBAL);
+  faults.count();
+  write_int_attribute(file, kCommittedAttribute, new_committed, H5::PredType::STD_I64LE);
+  faults.count();
+  file.flush(H5F_SCOPE_GLOBAL);
+  faults.count();
+}
+
+/// A new partial file (replacing any) with the format's attributes, `attributes` as
+/// provenance and empty columns.
+void DatasetWriter::Impl::create_partial(const Attributes& attributes) {
+  const H5::FileAccPropList fapl = file_access();  // outside the try: see open_failure
   try {
-    const H5::H5File source = open_file(padded, H5F_ACC_RDONLY);
-    const FileInfo info = validate(source, partial);
-    const std::int64_t committed = info.committed.value_or(0);
-    for (std::int64_t rows : info.rows) {
-      if (rows < committed) fail(partial, "cannot resume: fewer pairs than 'committed' says");
-    }
-    std::vector<std::int32_t> episodes(std::size_t(committed), 0);
-    if (committed > 0) read_rows(info.datasets[kEpisode], kEpisode, info.shape, 0, episodes.size(), episodes.data());
-    DatasetWriter out(rebuilt, info.shape, info.attributes);
-    Impl& m = *out.impl_;
-    for (std::size_t first = 0, end = first; first < episodes.size(); first = end) {
-      while (end < episodes.size() && episodes[end] == episodes[first]) ++end;
-      try {
-        for (int c = 0; c < kColumnCount; ++c) {
-          m.pending[c].resize((end - first) * row_bytes(Column(c), info.shape));
-          read_rows(info.datasets[c], Column(c), info.shape, first, end - first, m.pending[c].data());
-        }
-      } catch (const H5::Exception&) {
-        H5Eclear2(H5E_DEFAULT);
-        break;
-      }
-      m.pending_episodes.assign(episodes.begin() + std::ptrdiff_t(first), episodes.begin() + std::ptrdiff_t(end));
-      out.end_episode();
-    }
-    m.close();
+    // no timestamps in the root group's header either (see create_column)
+    H5::FileCreatPropList fcpl;
+    H5Pset_obj_track_times(fcpl.getId(), false);
+    file = H5::H5File(partial, H5F_ACC_TRUNC, fcpl, fapl);
   } catch (const H5::Exception&) {
-    const std::string detail = hdf5_detail();
-    remove_copies();
-    fail(partial, "cannot resume: a failed write left it short and damaged" + detail);
-  } catch (const Error&) {
-    remove_copies();
-    throw;
+    // not ours to remove: it may be another writer's live partial file
+    fail(partial, "cannot create: " + open_failure(""));
   }
-  fs::rename(rebuilt + ".partial", partial, ec);
-  remove_copies();
-  if (ec) fail(partial, "cannot resume: cannot replace it with its rebuilt copy (" + ec.message() + ")");
+  open = true;
+  try {
+    write_string_attribute(file, "format", kFormatName);
+    write_int_attribute(file, "format_version", kFormatVersion, H5::PredType::STD_I32LE);
+    write_int_attribute(file, "height", shape.height, H5::PredType::STD_I32LE);
+    write_int_attribute(file, "width", shape.width, H5::PredType::STD_I32LE);
+    write_int_attribute(file, kCommittedAttribute, 0, H5::PredType::STD_I64LE);
+    const H5::Group provenance = create_untimed_group(file, kProvenanceGroup);
+    for (const auto& [key, value] : attributes) write_string_attribute(provenance, key, value);
+    for (int c = 0; c < kColumnCount; ++c) datasets[c] = create_column(file, Column(c), shape);
+    file.flush(H5F_SCOPE_GLOBAL);
+  } catch (const H5::Exception&) {
+    close_quietly();
+    std::error_code ec;
+    fs::remove(partial, ec);
+    fail(partial, "cannot create the data set file" + hdf5_detail());
+  }
 }
 
 void DatasetWriter::Impl::close() {
@@ -301,32 +306,9 @@ DatasetWriter::DatasetWriter(const std::string& path, DatasetShape shape, const 
   if (!parent.empty()) fs::create_directories(parent, ec);
   if (ec) fail(path, "cannot create folder " + parent.string() + ": " + ec.message());
   H5::Exception::dontPrint();
-  const H5::FileAccPropList fapl = file_access();  // outside the try: see open_failure
-  try {
-    // no timestamps in the root group's header either (see create_column)
-    H5::FileCreatPropList fcpl;
-    H5Pset_obj_track_times(fcpl.getId(), false);
-    impl->file = H5::H5File(impl->partial, H5F_ACC_TRUNC, fcpl, fapl);
-  } catch (const H5::Exception&) {
-    // not ours to remove: it may be another writer's live partial file
-    fail(impl->partial, "cannot create: " + open_failure(""));
-  }
-  impl->open = true;
-  try {
-    write_string_attribute(impl->file, "format", kFormatName);
-    write_int_attribute(impl->file, "format_version", kFormatVersion, H5::PredType::STD_I32LE);
-    write_int_attribute(impl->file, "height", shape.height, H5::PredType::STD_I32LE);
-    write_int_attribute(impl->file, "width", shape.width, H5::PredType::STD_I32LE);
-    write_int_attribute(impl->file, kCommittedAttribute, 0, H5::PredType::STD_I64LE);
-    const H5::Group provenance = create_untimed_group(impl->file, kProvenanceGroup);
-    for (const auto& [key, value] : attributes) write_string_attribute(provenance, key, value);
-    for (int c = 0; c < kColumnCount; ++c) impl->datasets[c] = create_column(impl->file, Column(c), shape);
-    impl->file.flush(H5F_SCOPE_GLOBAL);
-  } catch (const H5::Exception&) {
-    impl->close_quietly();
-    fs::remove(impl->partial, ec);
-    fail(impl->partial, "cannot create the data set file" + hdf5_detail());
-  }
+  impl->journal_path = path + ".journal";
+  impl->journal = JournalWriter::create(impl->journal_path, shape, attributes, &impl->faults);
+  impl->create_partial(attributes);
   impl_ = std::move(impl);
 }
 
@@ -337,35 +319,28 @@ DatasetWriter DatasetWriter::resume(const std::string& path, DatasetShape shape,
   impl->path = path;
   impl->partial = path + ".partial";
   impl->shape = shape;
+  impl->journal_path = path + ".journal";
   const std::string& partial = impl->partial;
   std::error_code ec;
   if (!fs::exists(partial, ec)) fail(partial, "cannot resume: no such file (nothing to resume)");
   H5::Exception::dontPrint();
-  if (const auto recorded_bytes = recorded_size_of_truncated(partial))
-    Impl::rebuild_truncated(partial, *recorded_bytes);
-  impl->file = open_file(partial, H5F_ACC_RDWR);
-  impl->open = true;
+  const JournalContents journal = read_journal(impl->journal_path);
+  check_resumable(partial, journal, shape, attributes, equivalent);
+  impl->journal = JournalWriter::reopen(impl->journal_path, journal, &impl->faults);
+  impl->create_partial(journal.attributes);
   try {
-    FileInfo info = validate(impl->file, partial);
-    impl->datasets = info.datasets;
-    check_resumable(partial, info, shape, attributes, equivalent);
-    impl->committed = *info.committed;
-    // drop rows a crash inside end_episode wrote beyond the committed count
-    for (int c = 0; c < kColumnCount; ++c) {
-      if (info.rows[c] == impl->committed) continue;
-      std::vector<hsize_t> dims{hsize_t(impl->committed)};
-      for (hsize_t d : row_dims(kColumns[c].kind, shape)) dims.push_back(d);
-      if (H5Dset_extent(impl->datasets[c].getId(), dims.data()) < 0) {
-        fail(partial, "cannot resume: cannot truncate dataset '" + std::string(kColumns[c].name) + "'");
-      }
+    for (const JournalRecord& record : journal.records) {
+      impl->take_pending_bytes(read_journal_record(impl->journal_path, shape, record), record.pairs);
+      impl->commit_pending_to_partial(impl->committed + record.pairs);
+      impl->committed += record.pairs;
+      append_completed(impl->completed, impl->pending_episodes.data(), impl->pending_episodes.size());
     }
-    std::vector<std::int32_t> episodes(std::size_t(impl->committed));
-    if (!episodes.empty()) read_rows(impl->datasets[kEpisode], kEpisode, shape, 0, episodes.size(), episodes.data());
-    append_completed(impl->completed, episodes.data(), episodes.size());
-    impl->file.flush(H5F_SCOPE_GLOBAL);
   } catch (const H5::Exception&) {
-    fail(partial, "cannot resume: the file is damaged" + hdf5_detail());
+    impl->write_failed = true;
+    fail(partial, "cannot resume: cannot write the partial file afresh" + hdf5_detail());
   }
+  for (auto& column : impl->pending) column.clear();
+  impl->pending_episodes.clear();
   return DatasetWriter(std::move(impl));
 }
 
@@ -405,12 +380,10 @@ void DatasetWriter::end_episode() {
   m.require_open("end_episode");
   if (m.pending_episodes.empty()) return;
   const auto committed = m.committed + std::int64_t(m.pending_episodes.size());
+  // the journal first: what resume trusts is synced before the partial file is touched
+  m.journal.append(std::int64_t(m.pending_episodes.size()), m.pending_bytes());
   try {
-    m.write_pending();
-    // the pairs reach the file before the count that vouches for them
-    m.file.flush(H5F_SCOPE_GLOBAL);
-    write_int_attribute(m.file, kCommittedAttribute, committed, H5::PredType::STD_I64LE);
-    m.file.flush(H5F_SCOPE_GLOBAL);
+    m.commit_pending_to_partial(committed);
   } catch (const H5::Exception&) {
     // state unchanged: a retry rewrites the same rows
     m.write_failed = true;
@@ -453,6 +426,8 @@ void DatasetWriter::finish(const Attributes& final_attributes) {
   std::error_code ec;
   fs::rename(m.partial, m.path, ec);
   if (ec) fail(m.path, "cannot rename " + m.partial + " to it: " + ec.message());
+  m.journal = JournalWriter();
+  fs::remove(m.journal_path, ec);
 }
 
 }  // namespace socnav::data

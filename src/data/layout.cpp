@@ -363,20 +363,6 @@ H5::H5File open_file(const std::string& path, unsigned flags) {
   }
 }
 
-std::optional<std::uint64_t> recorded_size_of_truncated(const std::string& path) {
-  const H5::FileAccPropList fapl = file_access();
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.getId());
-  if (id >= 0) {
-    H5Fclose(id);
-    return std::nullopt;
-  }
-  for (const std::string& e : take_errors()) {
-    unsigned long long eof = 0, stored = 0;
-    if (parse_truncation(e, eof, stored) && eof < stored) return std::uint64_t(stored);
-  }
-  return std::nullopt;
-}
-
 H5::FileAccPropList file_access() {
   H5::FileAccPropList fapl;
   // the HDF5 1.8 file format checksums its metadata, so a damaged file gives an error

@@ -117,9 +117,6 @@ std::string open_failure(const std::string& otherwise);
 /// nothing; clears the error stack.
 std::string hdf5_detail();
 
-/// The size HDF5's own records give a file that is shorter (a write that failed half-way:
-/// a full disk, a file size limit), or nothing when it opens or fails for another reason.
-std::optional<std::uint64_t> recorded_size_of_truncated(const std::string& path);
 /// The file access list for every file we create or open: the HDF5 1.8 format.
 H5::FileAccPropList file_access();
 

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <random>
 #include <thread>
 
 #include "interrupt.h"
@@ -127,9 +129,9 @@ CommandRun interrupt(const std::string& args, const std::string& ready) {
 
 // a file size limit (a full disk as EFBIG) in the middle of a collection: collect crashed
 // (HDF5 closing a file whose write had failed) and printed HDF5's close errors; now one line
-// naming the file and the cause, exit 2. The failed write leaves the .partial shorter than
-// HDF5's records of it, which HDF5 refused to open ("cannot open: truncated"): --resume on a
-// disk with room now finishes it, with the same pairs as a collection that never failed
+// naming the file and the cause, exit 2. The journal, written first, takes the failure and
+// keeps a torn record; --resume on a disk with room cuts it off and finishes, with the same
+// pairs as a collection that never failed
 TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndResumesToTheSameData) {
   write_preset("big", "[passing]", 2000, 4, 1);
   const std::string out = path("big.h5"), whole = path("whole.h5");
@@ -137,12 +139,12 @@ TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndResumesToTheSameData)
   const CommandRun r = socnav::testing::socnav_under_file_size_limit(
       {"--configs", path("configs"), "collect", "--config", "big", "--out", out}, 600 * 1024);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("socnav: error: " + out + ".partial: cannot write pairs (File too large)\n"),
+  EXPECT_NE(r.output.find("socnav: error: " + out + ".journal: cannot write the collection journal: File too large\n"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("H5"), std::string::npos) << "HDF5's own messages:\n" << r.output;
-  const CommandRun short_file = run("dataset info " + out + ".partial");
-  EXPECT_NE(short_file.output.find("truncated"), std::string::npos) << short_file.output;
+  const CommandRun partial = run("dataset info " + out + ".partial");
+  EXPECT_NE(partial.output.find("INCOMPLETE"), std::string::npos) << partial.output;
 
   const CommandRun resumed = run(collect + out + " --resume");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
@@ -156,7 +158,68 @@ TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndResumesToTheSameData)
   socnav::testing::expect_same_pairs(whole, out);
   for (const auto& entry : fs::directory_iterator(dir_)) {
     EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path() << " was left";
+    EXPECT_EQ(entry.path().string().find(".journal"), std::string::npos) << entry.path() << " was left";
   }
+}
+
+/// Runs socnav with `args` in a child; with `kill_after` it is SIGKILLed after that long,
+/// with `fault_after_writes` its data set writer ends it after that many writes or syncs
+/// (SOCNAV_FAULT_AFTER_WRITES). Returns its wait status.
+int run_to_death(const std::string& args, std::optional<std::chrono::milliseconds> kill_after,
+                 std::optional<int> fault_after_writes) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    if (fault_after_writes) setenv("SOCNAV_FAULT_AFTER_WRITES", std::to_string(*fault_after_writes).c_str(), 1);
+    const std::string command = "exec " + std::string(SOCNAV_BINARY) + " " + args + " > /dev/null 2>&1";
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  if (kill_after) {
+    std::this_thread::sleep_for(*kill_after);
+    kill(pid, SIGKILL);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+// The campaign's defect: 4 of 13 resumes after a SIGKILL got other depth images, and 2 of 19
+// crashed in glibc. Killed at random moments and at chosen writes (the fault-injection
+// hook), every collection resumed to the pairs of one that never stopped.
+TEST_F(CollectCli, KilledAtRandomMomentsOrAfterAnyWriteEveryResumeEqualsTheUninterruptedData) {
+  write_preset("kill", "[passing, group_crossing]", 600, 1, 2);
+  const std::string whole = path("whole.h5"), out = path("killed.h5");
+  const std::string collect = "--configs " + path("configs") + " collect --config kill --out " + out;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(run("collect --config kill --out " + whole).exit_code, 0);
+  const auto whole_ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
+  std::mt19937 rng(11);
+  int resumed = 0;
+  for (int cycle = 0; cycle < 12; ++cycle) {
+    SCOPED_TRACE("cycle " + std::to_string(cycle));
+    for (const char* suffix : {"", ".partial", ".journal"}) fs::remove(out + suffix);
+    // even cycles: a SIGKILL within the uninterrupted run's time; odd: after write 2 to 60
+    const bool by_signal = cycle % 2 == 0;
+    const int status =
+        by_signal ? run_to_death(collect, std::chrono::milliseconds(std::uniform_int_distribution<long>(
+                                              50, std::max<long>(100, whole_ms.count()))(rng)),
+                                 std::nullopt)
+                  : run_to_death(collect, std::nullopt, std::uniform_int_distribution<int>(2, 60)(rng));
+    if (by_signal) {
+      EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0));
+    } else {
+      EXPECT_TRUE(WIFEXITED(status) && (WEXITSTATUS(status) == 137 || WEXITSTATUS(status) == 0)) << status;
+    }
+    if (!fs::exists(out)) {
+      const bool resume = fs::exists(out + ".partial");
+      resumed += resume;
+      const CommandRun finished = socnav(collect + (resume ? " --resume" : " --force"));
+      ASSERT_EQ(finished.exit_code, 0) << finished.output;
+    }
+    socnav::testing::expect_same_pairs(whole, out);
+    EXPECT_FALSE(fs::exists(out + ".journal"));
+  }
+  EXPECT_GE(resumed, 6);
 }
 
 TEST_F(CollectCli, CtrlCStopsResumablyWithExitCode130) {

@@ -2,12 +2,14 @@
 
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <csignal>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -565,9 +567,103 @@ TEST_F(DatasetTest, ResumeRejectsMismatchesClearly) {
   // failed attempts leave the partial file as it was
   EXPECT_EQ(DatasetWriter::resume(path, kShape, provenance()).committed(), 30);
 
-  std::ofstream(path + ".partial") << "not hdf5";
-  EXPECT_ERROR(DatasetWriter::resume(path, kShape, {}), "set.h5.partial: cannot open: not an HDF5 file");
+  std::ofstream(path + ".journal") << "not a journal";
+  EXPECT_ERROR(DatasetWriter::resume(path, kShape, {}), "set.h5.journal: cannot resume: not a socnav collection journal");
+  fs::remove(path + ".journal");
+  EXPECT_ERROR(DatasetWriter::resume(path, kShape, {}), "set.h5.journal: cannot resume: no journal");
   EXPECT_FALSE(fs::exists(path));
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST_F(DatasetTest, ResumeTrustsTheJournalNotADamagedPartialFile) {
+  const std::string ref = write_reference("ref.h5");
+  const std::string path = file("set.h5");
+  {
+    DatasetWriter w(path, kShape, provenance());
+    write_episodes(w, samples_, 0, 3);
+  }
+  // what a kill inside an HDF5 append can leave: committed pairs holding other bytes
+  std::ofstream(path + ".partial", std::ios::binary | std::ios::trunc) << "not hdf5 any more";
+  DatasetWriter w = DatasetWriter::resume(path, kShape, provenance());
+  EXPECT_EQ(w.completed_episodes(), (std::vector<std::int32_t>{0, 1, 2}));
+  write_episodes(w, samples_, 3, 5);
+  w.finish({{"pairs", "180"}});
+  EXPECT_FALSE(fs::exists(path + ".journal"));
+  expect_file_holds(path, samples_);
+  EXPECT_EQ(bytes_of(path), bytes_of(ref));
+}
+
+TEST_F(DatasetTest, ResumeCutsATornJournalRecordAndEveryRecordAfterADamagedOne) {
+  const std::string path = file("set.h5");
+  const auto three_episodes = [&] {
+    DatasetWriter w(path, kShape, provenance());
+    write_episodes(w, samples_, 0, 3);
+  };
+  three_episodes();
+  const std::string journal = bytes_of(path + ".journal");
+  // torn: the last record lost its last 100 bytes
+  fs::resize_file(path + ".journal", journal.size() - 100);
+  EXPECT_EQ(DatasetWriter::resume(path, kShape, provenance()).completed_episodes(),
+            (std::vector<std::int32_t>{0, 1}));
+  EXPECT_EQ(DatasetReader(path + ".partial").size(), pairs_before(2));
+  // damaged: one byte of the second record's pairs flipped; the third is whole but follows it
+  three_episodes();
+  {
+    std::string damaged = journal;
+    const std::size_t second = journal.find("EPIS", journal.find("EPIS") + 4);
+    ASSERT_NE(second, std::string::npos);
+    damaged[second + 40] = char(damaged[second + 40] ^ 0x10);
+    std::ofstream(path + ".journal", std::ios::binary | std::ios::trunc) << damaged;
+  }
+  DatasetWriter w = DatasetWriter::resume(path, kShape, provenance());
+  EXPECT_EQ(w.completed_episodes(), (std::vector<std::int32_t>{0}));
+  write_episodes(w, samples_, 1, 5);
+  w.finish();
+  expect_file_holds(path, samples_);
+}
+
+// The fault-injection hook ends the writer's process after its N-th write or sync, for
+// every N of a whole write: each cut, resumed, gives the uninterrupted file byte for byte.
+TEST_F(DatasetTest, AKillAfterAnyWriteOrSyncResumesToTheUninterruptedFile) {
+  const std::string ref = write_reference("ref.h5");
+  const std::string reference = bytes_of(ref);
+  const std::string path = file("set.h5");
+  int resumed = 0;
+  for (int n = 1; n <= 60; ++n) {
+    SCOPED_TRACE("killed after write or sync " + std::to_string(n));
+    for (const char* suffix : {"", ".partial", ".journal"}) fs::remove(path + suffix);
+    EXPECT_EXIT(
+        {
+          setenv("SOCNAV_FAULT_AFTER_WRITES", std::to_string(n).c_str(), 1);
+          DatasetWriter w(path, kShape, provenance());
+          write_episodes(w, samples_, 0, 5);
+          w.finish({{"pairs", "180"}});
+          _exit(0);
+        },
+        [](int status) { return WIFEXITED(status) && (WEXITSTATUS(status) == 137 || WEXITSTATUS(status) == 0); },
+        "");
+    if (!fs::exists(path)) {
+      // before the partial file existed there is nothing to resume: collect starts over
+      std::optional<DatasetWriter> w;
+      if (fs::exists(path + ".partial")) {
+        w.emplace(DatasetWriter::resume(path, kShape, provenance()));
+        ++resumed;
+      } else {
+        w.emplace(path, kShape, provenance());
+      }
+      std::vector<std::int32_t> done = w->completed_episodes();
+      write_episodes(*w, samples_, done.empty() ? 0 : done.back() + 1, 5);
+      w->finish({{"pairs", "180"}});
+    }
+    EXPECT_EQ(bytes_of(path), reference);
+    EXPECT_FALSE(fs::exists(path + ".journal"));
+  }
+  // every write and sync of the 5 episodes was a cut point (the rest finished first)
+  EXPECT_GE(resumed, 5 * 7);
 }
 
 }  // namespace
