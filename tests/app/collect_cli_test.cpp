@@ -162,27 +162,6 @@ TEST_F(CollectCli, AWriteBeyondTheFileSizeLimitIsOneLineAndResumesToTheSameData)
   }
 }
 
-/// Runs socnav with `args` in a child; with `kill_after` it is SIGKILLed after that long,
-/// with `fault_after_writes` its data set writer ends it after that many writes or syncs
-/// (SOCNAV_FAULT_AFTER_WRITES). Returns its wait status.
-int run_to_death(const std::string& args, std::optional<std::chrono::milliseconds> kill_after,
-                 std::optional<int> fault_after_writes) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (fault_after_writes) setenv("SOCNAV_FAULT_AFTER_WRITES", std::to_string(*fault_after_writes).c_str(), 1);
-    const std::string command = "exec " + std::string(SOCNAV_BINARY) + " " + args + " > /dev/null 2>&1";
-    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  if (kill_after) {
-    std::this_thread::sleep_for(*kill_after);
-    kill(pid, SIGKILL);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return status;
-}
-
 // The campaign's defect: 4 of 13 resumes after a SIGKILL got other depth images, and 2 of 19
 // crashed in glibc. Killed at random moments and at chosen writes (the fault-injection
 // hook), every collection resumed to the pairs of one that never stopped.
@@ -190,6 +169,7 @@ TEST_F(CollectCli, KilledAtRandomMomentsOrAfterAnyWriteEveryResumeEqualsTheUnint
   write_preset("kill", "[passing, group_crossing]", 600, 1, 2);
   const std::string whole = path("whole.h5"), out = path("killed.h5");
   const std::string collect = "--configs " + path("configs") + " collect --config kill --out " + out;
+  const std::vector<std::string> args{"--configs", path("configs"), "collect", "--config", "kill", "--out", out};
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(run("collect --config kill --out " + whole).exit_code, 0);
   const auto whole_ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
@@ -201,10 +181,9 @@ TEST_F(CollectCli, KilledAtRandomMomentsOrAfterAnyWriteEveryResumeEqualsTheUnint
     // even cycles: a SIGKILL within the uninterrupted run's time; odd: after write 2 to 60
     const bool by_signal = cycle % 2 == 0;
     const int status =
-        by_signal ? run_to_death(collect, std::chrono::milliseconds(std::uniform_int_distribution<long>(
-                                              50, std::max<long>(100, whole_ms.count()))(rng)),
-                                 std::nullopt)
-                  : run_to_death(collect, std::nullopt, std::uniform_int_distribution<int>(2, 60)(rng));
+        by_signal ? socnav::testing::socnav_killed(args, std::chrono::milliseconds(std::uniform_int_distribution<long>(
+                                                             50, std::max<long>(100, whole_ms.count()))(rng)))
+                  : socnav::testing::socnav_killed(args, std::nullopt, std::uniform_int_distribution<int>(2, 60)(rng));
     if (by_signal) {
       EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0));
     } else {

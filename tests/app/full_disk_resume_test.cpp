@@ -1,6 +1,7 @@
 // A full disk in the middle of a training run, after checkpoints were written: train-bc
 // and train-gail stop in one line, keep the last checkpoint that was complete, and
-// `--resume` on a disk with room ends exactly where a run that never failed ends.
+// `--resume` on a disk with room ends exactly where a run that never failed ends. So does
+// `--resume` after a SIGKILL at a random moment.
 //
 // last.pt has one size for every epoch or iteration, so a file size limit that stops a
 // later checkpoint would stop the first as well: the run is made in two parts, the first
@@ -9,7 +10,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -148,6 +151,51 @@ TEST_F(FullDiskResume, TrainGailStoppedAtItsSecondCheckpointResumesToTheUninterr
       run_through_a_full_disk("train-gail", inputs, gail_config(1), gail_config(3), path("gail_full"));
   EXPECT_EQ(without_timings(socnav::read_file(out + "/metrics.csv")),
             without_timings(socnav::read_file(path("gail_whole/metrics.csv"))));
+}
+
+/// Runs `command` with `args` into `out` + "_whole", then `cycles` times into `out`,
+/// SIGKILLed at a random moment within the whole run's time and resumed (started over
+/// when it was killed before its first checkpoint); each result's metrics.csv must be the
+/// whole run's, timings aside. Returns how many cycles resumed.
+int kill_and_resume(const std::string& command, const std::vector<std::string>& args, const std::string& out,
+                    int cycles) {
+  std::vector<std::string> whole{command};
+  whole.insert(whole.end(), args.begin(), args.end());
+  for (const std::string& a : {std::string("--out"), out + "_whole"}) whole.push_back(a);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(socnav::testing::socnav_killed(whole, std::nullopt), 0);
+  const long whole_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
+  const std::string reference = without_timings(socnav::read_file(out + "_whole/metrics.csv"));
+  std::mt19937 rng(5);
+  int resumed = 0;
+  for (int cycle = 0; cycle < cycles; ++cycle) {
+    SCOPED_TRACE(command + " cycle " + std::to_string(cycle));
+    fs::remove_all(out);
+    std::vector<std::string> killed = whole;
+    killed.back() = out;
+    socnav::testing::socnav_killed(killed, std::chrono::milliseconds(std::uniform_int_distribution<long>(
+                                               whole_ms / 5, std::max(whole_ms, 1L))(rng)));
+    std::string flags;
+    for (const std::string& a : killed) flags += " " + a;
+    const bool resume = fs::exists(out + "/last.pt");
+    resumed += resume;
+    const CommandRun finished = socnav(flags.substr(1) + (resume ? " --resume" : " --force"));
+    EXPECT_EQ(finished.exit_code, 0) << finished.output;
+    EXPECT_EQ(without_timings(socnav::read_file(out + "/metrics.csv")), reference);
+  }
+  return resumed;
+}
+
+TEST_F(FullDiskResume, TrainBcAndTrainGailKilledAtRandomMomentsResumeToTheUninterruptedRun) {
+  EXPECT_GE(kill_and_resume("train-bc", {"--config", bc_config(6), "--data", path("data.h5")}, path("bc_kill"), 4), 2);
+  const CommandRun bc = socnav("train-bc --config " + bc_config(1) + " --data " + path("data.h5") + " --out " +
+                               path("kill_bc"));
+  ASSERT_EQ(bc.exit_code, 0) << bc.output;
+  EXPECT_GE(kill_and_resume("train-gail",
+                            {"--config", gail_config(6), "--bc", path("kill_bc/best.pt"), "--data", path("data.h5")},
+                            path("gail_kill"), 4),
+            2);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -259,6 +260,29 @@ TEST_F(PipelineStages, AFullDiskStopsThePipelineInOneLineAndARunWithRoomFinishes
   EXPECT_EQ(socnav::read_file(full + "/eval/episodes.csv"), socnav::read_file(whole + "/eval/episodes.csv"));
   EXPECT_EQ(socnav::read_file(full + "/eval/random/episodes.csv"),
             socnav::read_file(whole + "/eval/random/episodes.csv"));
+}
+
+// SIGKILLed at random moments, each rerun finishes with the evaluation of a run that was never
+// stopped, whichever stage (collection, BC, GAIL, evaluation, report) the kill hit.
+TEST_F(PipelineStages, KilledAtRandomMomentsARerunEvaluatesAsAnUninterruptedRun) {
+  const std::string whole = path("whole");
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(pipeline(whole).exit_code, 0);
+  const long whole_ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
+  std::mt19937 rng(3);
+  for (int cycle = 0; cycle < 4; ++cycle) {
+    SCOPED_TRACE("cycle " + std::to_string(cycle));
+    const std::string out = path("killed_" + std::to_string(cycle));
+    socnav::testing::socnav_killed(
+        {"pipeline", "--preset", path("tiny.yaml"), "--out", out},
+        std::chrono::milliseconds(std::uniform_int_distribution<long>(100, std::max(whole_ms, 101L))(rng)));
+    const CommandRun again = pipeline(out);
+    ASSERT_EQ(again.exit_code, 0) << again.output;
+    EXPECT_EQ(socnav::read_file(out + "/eval/episodes.csv"), socnav::read_file(whole + "/eval/episodes.csv"));
+    EXPECT_EQ(socnav::read_file(out + "/eval/random/episodes.csv"),
+              socnav::read_file(whole + "/eval/random/episodes.csv"));
+  }
 }
 
 TEST_F(PipelineStages, AStageKilledMidWayIsNeverTakenForFinishedOutput) {

@@ -6,12 +6,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace socnav::testing {
@@ -30,14 +35,16 @@ inline CommandRun socnav(const std::string& args) {
 }
 
 /// Starts socnav with `args`, its output going to `log`, under a file size limit of
-/// `file_size_limit` bytes (ulimit -f: its writes meet it as a full disk, EFBIG); returns
-/// the child's pid.
+/// `file_size_limit` bytes (ulimit -f: its writes meet it as a full disk, EFBIG), and with
+/// `fault_after_writes` > 0 ended by its data set writer after that many writes or syncs
+/// (SOCNAV_FAULT_AFTER_WRITES); returns the child's pid.
 inline pid_t start_socnav(const std::vector<std::string>& args, const std::string& log,
-                          rlim_t file_size_limit = RLIM_INFINITY) {
+                          rlim_t file_size_limit = RLIM_INFINITY, int fault_after_writes = 0) {
   const pid_t pid = fork();
   if (pid == 0) {
     const rlimit limit{file_size_limit, file_size_limit};
     setrlimit(RLIMIT_FSIZE, &limit);
+    if (fault_after_writes > 0) setenv("SOCNAV_FAULT_AFTER_WRITES", std::to_string(fault_after_writes).c_str(), 1);
     FILE* f = std::fopen(log.c_str(), "w");
     dup2(fileno(f), STDOUT_FILENO);
     dup2(fileno(f), STDERR_FILENO);
@@ -61,6 +68,24 @@ inline CommandRun socnav_under_file_size_limit(const std::vector<std::string>& a
   out << std::ifstream(log).rdbuf();
   std::filesystem::remove(log);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out.str()};
+}
+
+/// socnav with `args`, SIGKILLed after `after` unless it ended first (then, like a run
+/// given `fault_after_writes`, to its end); returns the wait status.
+inline int socnav_killed(const std::vector<std::string>& args, std::optional<std::chrono::milliseconds> after,
+                         int fault_after_writes = 0) {
+  const pid_t pid = start_socnav(args, "/dev/null", RLIM_INFINITY, fault_after_writes);
+  int status = 0;
+  if (after) {
+    const auto deadline = std::chrono::steady_clock::now() + *after;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (waitpid(pid, &status, WNOHANG) == pid) return status;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    kill(pid, SIGKILL);
+  }
+  waitpid(pid, &status, 0);
+  return status;
 }
 
 /// The run failed as bad input: exit code 2, a message naming `fragment`, in one line.
