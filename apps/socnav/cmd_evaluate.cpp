@@ -288,20 +288,7 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   const auto start = std::chrono::steady_clock::now();
   const sim::ConfigPaths paths{global.configs_dir};
   const dist::Communicator& ranks = global.ranks;
-  // the output folder is rank 0's alone: the other ranks may run on hosts that do not see it
-  std::optional<OutputLock> lock;
-  if (ranks.is_root()) {
-    check_output_folder(o.out);
-    lock.emplace(o.out, OutputLock::Target::Folder);
-    if (const std::string there = list_folder(o.out); !there.empty()) {
-      if (!o.force) {
-        throw Error(o.out + " already holds files (" + there +
-                    "): add --force to replace the evaluation there, or choose another --out");
-      }
-      for (const char* item : {"episodes.csv", "summary.json", "trajectories", "random"})
-        fs::remove_all(fs::path(o.out) / item);
-    }
-  }
+  if (ranks.is_root()) check_output_folder(o.out);
   std::vector<std::string> scenarios = o.scenarios.empty() ? paths.scenario_names() : o.scenarios;
   const bool final_set = o.seed_set != "test";
   const int seeds = o.seeds >= 0 ? o.seeds : final_set ? 50 : 0;
@@ -328,6 +315,20 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   setup.sensors = sensors::load_sensor_config(sensor_path);
   setup.sensor_yaml = read_file(sensor_path);
   setup.policies = load_policies(specs, o.stochastic, setup.sensors, setup.names);
+  // only now, with every input read and checked, is --out made: a refused command leaves none
+  // (the output folder is rank 0's alone: the other ranks may run on hosts that do not see it)
+  std::optional<OutputLock> lock;
+  if (ranks.is_root()) {
+    lock.emplace(o.out, OutputLock::Target::Folder);
+    if (const std::string there = list_folder(o.out); !there.empty()) {
+      if (!o.force) {
+        throw Error(o.out + " already holds files (" + there +
+                    "): add --force to replace the evaluation there, or choose another --out");
+      }
+      for (const char* item : {"episodes.csv", "summary.json", "trajectories", "random"})
+        fs::remove_all(fs::path(o.out) / item);
+    }
+  }
   warn_if_bound(ranks, o.threads, "evaluate");
   const InterruptGuard interrupt("evaluate: stopping after the episodes running now (Ctrl-C again to quit at once)");
   const std::vector<rollout::EpisodeRequest> first =

@@ -137,7 +137,8 @@ TEST(EvaluateCli, PoliciesAndScenariosItCannotUseAreOneLineErrors) {
   socnav::write_file_atomically(copy, socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/scenarios/passing.yaml"));
   EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --scenario passing --scenario " + copy + out),
                                   "--scenario passing and --scenario " + copy + " are both named 'passing'"));
-  EXPECT_FALSE(fs::exists(dir / "e" / "summary.json"));
+  // a refused command leaves no --out folder behind (it made one before reading its inputs)
+  EXPECT_FALSE(fs::exists(dir / "e"));
 }
 
 // Policy names become folders (trajectories/NAME/): "." and ".." would put the episodes in
@@ -153,7 +154,7 @@ TEST(EvaluateCli, APolicyNameThatCannotBeAFolderNameIsRefused) {
   fs::copy_file(tiny_checkpoint(dir), odd);
   EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy " + odd + out),
                                   "the name it would get from its path '..weird' does not start with a letter"));
-  EXPECT_FALSE(fs::exists(dir / "e" / "trajectories"));
+  EXPECT_FALSE(fs::exists(dir / "e"));
   EXPECT_FALSE(fs::exists(dir / "trajectories"));
 }
 
