@@ -239,4 +239,13 @@ DatasetReader::Columns DatasetReader::columns() const {
   return out;
 }
 
+std::string recorded_platform(const Attributes& attributes) {
+  std::string found;
+  int platforms = 0;
+  for (const auto& [key, text] : attributes) {
+    if (key.rfind("platform.", 0) == 0) found = text, ++platforms;
+  }
+  return platforms == 1 ? found : "";
+}
+
 }  // namespace socnav::data

@@ -10,6 +10,8 @@
 #include <limits>
 #include <optional>
 
+#include <fmt/format.h>
+
 #include "socnav/core/clock.h"
 #include "socnav/core/config.h"
 #include "socnav/core/csv.h"
@@ -28,6 +30,7 @@
 #include "socnav/rollout/generator_policy.h"
 #include "socnav/sensors/observation.h"
 #include "socnav/sim/config.h"
+#include "socnav/sensors/camera.h"
 
 namespace socnav::gail {
 namespace {
@@ -957,11 +960,63 @@ class SharedFile {
   std::string path_, temporary_;
 };
 
+/// The first camera setting in which `a` and `b` differ ("hfov_deg 87 and 70"), or "".
+std::string camera_difference(const sensors::CameraConfig& a, const sensors::CameraConfig& b) {
+  const std::pair<const char*, std::pair<double, double>> settings[] = {
+      {"width_px", {a.width_px, b.width_px}},
+      {"height_px", {a.height_px, b.height_px}},
+      {"hfov_deg", {a.hfov_deg, b.hfov_deg}},
+      {"near_m", {a.near_m, b.near_m}},
+      {"far_m", {a.far_m, b.far_m}},
+      {"noise.enabled", {a.noise.enabled, b.noise.enabled}},
+      {"noise.sigma_base_m", {a.noise.sigma_base_m, b.noise.sigma_base_m}},
+      {"noise.sigma_per_m2", {a.noise.sigma_per_m2, b.noise.sigma_per_m2}},
+      {"noise.dropout_probability", {a.noise.dropout_probability, b.noise.dropout_probability}},
+      {"noise.quantisation_m", {a.noise.quantisation_m, b.noise.quantisation_m}}};
+  for (const auto& [name, values] : settings) {
+    if (values.first != values.second) return fmt::format("{} {:g} and {:g}", name, values.first, values.second);
+  }
+  return "";
+}
+
+/// The BC start, the demonstrations and the camera GAIL samples with must share one
+/// observation contract (robot platform and camera); throws naming both sides.
+void check_observation_contract(const GailInputs& in, const learn::CheckpointMeta& bc,
+                                const learn::ExpertPairs& expert) {
+  if (!bc.platform.empty() && !expert.platform.empty()) {
+    const sim::PlatformSpec trained = sim::parse_platform(ConfigNode::parse(bc.platform, in.bc_checkpoint + " (platform)"));
+    const sim::PlatformSpec shown = sim::parse_platform(ConfigNode::parse(expert.platform, in.data + " (platform)"));
+    if (sim::platform_yaml(trained) != sim::platform_yaml(shown)) {
+      throw Error("train-gail: " + in.data + " was recorded on platform " + shown.name + " but " + in.bc_checkpoint +
+                  " was trained on data of platform " + trained.name +
+                  ": give the critic demonstrations of the BC start's robot");
+    }
+  }
+  const auto camera_of = [](const std::string& yaml, const std::string& where) {
+    return sensors::parse_sensor_config(ConfigNode::parse(yaml, where)).camera;
+  };
+  if (!bc.sensor_config.empty()) {
+    const sensors::CameraConfig trained = camera_of(bc.sensor_config, in.bc_checkpoint + " (sensor_config)");
+    if (const std::string d = camera_difference(in.sensors.camera, trained); !d.empty()) {
+      throw Error("train-gail: world.sensors renders another camera than " + in.bc_checkpoint + " was trained on (" +
+                  d + "): set world.sensors to the sensor config of its data set");
+    }
+  }
+  if (!expert.sensor_config.empty()) {
+    const sensors::CameraConfig shown = camera_of(expert.sensor_config, in.data + " (sensor_config)");
+    if (const std::string d = camera_difference(in.sensors.camera, shown); !d.empty()) {
+      throw Error("train-gail: " + in.data + " was recorded with another camera than world.sensors renders (" + d +
+                  "): give demonstrations of the BC start's camera");
+    }
+  }
+}
+
 void check_inputs(const GailConfig& c, const GailInputs& in, const learn::ExpertPairs& expert) {
   // (the held-out split has the training split's frame size: one data set)
   if (in.worlds.empty()) throw Error("train-gail: no scenarios to sample from");
   const auto& cam = in.sensors.camera;
   const learn::CheckpointMeta bc = learn::read_checkpoint_meta(in.bc_checkpoint);
+  check_observation_contract(in, bc, expert);
   if (!bc.platform.empty()) {
     const sim::PlatformSpec trained =
         sim::parse_platform(ConfigNode::parse(bc.platform, in.bc_checkpoint + " (platform)"));

@@ -127,16 +127,6 @@ std::vector<std::string> run_files_in(const std::string& dir) {
 
 /// One training run: the data, the trainer and where things go.
 
-/// The platform file a data set was recorded with (its "platform.NAME" attribute), or ""
-/// when it names none or several.
-std::string recorded_platform(const data::Attributes& attributes) {
-  std::string found;
-  int platforms = 0;
-  for (const auto& [key, text] : attributes) {
-    if (key.rfind("platform.", 0) == 0) found = text, ++platforms;
-  }
-  return platforms == 1 ? found : "";
-}
 struct Run {
   const BcConfig& config;
   const std::string text;  // the config as stored with the run
@@ -254,7 +244,7 @@ struct Run {
     meta.epoch = epochs_done;
     meta.config = text;
     meta.data_fingerprint = fingerprint;
-    meta.platform = recorded_platform(reader.attributes());
+    meta.platform = data::recorded_platform(reader.attributes());
     const auto sensors = reader.attributes().find("sensor_config");
     if (sensors != reader.attributes().end()) meta.sensor_config = sensors->second;
     meta.best_epoch = summary.best_epoch;

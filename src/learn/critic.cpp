@@ -64,6 +64,9 @@ ExpertPairs load_expert_pairs(const std::string& path, bool held_out) {
   ExpertPairs e;
   e.pairs = {b.depth, b.desired_force, b.action};
   e.fingerprint = dataset_fingerprint(reader);
+  e.platform = data::recorded_platform(reader.attributes());
+  if (const auto sensors = reader.attributes().find("sensor_config"); sensors != reader.attributes().end())
+    e.sensor_config = sensors->second;
   e.height_px = reader.shape().height;
   e.width_px = reader.shape().width;
   // the stream gave the split's pairs in file order

@@ -137,6 +137,40 @@ TEST_F(PlatformCli, TrainGailSamplesOnTheBcPlatformAndItsCheckpointRecordsIt) {
                           "train-gail: passing would run platform sim_agent but"));
 }
 
+// The critic's demonstrations must come from the BC start's robot and camera: another's
+// were accepted, and the critic told them apart by that alone (AUC 1.00).
+TEST_F(PlatformCli, TrainGailRefusesDemonstrationsOfAnotherRobotOrCamera) {
+  write("gail_default.yaml", gail_config(""));
+  write("collect_sim_agent.yaml", "scenarios: [passing]\nseed: 3\npairs: 60\neval_pairs: 20\n"
+                                  "eval_every_episodes: 2\nrecord_every_steps: 4\npedestrian_perspectives: 0\nthreads: 2\n");
+  ASSERT_EQ(socnav("collect --config " + path("collect_sim_agent.yaml") + " --out " + path("sim_agent.h5")).exit_code, 0);
+  EXPECT_TRUE(failed_as_bad_input(socnav("train-gail --config " + path("gail_default.yaml") + " --bc " +
+                                         path("bc/best.pt") + " --data " + path("sim_agent.h5") + " --out " +
+                                         path("gail_other_robot")),
+                                  "sim_agent.h5 was recorded on platform sim_agent but " + path("bc/best.pt") +
+                                      " was trained on data of platform mybot"));
+  std::string wide = socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/sensors/paper.yaml");
+  wide.replace(wide.find("hfov_deg: 70.0"), 14, "hfov_deg: 87.0");
+  write("wide.yaml", wide);
+  write("collect_wide.yaml", socnav::read_file(path("collect.yaml")) + "sensor_config: " + path("wide.yaml") + "\n");
+  ASSERT_EQ(socnav("collect --config " + path("collect_wide.yaml") + " --out " + path("wide.h5")).exit_code, 0);
+  EXPECT_TRUE(failed_as_bad_input(socnav("train-gail --config " + path("gail_default.yaml") + " --bc " +
+                                         path("bc/best.pt") + " --data " + path("wide.h5") + " --out " +
+                                         path("gail_wide_data")),
+                                  "wide.h5 was recorded with another camera than world.sensors renders (hfov_deg 70 "
+                                  "and 87)"));
+  // a BC start of the wide camera against the default sensors of the GAIL config
+  ASSERT_EQ(socnav("train-bc --config " + path("bc.yaml") + " --data " + path("wide.h5") + " --out " + path("bc_wide"))
+                .exit_code,
+            0);
+  EXPECT_TRUE(failed_as_bad_input(socnav("train-gail --config " + path("gail_default.yaml") + " --bc " +
+                                         path("bc_wide/best.pt") + " --data " + path("wide.h5") + " --out " +
+                                         path("gail_wide_bc")),
+                                  "world.sensors renders another camera than " + path("bc_wide/best.pt") +
+                                      " was trained on (hfov_deg 70 and 87)"));
+  EXPECT_FALSE(fs::exists(path("gail_other_robot") + "/best.pt"));
+}
+
 // A preset of your own naming its stage configs by paths relative to itself: every stage
 // runs, and the evaluation drives the data set's robot, with no platform key anywhere.
 TEST_F(PlatformCli, APipelineOfYourOwnRunsEveryStageOnTheDataSetsPlatform) {

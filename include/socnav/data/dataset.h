@@ -52,6 +52,10 @@ using Attributes = std::map<std::string, std::string>;
 /// (key, stored value, given value) -> "" when they are equivalent, else what differs.
 using AttributeCheck = std::function<std::string(const std::string&, const std::string&, const std::string&)>;
 
+/// The platform file a data set was recorded with (its "platform.NAME" attribute, which
+/// collect writes), or "" when it names none or several.
+std::string recorded_platform(const Attributes& attributes);
+
 struct DatasetShape {
   int height = 0;
   int width = 0;

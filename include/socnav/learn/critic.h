@@ -43,6 +43,9 @@ struct ExpertPairs {
   std::vector<std::int32_t> scenario;
   std::vector<std::string> scenario_names;
   std::string fingerprint;  ///< of the whole data set, to tie a run to it
+  /// What it was recorded with (the platform file and the sensor config, YAML), "" where
+  /// the data set does not say.
+  std::string platform, sensor_config;
   int height_px = 0, width_px = 0;
 };
 /// Refuses an unfinished collection or a data set without pairs of the split.
