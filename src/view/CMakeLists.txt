@@ -11,7 +11,7 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp
   COMMENT "Embedding the viewer page"
   VERBATIM)
 socnav_module(view
-  SOURCES evaluated_run.cpp export_page.cpp server.cpp ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp
+  SOURCES evaluated_run.cpp export_page.cpp gate.cpp server.cpp ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp
   DEPENDS socnav::core
   PRIVATE_DEPENDS socnav::eval socnav::sensors socnav::sim nlohmann_json::nlohmann_json PkgConfig::HTTPLIB
                   Threads::Threads)

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "assets.h"
+#include "gate.h"
 
 namespace socnav::view {
 
@@ -105,41 +106,25 @@ void add_routes(httplib::Server& server, const EvaluatedRun& run) {
       }));
 }
 
+/// cpp-httplib's routing and answers, fed by the gate (gate.h) instead of its own accept loop.
+class GatedServer : public httplib::Server {
+ public:
+  void answer(httplib::Stream& stream) {
+    bool closed = false;
+    process_request(stream, true, closed, {});
+  }
+};
+
 }  // namespace
 
 void serve(const EvaluatedRun& run, const ServeOptions& options, const std::function<void(int port)>& on_listening,
            const std::function<bool()>& should_stop) {
-  httplib::Server server;
+  GatedServer server;
   add_routes(server, run);
   server.set_payload_max_length(64 * 1024);
-  server.set_read_timeout(5, 0);
-  // a frame's headers and body go out as two writes: with Nagle's algorithm the second
-  // waits for the client's delayed acknowledgement, 20-40 ms a frame
-  server.set_tcp_nodelay(true);
-  // cpp-httplib's default, SO_REUSEPORT, lets a second viewer listen on the same port and
-  // the kernel split the requests between the two; SO_REUSEADDR alone only allows a
-  // restart while the last run's connections linger
-  server.set_socket_options([](socket_t sock) {
-    int yes = 1;
-    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-  });
-  int port = options.port;
-  if (port == 0) {
-    port = server.bind_to_any_port(options.host);
-    if (port < 0) throw Error("socnav view: cannot bind any port on " + options.host);
-  } else if (!server.bind_to_port(options.host, port)) {
-    throw Error("socnav view: cannot listen on " + options.host + ":" + std::to_string(port) +
-                " (in use, or not an address of this machine): choose another with --port");
-  }
-  on_listening(port);
-  std::atomic<bool> done{false};
-  std::thread watcher([&] {
-    while (!done && !should_stop()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    server.stop();
-  });
-  server.listen_after_bind();
-  done = true;
-  watcher.join();
+  const detail::Listener listener(options.host, options.port);
+  on_listening(listener.port());
+  detail::run_gate(listener, [&](httplib::Stream& stream) { server.answer(stream); }, should_stop);
 }
 
 }  // namespace socnav::view

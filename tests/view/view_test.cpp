@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -230,6 +231,80 @@ TEST_F(View, ATrajectoryLinkedFromOutsideOrTooLargeIsNotRead) {
   EXPECT_EQ(error_of([&] { run.episode_json("test/straight/passing/1004"); }),
             episode + ": 17 MB, more than the viewer reads (16 MB)");
   EXPECT_NO_THROW(run.episode_json("test/expert/passing/1004"));
+}
+
+/// A loopback TCP connection to `port`, or -1.
+int connect_to(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(std::uint16_t(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd >= 0 && ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+/// Seconds a fresh client waits for /api/episodes (and that it got a 200).
+double seconds_for_a_normal_request(const RunningServer& server) {
+  const auto start = std::chrono::steady_clock::now();
+  const httplib::Result r = server.get("/api/episodes");
+  EXPECT_TRUE(r && r->status == 200);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// The process's resident memory, MB.
+double resident_mb() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  return 0.0;
+}
+
+// The campaign's attacks, short: 100 slowloris connections (a header byte each, now and
+// then), 1,000 idle connections, a flood of header lines. Before, 8 slow connections held
+// every worker (a probe waited 25 s), and one connection's 1.15 GB of headers were kept.
+TEST_F(View, SlowIdleOrEndlessRequestHeadsNeitherBlockOtherClientsNorFillMemory) {
+  const RunningServer server(*run_);
+  std::vector<int> slow;
+  for (int k = 0; k < 100; ++k) {
+    slow.push_back(connect_to(server.port()));
+    ASSERT_GE(slow.back(), 0);
+    ASSERT_EQ(::send(slow.back(), "GET / HTTP/1.1\r\nX-a: ", 22, MSG_NOSIGNAL), 22);
+  }
+  for (int round = 0; round < 3; ++round) {
+    for (const int fd : slow) (void)!::send(fd, "a", 1, MSG_NOSIGNAL);
+    EXPECT_LT(seconds_for_a_normal_request(server), 1.0) << "round " << round;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  std::vector<int> idle;
+  for (int k = 0; k < 1000; ++k) {
+    idle.push_back(connect_to(server.port()));
+    ASSERT_GE(idle.back(), 0) << "connection " << k;
+  }
+  EXPECT_LT(seconds_for_a_normal_request(server), 1.0);
+  // a head that never ends: refused after 16 kB, and the memory stays
+  const double before_mb = resident_mb();
+  const int flood = connect_to(server.port());
+  std::string lines = "GET / HTTP/1.1\r\n";
+  while (lines.size() < (1u << 20)) lines += "X-Padding: " + std::string(8000, 'x') + "\r\n";
+  (void)!::send(flood, lines.data(), lines.size(), MSG_NOSIGNAL);
+  char answer[64] = {};
+  EXPECT_GT(::recv(flood, answer, sizeof answer - 1, 0), 0);
+  EXPECT_EQ(std::string(answer).substr(0, 12), "HTTP/1.1 431");
+  EXPECT_LT(resident_mb() - before_mb, 50.0);
+  // a slow head is dropped with a 408 once its 5 s are up
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  char late[64] = {};
+  EXPECT_GT(::recv(slow.front(), late, sizeof late - 1, 0), 0);
+  EXPECT_EQ(std::string(late).substr(0, 12), "HTTP/1.1 408");
+  for (const int fd : slow) ::close(fd);
+  for (const int fd : idle) ::close(fd);
+  ::close(flood);
+  EXPECT_LT(seconds_for_a_normal_request(server), 1.0);
 }
 
 TEST_F(View, ASecondViewerOnABusyPortFailsWithInUse) {
