@@ -91,6 +91,47 @@ bool report_command_word(const CLI::App& root, const std::vector<std::string>& a
   return true;
 }
 
+// After a parse error: an option the command does not know (`--output`), reported with the
+// nearest it knows, before CLI11's first complaint (often a required option "missing"
+// because it was misspelt). False when every option is known.
+bool report_unknown_option(const CLI::App& root, const std::vector<std::string>& args) {
+  const CLI::App* level = &root;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg.size() < 2 || arg[0] != '-') {
+      const std::vector<const CLI::App*> commands = commands_of(*level);
+      const auto named =
+          std::find_if(commands.begin(), commands.end(), [&](const CLI::App* c) { return c->get_name() == arg; });
+      if (named != commands.end()) level = *named;
+      continue;
+    }
+    if (arg == "--") return false;
+    const std::string name = arg.substr(0, arg.find('='));
+    if (const CLI::Option* option = find_option(level, name)) {
+      if (option->get_type_size() > 0 && name.size() == arg.size()) ++i;  // skip its value
+      continue;
+    }
+    std::cerr << "socnav: error: unknown option '" << name << "'";
+    std::string best;
+    std::size_t best_distance = std::max<std::size_t>(1, name.size() / 3) + 1;
+    for (const CLI::App* l = level; l != nullptr; l = l->get_parent()) {
+      for (const CLI::Option* o : l->get_options()) {
+        for (const std::string& long_name : o->get_lnames()) {
+          const std::string known = "--" + long_name;
+          // a longer or shorter form of a known name (--output for --out) is as near as a typo
+          const bool prefix = known.rfind(name, 0) == 0 || name.rfind(known, 0) == 0;
+          const std::size_t d = prefix ? 1 : socnav::edit_distance(name, known);
+          if (d < best_distance) best = "--" + long_name, best_distance = d;
+        }
+      }
+    }
+    if (!best.empty()) std::cerr << " (did you mean '" << best << "'?)";
+    std::cerr << " (--help lists the options)\n";
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 const std::vector<CommandSummary>& learning_commands() {
@@ -157,7 +198,8 @@ int parse_and_run(CLI::App& app, int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
       if (e.get_exit_code() == 0) return app.exit(e);  // --help or --version
       // one line, as every other bad input
-      if (!report_command_word(app, {argv + 1, argv + argc})) {
+      const std::vector<std::string> args(argv + 1, argv + argc);
+      if (!report_command_word(app, args) && !report_unknown_option(app, args)) {
         std::cerr << "socnav: error: " << e.what() << " (--help lists the options)\n";
       }
       return 2;

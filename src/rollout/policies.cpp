@@ -3,6 +3,7 @@
 
 #include "socnav/rollout/generator_policy.h"
 #include "socnav/core/error.h"
+#include "socnav/core/text.h"
 #include "socnav/expert/social_force_expert.h"
 #include "socnav/rollout/policy.h"
 
@@ -63,6 +64,14 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions
   if (spec == "untrained") return make_untrained_generator(options);
   std::error_code ec;
   if (std::filesystem::is_regular_file(spec, ec)) return make_generator_policy(spec, options);
+  // a path that is not there says so first; a name near a known one, which it meant
+  if (spec.find('/') != std::string::npos || std::filesystem::path(spec).extension() == ".pt") {
+    throw Error("--policy " + spec + ": no such file" +
+                (std::filesystem::exists(spec, ec) ? " (it is a folder; give a checkpoint, e.g. runs/bc/best.pt)" : ""));
+  }
+  for (const char* known : {"expert", "straight", "untrained"}) {
+    if (edit_distance(spec, known) <= 2) throw Error("--policy " + spec + ": no such policy (did you mean " + known + "?)");
+  }
   throw Error("--policy " + spec +
               ": neither a policy name (expert, straight, untrained) nor a checkpoint file (e.g. runs/bc/best.pt)");
 }

@@ -241,13 +241,37 @@ ScenarioSpec load_scenario(const std::string& path) { return parse_scenario(Conf
 
 namespace {
 
+/// " (did you mean 'passing'?)" for the preset in `folder` nearest to `name`, or the
+/// presets there when none is near.
+std::string known_names(const std::string& folder, const std::string& name) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() == ".yaml") names.push_back(it->path().stem().string());
+  }
+  if (names.empty()) return "";
+  std::sort(names.begin(), names.end());
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(1, name.size() / 3) + 1;
+  for (const std::string& n : names) {
+    const std::size_t d = edit_distance(name, n);
+    if (d < best_distance) best = n, best_distance = d;
+  }
+  if (!best.empty()) return " (did you mean '" + best + "'?)";
+  std::string all;
+  for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+  return " (known: " + all + ")";
+}
+
 std::string resolve(const std::string& root, const std::string& folder, const std::string& name_or_path,
                     const std::string& what) {
   namespace fs = std::filesystem;
   const bool is_path = name_or_path.find('/') != std::string::npos || fs::path(name_or_path).extension() == ".yaml";
   const std::string path = is_path ? name_or_path : root + "/" + folder + "/" + name_or_path + ".yaml";
   if (!fs::exists(path)) {
-    throw Error("unknown " + what + " '" + name_or_path + "': no file " + path);
+    throw Error("unknown " + what + " '" + name_or_path + "': no file " + path +
+                (is_path ? "" : known_names(root + "/" + folder, name_or_path)));
   }
   return path;
 }

@@ -121,7 +121,10 @@ TEST(EvaluateCli, APatternIsAMethodOverTrainingSeedsAndTheFinalSetIsItsOwn) {
 TEST(EvaluateCli, PoliciesAndScenariosItCannotUseAreOneLineErrors) {
   const fs::path dir = scratch("bad");
   const std::string out = " --out " + (dir / "e").string();
-  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expret" + out), "neither a policy name"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expret" + out), "no such policy (did you mean expert?)"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy runs/none.pt" + out), "--policy runs/none.pt: no such file"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy expert --outt" + out),
+                                  "unknown option '--outt' (did you mean '--out'?)"));
   const std::string truncated = (dir / "best.pt").string();
   std::ofstream(truncated) << "PK not a checkpoint";
   EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy " + truncated + out), truncated));

@@ -187,7 +187,10 @@ TEST(Rollout, ARobotExecutesTheActionWithinItsTopSpeed) {
 
 TEST(Rollout, BadPoliciesAreOneLineErrors) {
   using socnav::testing::error_of;
-  EXPECT_NE(error_of([] { make_policy("expret"); }).find("neither a policy name"), std::string::npos);
+  EXPECT_EQ(error_of([] { make_policy("expret"); }), "--policy expret: no such policy (did you mean expert?)");
+  EXPECT_NE(error_of([] { make_policy("robot"); }).find("neither a policy name"), std::string::npos);
+  EXPECT_EQ(error_of([] { make_policy("runs/none/best.pt"); }), "--policy runs/none/best.pt: no such file");
+  EXPECT_EQ(error_of([] { make_policy("gone.pt"); }), "--policy gone.pt: no such file");
   const std::string truncated = (fs::temp_directory_path() / "socnav_truncated.pt").string();
   std::ofstream(truncated) << "PK\x03\x04 not really a checkpoint";
   EXPECT_NE(error_of([&] { make_policy(truncated); }).find(truncated), std::string::npos);

@@ -138,6 +138,13 @@ TEST(Scenarios, UnknownScenarioNamesWhereItLooked) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("unknown scenario 'nope'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("(known: crossing, doorway, group_crossing,"), std::string::npos) << e.what();
+  }
+  try {
+    kPaths.scenario("pasing");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pasing.yaml (did you mean 'passing'?)"), std::string::npos) << e.what();
   }
 }
 
