@@ -7,6 +7,7 @@
 #include <map>
 
 #include "commands.h"
+#include "episode_ending.h"
 #include "socnav/core/error.h"
 #include "socnav/core/rng.h"
 #include "socnav/expert/social_force_expert.h"
@@ -93,14 +94,18 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
   const expert::SocialForceExpert expert;
   std::map<sim::EpisodeOutcome, int> outcomes;
   std::string failed;
+  int failures = 0;
   for (const std::uint64_t seed : spec.test_seeds) {
+    sim::Trajectory trajectory;
     const sim::EpisodeOutcome outcome =
-        sim::run_episode(world, seed, [&](const sim::World& w) { return expert.command(w); }).outcome;
+        sim::run_episode(world, seed, [&](const sim::World& w) { return expert.command(w); }, &trajectory).outcome;
     ++outcomes[outcome];
-    if (outcome != sim::EpisodeOutcome::ReachedGoal) {
-      failed += fmt::format("{}seed {} ({})", failed.empty() ? "" : ", ", seed, sim::to_string(outcome));
+    // the first three in words, the count of the rest
+    if (outcome != sim::EpisodeOutcome::ReachedGoal && ++failures <= 3) {
+      failed += fmt::format("{}seed {} ({})", failed.empty() ? "" : "; ", seed, describe_ending(trajectory, outcome));
     }
   }
+  if (failures > 3) failed += fmt::format(" and {} more", failures - 3);
   // the expert is the data set's teacher and the evaluation's reference: a scenario it
   // cannot finish teaches failure and measures nothing
   if (!failed.empty()) {
@@ -111,12 +116,14 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
   std::cout << spec.name << " (" << path << "): valid: " << spec.test_seeds.size() << " test seeds and "
             << kRandomStarts << " random starts; expert on " << world.spec().platform.name << " (timeout " << std::fixed
             << std::setprecision(1) << sim::episode_timeout_s(world.spec())
-            << " s): " << outcomes[sim::EpisodeOutcome::ReachedGoal] << " reached, "
-            << outcomes[sim::EpisodeOutcome::Collision] << " collision, " << outcomes[sim::EpisodeOutcome::Timeout]
-            << " timeout";
-  if (!spec.obstacles.empty()) std::cout << ", " << spec.obstacles.size() << " obstacles";
+            << " s) in the test seeds: " << outcomes[sim::EpisodeOutcome::ReachedGoal] << " reached the goal, "
+            << outcomes[sim::EpisodeOutcome::Collision] << " collided, " << outcomes[sim::EpisodeOutcome::Timeout]
+            << " timed out";
   if (outcomes[sim::EpisodeOutcome::NumericalError] > 0) {
     std::cout << ", " << outcomes[sim::EpisodeOutcome::NumericalError] << " numerical error";
+  }
+  if (!spec.obstacles.empty()) {
+    std::cout << "; the scenario has " << spec.obstacles.size() << " obstacle" << (spec.obstacles.size() == 1 ? "" : "s");
   }
   std::cout << std::endl;
 }

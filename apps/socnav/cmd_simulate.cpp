@@ -1,6 +1,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
+#include "episode_ending.h"
 #include "socnav/core/error.h"
 #include "socnav/core/output.h"
 #include "socnav/eval/trajectory_io.h"
@@ -35,6 +36,9 @@ void add_simulate_command(CLI::App& app, const GlobalOptions& global) {
     eval::write_trajectory(opts->out, trajectory);
     spdlog::info("{} seed {}: {} after {:.1f} s, {} collisions, min-dist {:.2f} m -> {}", trajectory.scenario, seed,
                  sim::to_string(s.outcome), s.travel_time_s, s.collisions, s.min_dist_m, opts->out);
+    if (s.outcome != sim::EpisodeOutcome::ReachedGoal) {
+      spdlog::warn("{} seed {}: {}", trajectory.scenario, seed, describe_ending(trajectory, s.outcome));
+    }
   });
 }
 

@@ -82,12 +82,33 @@ TEST(ScenarioChecks, AScenarioWhoseExpertFailsATestSeedIsRejected) {
   const fs::path dir = scratch("blocked");
   const std::string blocked = write_scenario(
       dir, "0", "5", "obstacles:\n  - {shape: box, centre: {x: 2.5, y: 0}, size_m: {x: 0.4, y: 3.9}}\n");
-  expect_one_line_error(socnav("scenarios --check " + blocked),
-                        "the social-force expert does not reach the goal in test seed 1 (");
+  // who stopped it, when and where: the robot stands in front of the boxes' face at x = 2.3
+  const CommandRun failed = socnav("scenarios --check " + blocked);
+  expect_one_line_error(failed, "the social-force expert does not reach the goal in test seed 1 (timeout: the robot at t = ");
+  EXPECT_NE(failed.output.find("m from its goal)"), std::string::npos) << failed.output;
+  // a corridor too narrow to pass the walker: the first three failures said, then the count
+  std::string squeeze = socnav::read_file(kConfigs + "/scenarios/passing.yaml");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"name: passing", "name: squeeze"},
+           {"[-9, -2, 9, -2]", "[-9, -0.45, 9, -0.45]"},
+           {"[-9, 2, 9, 2]", "[-9, 0.45, 9, 0.45]"},
+           {"y: [-0.3, 0.3], heading", "y: [-0.05, 0.05], heading"},
+           {"y: [-0.4, 0.4], heading", "y: [-0.05, 0.05], heading"},
+           {"goal: {x: -8.0, y: [-0.3, 0.3]}", "goal: {x: -8.0, y: 0.0}"}}) {
+    ASSERT_NE(squeeze.find(from), std::string::npos) << from;
+    squeeze.replace(squeeze.find(from), from.size(), to);
+  }
+  socnav::write_file_atomically((dir / "squeeze.yaml").string(), squeeze);
+  const CommandRun squeezed = socnav("scenarios --check " + (dir / "squeeze.yaml").string());
+  expect_one_line_error(squeezed, "does not reach the goal in test seed 1001 (collision: the robot touched layout.walls[");
+  EXPECT_NE(squeezed.output.find("] at t = 3.6 s at (-1.75, -0.22)); seed 1002 ("), std::string::npos) << squeezed.output;
+  EXPECT_NE(squeezed.output.find(") and 7 more; move the obstacles"), std::string::npos) << squeezed.output;
   // the pillar corridor, where it does
   const CommandRun ok = socnav("scenarios --check pillar_corridor");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_NE(ok.output.find("10 reached, 0 collision, 0 timeout, 1 obstacles"), std::string::npos) << ok.output;
+  EXPECT_NE(ok.output.find("10 reached the goal, 0 collided, 0 timed out; the scenario has 1 obstacle\n"),
+            std::string::npos)
+      << ok.output;
 }
 
 TEST(SimulateChecks, NegativeSeedIsRejected) {
@@ -143,8 +164,8 @@ TEST(ScenariosCheck, GoodScenariosGiveOneSummaryLineEach) {
   const CommandRun r = socnav("scenarios --check passing --check " + kConfigs + "/scenarios/crossing.yaml");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const std::string summary =
-      "valid: 10 test seeds and 1000 random starts; expert on sim_agent (timeout 30.0 s): 10 reached, 0 collision, "
-      "0 timeout\n";
+      "valid: 10 test seeds and 1000 random starts; expert on sim_agent (timeout 30.0 s) in the test seeds: 10 reached "
+      "the goal, 0 collided, 0 timed out\n";
   EXPECT_EQ(r.output, "passing (" + kConfigs + "/scenarios/passing.yaml): " + summary + "crossing (" + kConfigs +
                           "/scenarios/crossing.yaml): " + summary);
 }
@@ -152,7 +173,8 @@ TEST(ScenariosCheck, GoodScenariosGiveOneSummaryLineEach) {
 TEST(ScenariosCheck, SlowPlatformGetsTheStretchedTimeout) {
   const CommandRun r = socnav("scenarios --check passing --platform turtlebot3_waffle");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("expert on turtlebot3_waffle (timeout 138.5 s): 10 reached, 0 collision, 0 timeout"),
+  EXPECT_NE(r.output.find("expert on turtlebot3_waffle (timeout 138.5 s) in the test seeds: 10 reached the goal, 0 "
+                          "collided, 0 timed out"),
             std::string::npos)
       << r.output;
 }
