@@ -58,6 +58,17 @@ void write_canvas(const std::string& path, int width, int height, const std::fun
   });
 }
 
+double text_width(const std::string& s, double size) {
+  const SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, 1, 1), &cairo_surface_destroy);
+  cairo_t* cr = cairo_create(surface.get());
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s.c_str(), &e);
+  cairo_destroy(cr);
+  return e.x_advance;
+}
+
 void draw_text(cairo_t* cr, double x, double y, const std::string& s, double size, double align) {
   cairo_set_font_size(cr, size);
   cairo_text_extents_t e;

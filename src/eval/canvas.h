@@ -16,6 +16,10 @@ namespace socnav::eval {
 /// check_figure_path).
 void write_canvas(const std::string& path, int width, int height, const std::function<void(cairo_t*)>& draw);
 
+/// How wide `s` is drawn at `size`, in pixels, in the canvases' font: to size a canvas
+/// before drawing on it.
+double text_width(const std::string& s, double size);
+
 /// Shows `s` with its left edge (align 0), centre (0.5) or right edge (1) at x, baseline y.
 void draw_text(cairo_t* cr, double x, double y, const std::string& s, double size, double align = 0.0);
 

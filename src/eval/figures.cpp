@@ -151,6 +151,13 @@ void draw_box(cairo_t* cr, const Plot& p, const std::vector<double>& v, double c
   draw_text(cr, cx, p.y_top + 21, text, 10, 0.5);
 }
 
+/// The legend's width (as draw_legend lays it out).
+double legend_width(const std::vector<std::string>& policies) {
+  double w = 0.0;
+  for (const std::string& p : policies) w += 23 + text_width(p, 12) + 18;
+  return w;
+}
+
 void draw_legend(cairo_t* cr, const std::vector<std::string>& policies, double x) {
   for (std::size_t i = 0; i < policies.size(); ++i) {
     const auto& c = colour(i);
@@ -171,14 +178,18 @@ void write_ratio_boxplot(const std::string& path, const Evaluation& ev, RatioMet
   check_figure_path(path);
   if (ev.scenarios.empty() || ev.policies.empty()) throw Error(path + ": a box plot needs at least one scenario");
   const Samples samples = normalised_samples(ev, metric);
-  const double group_w = std::max(150.0, 44.0 * double(ev.policies.size()) + 30.0);
-  const double width = kLeft + kRight + group_w * double(ev.scenarios.size());
   const std::string name = metric == RatioMetric::MinDist ? "min-dist" : "travel time";
   const std::string& reference = ev.policies.front();
+  const std::string title = name + " normalised by the mean of " + reference;
+  // wide enough for the title and the legend too: one scenario's group alone is narrower
+  const double group_w = std::max({150.0, 44.0 * double(ev.policies.size()) + 30.0,
+                                   (text_width(title, 15) + 20 - kLeft - kRight) / double(ev.scenarios.size()),
+                                   (legend_width(ev.policies) - kRight) / double(ev.scenarios.size())});
+  const double width = kLeft + kRight + group_w * double(ev.scenarios.size());
   write_canvas(path, int(width), int(kHeight), [&](cairo_t* cr) {
     const Plot p = fit(samples, width);
     cairo_set_source_rgb(cr, 0, 0, 0);
-    draw_text(cr, 0.5 * width, 22, name + " normalised by the mean of " + reference, 15, 0.5);
+    draw_text(cr, 0.5 * width, 22, title, 15, 0.5);
     draw_legend(cr, ev.policies, kLeft);
     draw_axes(cr, p, name + " / mean of " + reference);
     const double box_w = 0.7 * group_w / double(ev.policies.size());

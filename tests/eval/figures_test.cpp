@@ -155,6 +155,25 @@ TEST(RatioBoxplot, BoxesInThePolicyColoursAndSvg) {
   expect_svg(dir.file("fig7_travel_time.svg"));
 }
 
+// One scenario (what the README's own-scenario command makes): the figure was as wide as
+// one scenario's boxes, and the title and the legend were cut at its edges. Now no ink
+// touches the left or right edge in the title and legend rows.
+TEST(RatioBoxplot, OneScenarioStillShowsTheWholeTitleAndLegend) {
+  const TempFolder dir("boxplot_one");
+  std::vector<EpisodeSet> s = sets();
+  s.push_back(EpisodeSet{"a_third_policy_with_a_long_name", "passing", s[1].trajectories});
+  const Evaluation ev = evaluate(s, MetricsConfig{});
+  ASSERT_EQ(ev.scenarios.size(), 1u);
+  write_ratio_boxplot(dir.file("fig7.png"), ev, RatioMetric::MinDist);
+  const Png png(dir.file("fig7.png"));
+  ASSERT_TRUE(png.ok());
+  for (int y = 0; y < 55; ++y) {
+    for (const int x : {0, 1, 2, png.width() - 3, png.width() - 2, png.width() - 1}) {
+      ASSERT_TRUE(white(png.at(x, y))) << "ink at (" << x << ", " << y << ") of a " << png.width() << " px figure";
+    }
+  }
+}
+
 // BC's action loss spans 0.03-0.09, inside one decade: the decades alone gave it no tick
 // at all, 1-2-5 gives one (0.05), so every mantissa: 0.03, 0.04, ..., 0.09.
 TEST(LogAxisTicks, AnAxisWithinOneDecadeStillGetsSeveralTicks) {
