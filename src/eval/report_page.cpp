@@ -288,6 +288,7 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
     std::vector<std::string> out;
     for (const std::string& p : policies) {
       double dist_sum = 0, time_sum = 0, success = 0, collision = 0, ref_success = 0, ref_collision = 0;
+      double obstacle = 0, ref_obstacle = 0;
       int dist_n = 0, time_n = 0, farther = 0, slower = 0, scenarios = 0;
       Verdicts dist_verdicts, time_verdicts;
       for (const auto& scenario : s.at("scenarios")) {
@@ -302,15 +303,22 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
         if (t.is_number()) time_sum += t.get<double>(), ++time_n, slower += t.get<double>() > 1.0;
         dist_verdicts.add(r, "min_dist_m");
         time_verdicts.add(r, "travel_time_s");
-        // a collision of either kind: with a person or wall, or with an obstacle
-        const auto collided = [](const nlohmann::json& rates) {
-          return rates.value("collision", 0.0) + rates.value("obstacle_collision", 0.0);
-        };
-        success += r.at("rates").value("success", 0.0), collision += collided(r.at("rates"));
-        ref_success += ref.at("rates").value("success", 0.0), ref_collision += collided(ref.at("rates"));
+        success += r.at("rates").value("success", 0.0), collision += r.at("rates").value("collision", 0.0);
+        obstacle += r.at("rates").value("obstacle_collision", 0.0);
+        ref_success += ref.at("rates").value("success", 0.0), ref_collision += ref.at("rates").value("collision", 0.0);
+        ref_obstacle += ref.at("rates").value("obstacle_collision", 0.0);
       }
       if (scenarios == 0) continue;
-      std::string text = where + p;
+      // the safety first: a policy that hits the pillar in nine episodes of ten is that,
+      // whatever its distance from people
+      const auto mean = [&](double sum) { return format("%.2f", sum / scenarios); };
+      std::string text = where + p + " reaches the goal in " + mean(success) + " of its episodes against " + reference +
+                         "'s " + mean(ref_success) + " and collides with people or walls in " + mean(collision) +
+                         " against " + mean(ref_collision);
+      if (obstacle > 0 || ref_obstacle > 0) {
+        text += ", with obstacles in " + mean(obstacle) + " against " + mean(ref_obstacle);
+      }
+      text += " (means over " + std::to_string(scenarios) + (scenarios == 1 ? " scenario); it" : " scenarios); it");
       if (dist_n > 0) {
         const double ratio = dist_sum / dist_n;
         const std::string change = percent_change(ratio, "more", "less");
@@ -330,11 +338,7 @@ std::vector<std::string> outcome_sentences(const std::string& summary_json_path,
         text += std::string(dist_n > 0 ? " and" : "") + " is " + (change.empty() ? std::string("as fast") : change) +
                 " (mean travel-time ratio " + format("%.2f", ratio) + "; " + counted + ")";
       }
-      text += "; success " + format("%.2f", success / scenarios) + " against " + reference + "'s " +
-              format("%.2f", ref_success / scenarios) + ", collisions " + format("%.2f", collision / scenarios) +
-              " against " + format("%.2f", ref_collision / scenarios) + " (means over " + std::to_string(scenarios) +
-              " scenarios).";
-      out.push_back(text);
+      out.push_back(text + ".");
     }
     return out;
   });

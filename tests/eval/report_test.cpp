@@ -233,10 +233,11 @@ TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
   const std::vector<std::string> s = outcome_sentences(dir.file("summary.json"), {"gail"}, "On the test seeds, ");
   ASSERT_EQ(s.size(), 1u);
   EXPECT_EQ(s[0],
-            "On the test seeds, gail keeps 5% more distance than bc on average (mean min-dist ratio 1.05; more in 0 of "
-            "2 scenarios, less in 1, tie in 1 by the paired 95% intervals) and is 10% slower (mean travel-time ratio "
-            "1.10; slower in 0 of 2 scenarios, tie in 2 by the paired 95% intervals); success 0.75 against bc's 1.00, "
-            "collisions 0.25 against 0.00 (means over 2 scenarios).");
+            "On the test seeds, gail reaches the goal in 0.75 of its episodes against bc's 1.00 and collides with "
+            "people or walls in 0.25 against 0.00 (means over 2 scenarios); it keeps 5% more distance than bc on "
+            "average (mean min-dist ratio 1.05; more in 0 of 2 scenarios, less in 1, tie in 1 by the paired 95% "
+            "intervals) and is 10% slower (mean travel-time ratio 1.10; slower in 0 of 2 scenarios, tie in 2 by the "
+            "paired 95% intervals).");
   // a summary from before paired differences (version 1) counts the ratios beyond 1
   nlohmann::json old = nlohmann::json::parse(read_file(dir.file("summary.json")));
   for (auto& [scenario, policies] : old["results"].items()) {
@@ -244,10 +245,36 @@ TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
   }
   write_file_atomically(dir.file("summary.json"), old.dump());
   EXPECT_EQ(outcome_sentences(dir.file("summary.json"), {"gail"}, "On the test seeds, ")[0],
-            "On the test seeds, gail keeps 5% more distance than bc on average (mean min-dist ratio 1.05; more in 1 of "
-            "2 scenarios) and is 10% slower (mean travel-time ratio 1.10; slower in 1 of 2); success 0.75 against "
-            "bc's 1.00, collisions 0.25 against 0.00 (means over 2 scenarios).");
+            "On the test seeds, gail reaches the goal in 0.75 of its episodes against bc's 1.00 and collides with "
+            "people or walls in 0.25 against 0.00 (means over 2 scenarios); it keeps 5% more distance than bc on "
+            "average (mean min-dist ratio 1.05; more in 1 of 2 scenarios) and is 10% slower (mean travel-time ratio "
+            "1.10; slower in 1 of 2).");
   EXPECT_THROW(outcome_sentences(dir.file("episodes.csv"), {"gail"}, ""), Error);
+}
+
+// Both policies hit the pillar in most episodes: the sentence says so first, apart from
+// collisions with people (it read "keeps as much distance as bc ... collisions 0.90 against 1.00").
+TEST(ReportPage, TheOutcomeInWordsLeadsWithObstacleCollisions) {
+  std::vector<EpisodeMetrics> episodes;
+  for (const std::uint64_t seed : {1, 2}) {
+    episodes.push_back(seeded(episode("bc", "pillar", Outcome::ObstacleCollision, 1.0, 5.0), seed));
+    episodes.push_back(
+        seeded(episode("gail", "pillar", seed == 1 ? Outcome::ObstacleCollision : Outcome::ReachedGoal, 1.0, 9.0),
+               seed));
+  }
+  Evaluation ev;
+  ev.policies = {"bc", "gail"};
+  ev.scenarios = {"pillar"};
+  ev.episodes = episodes;
+  ev.summaries = summarise(episodes, ev.policies, ev.scenarios, "bc");
+  const TempFolder dir("outcome_obstacles");
+  write_report(dir.path().string(), ev);
+  const std::string s = outcome_sentences(dir.file("summary.json"), {"gail"}, "")[0];
+  EXPECT_EQ(s.rfind("gail reaches the goal in 0.50 of its episodes against bc's 0.00 and collides with people or walls "
+                    "in 0.00 against 0.00, with obstacles in 0.50 against 1.00 (means over 1 scenario); it ",
+                    0),
+            0u)
+      << s;
 }
 
 }  // namespace
