@@ -290,6 +290,16 @@ LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, s
 PYBIND11_MODULE(socnav, m) {
   using namespace socnav::python;
   m.doc() = "socnav: the social navigation simulator, its depth camera, expert labels and policies";
+  // every array crosses as numpy's: an interpreter without it (a pyenv python3 first on
+  // PATH) fails here, naming the one the module was built for, not at the first reset
+  try {
+    py::module_::import("numpy");
+  } catch (py::error_already_set&) {
+    const std::string running = py::module_::import("sys").attr("executable").cast<std::string>();
+    throw py::import_error("socnav needs numpy, which " + running + " does not have: the module was built for " +
+                           SOCNAV_PYTHON_EXECUTABLE + "; run your script with it (" + SOCNAV_PYTHON_EXECUTABLE +
+                           " script.py)");
+  }
   // the message decoded with replacement: a file name or YAML text of invalid UTF-8 left
   // pybind11's own translation an empty message
   static py::exception<socnav::Error> error_type(m, "Error", PyExc_ValueError);

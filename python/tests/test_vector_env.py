@@ -1,7 +1,10 @@
 """socnav.VectorEnv as a learner meets it: shapes and dtypes, determinism, rewards that add
 up to the distance gained, termination against truncation, autoreset, refused actions."""
 import math
+import os
 import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -282,3 +285,13 @@ def test_odd_inputs_are_socnav_errors_not_crashes_or_silent_casts(tmp_path):
     with pytest.raises(socnav.Error, match="odd.yaml") as raised:
         socnav.VectorEnv("passing", sim_config=str(odd))
     assert "\ufffd" in str(raised.value)
+
+
+def test_an_interpreter_without_numpy_is_told_at_import_which_one_to_use():
+    # numpy hidden as in an interpreter that lacks it (a pyenv python3 first on PATH): the
+    # import fails at once and names the interpreter the module was built for
+    script = "import sys; sys.modules['numpy'] = None; import socnav"
+    run = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=dict(os.environ))
+    assert run.returncode != 0
+    assert "ImportError: socnav needs numpy, which " + sys.executable + " does not have" in run.stderr
+    assert "the module was built for " in run.stderr and "script.py)" in run.stderr
