@@ -198,14 +198,23 @@ std::string unusable(const std::string& path) {
   return "";
 }
 
-/// What a finished stage's output looked like when the stage made it (its size and time
-/// of change), so that a file replaced since (another data set, an edited summary) is not
-/// taken for the stage's own.
+/// What a finished stage's output held when the stage made it (its size and a hash of its
+/// bytes), so that a file replaced since (another data set, an edited summary) is not taken
+/// for the stage's own, while a run copied, rsynced or restored elsewhere still is.
 std::string output_stamp(const std::string& path) {
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
+  return ec ? "" : std::to_string(size) + " bytes, content " + fingerprint({read_file(path)});
+}
+
+/// Whether `path` is the file `stamp` describes; a stamp of an earlier socnav holds the
+/// file's time of change instead of its content, and is compared so.
+bool stamp_matches(const std::string& stamp, const std::string& path) {
+  if (stamp.find(", changed ") == std::string::npos) return stamp == output_stamp(path);
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
   const auto changed = fs::last_write_time(path, ec).time_since_epoch().count();
-  return ec ? "" : std::to_string(size) + " bytes, changed " + std::to_string(changed);
+  return !ec && stamp == std::to_string(size) + " bytes, changed " + std::to_string(changed);
 }
 
 /// The stamps of a stage's outputs, in order, as stages.json keeps them.
@@ -241,7 +250,7 @@ OutputCheck check_outputs(const json& stage, const std::vector<std::string>& out
   std::string stamp;
   for (std::size_t i = 0; i < outputs.size() && std::getline(stored, stamp, ';'); ++i) {
     if (i > 0 && !stamp.empty() && stamp.front() == ' ') stamp.erase(0, 1);
-    if (stamp != output_stamp(outputs[i])) {
+    if (!stamp_matches(stamp, outputs[i])) {
       c.replaced = outputs[i];
       return c;
     }

@@ -239,7 +239,13 @@ TEST_F(PipelineStages, AFullDiskStopsThePipelineInOneLineAndARunWithRoomFinishes
   const std::string whole = path("whole"), full = path("full");
   ASSERT_EQ(pipeline(whole).exit_code, 0);
   const std::uintmax_t gail_checkpoint = fs::file_size(whole + "/gail/last.pt");
-  std::uintmax_t before = fs::file_size(whole + "/expert.h5");  // every file written before that checkpoint
+  // the collection and BC made as the whole run made them (a copied run skips them; the
+  // collection's journal, larger than the data set, is then not written again)
+  fs::create_directories(full);
+  for (const char* made : {"expert.h5", "bc", "stages.json"}) {
+    fs::copy(whole + "/" + made, full + "/" + made, fs::copy_options::recursive);
+  }
+  std::uintmax_t before = 0;  // every file written before that checkpoint
   for (const char* folder : {"bc", "gail"}) {
     for (const auto& f : fs::recursive_directory_iterator(fs::path(whole) / folder)) {
       if (f.is_regular_file() && f.path() != fs::path(whole + "/gail/last.pt"))
@@ -260,6 +266,26 @@ TEST_F(PipelineStages, AFullDiskStopsThePipelineInOneLineAndARunWithRoomFinishes
   EXPECT_EQ(socnav::read_file(full + "/eval/episodes.csv"), socnav::read_file(whole + "/eval/episodes.csv"));
   EXPECT_EQ(socnav::read_file(full + "/eval/random/episodes.csv"),
             socnav::read_file(whole + "/eval/random/episodes.csv"));
+}
+
+// A run folder copied elsewhere (new times of change on every file) skips every stage: a
+// stage's outputs are judged by their content (the copy reran all of them, 3 min 46 s for
+// the quick preset).
+TEST_F(PipelineStages, ACopiedRunSkipsEveryStage) {
+  const std::string made = path("made"), copied = path("copied");
+  ASSERT_EQ(pipeline(made).exit_code, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the copies' times differ from the originals'
+  fs::copy(made, copied, fs::copy_options::recursive);
+  const CommandRun again = pipeline(copied);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  for (const char* stage : {"collect", "bc", "gail", "evaluate", "report"}) {
+    EXPECT_TRUE(skipped(again, stage)) << stage << ":\n" << again.output;
+  }
+  // a file edited in place is still caught
+  std::string csv = socnav::read_file(copied + "/bc/metrics.csv");
+  csv.back() = csv.back() == '\n' ? ' ' : '\n';
+  socnav::write_file_atomically(copied + "/bc/metrics.csv", csv);
+  EXPECT_TRUE(ran(pipeline(copied), "bc"));
 }
 
 // SIGKILLed at random moments, each rerun finishes with the evaluation of a run that was never
@@ -392,10 +418,13 @@ TEST_F(PipelineStages, ASignalAtTheEndOfAStageStopsThePipelineAndAnUnreadableLog
       << damaged.output;
   for (const char* s : {"gail", "evaluate", "report"}) EXPECT_TRUE(ran(damaged, s)) << s << "\n" << damaged.output;
 
-  // an output replaced since its stage made it (here the data set, written anew) is not
-  // taken for the stage's own: that stage and every one after it run again
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  socnav::write_file_atomically(out + "/expert.h5", socnav::read_file(out + "/expert.h5"));
+  // an output replaced since its stage made it (here the data set, by one of another seed)
+  // is not taken for the stage's own: that stage and every one after it run again
+  std::string other = socnav::read_file(path("collect.yaml"));
+  other.replace(other.find("seed: 3"), 7, "seed: 4");
+  write("other_collect.yaml", other);
+  ASSERT_EQ(socnav("collect --config " + path("other_collect.yaml") + " --out " + path("other.h5")).exit_code, 0);
+  socnav::write_file_atomically(out + "/expert.h5", socnav::read_file(path("other.h5")));
   const CommandRun swapped = pipeline(out);
   ASSERT_EQ(swapped.exit_code, 0) << swapped.output;
   EXPECT_NE(
