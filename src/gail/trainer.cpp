@@ -9,8 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
-
-#include <fmt/format.h>
+#include <sstream>
 
 #include "socnav/core/clock.h"
 #include "socnav/core/config.h"
@@ -974,7 +973,11 @@ std::string camera_difference(const sensors::CameraConfig& a, const sensors::Cam
       {"noise.dropout_probability", {a.noise.dropout_probability, b.noise.dropout_probability}},
       {"noise.quantisation_m", {a.noise.quantisation_m, b.noise.quantisation_m}}};
   for (const auto& [name, values] : settings) {
-    if (values.first != values.second) return fmt::format("{} {:g} and {:g}", name, values.first, values.second);
+    if (values.first != values.second) {
+      std::ostringstream text;  // shortest form, as %g: 87, 0.05
+      text << name << " " << values.first << " and " << values.second;
+      return text.str();
+    }
   }
   return "";
 }
