@@ -527,7 +527,13 @@ void build_pipeline_report(const std::string& run_dir) {
   eval::RunReport r;
   r.title = "socnav run " + fs::path(run_dir).filename().string();
   r.software_version = log.data().value("software", software_version());
-  if (log.data().contains("preset")) r.facts.push_back({"preset", log.data().value("preset", "")});
+  if (log.data().contains("preset")) {
+    const std::string preset = log.data().value("preset", "");
+    // the quick preset's numbers are a first look, not the paper's scale
+    r.facts.push_back({"preset", preset == "quick" ? "quick: a small scale for a first look (60 GAIL iterations, 5 "
+                                                     "held-out seeds); the paper's is --preset paper (docs/results.md)"
+                                                   : preset});
+  }
   const std::vector<std::string> gails = gail_stages(log.data());
   // a run of `--seeds N`: its chains' stages in seed_K, the evaluation over all of them here
   const int training_seeds = log.data().value("training_seeds", 0);

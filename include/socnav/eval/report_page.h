@@ -55,11 +55,11 @@ struct RunReport {
 };
 
 /// One sentence per policy of `policies` stating its outcome against the summary's
-/// reference policy (the ratios'), computed from the summary, e.g. "gail keeps 23% more
-/// distance than bc in 6 of 6 scenarios (mean min-dist ratio 1.23) and is 4% slower (mean
-/// travel-time ratio 1.04; slower in 3 of 6); success 0.98 against bc's 0.97, collisions
-/// 0.02 against 0.03." `where` opens it ("On the test seeds, "). Throws socnav::Error
-/// naming a summary it cannot read.
+/// reference policy (the ratios'), computed from the summary, safety first, e.g. "gail
+/// reaches the goal in 0.98 of its episodes against bc's 0.97 and collides with people or
+/// walls in 0.02 against 0.03 (means over 6 scenarios); it keeps 23% more distance than bc
+/// on average (...) and is 4% slower (...)." `where` opens it ("On the test seeds, ").
+/// Throws socnav::Error naming a summary it cannot read.
 /// An evaluation's summary.json (docs/formats.md), checked to be one; socnav::Error
 /// naming the file otherwise.
 nlohmann::json read_evaluation_summary(const std::string& path);
