@@ -215,7 +215,12 @@ std::string evaluation_table(const ReportEvaluation& e, const std::string& viewe
       << "method) with its 95% t-interval: <i>more</i> or <i>less</i> where the interval excludes 0, <i>tie</i> "
       << "where it holds 0. A method's row (&ldquo;N seeds&rdquo;): the mean of its checkpoints' values. Expert gap: "
       << "the mean distance between the executed action and the expert's in the states the policy visited "
-      << "(fractions of top speed).</p>\n";
+      << "(fractions of top speed).";
+    if (std::find(rows.begin(), rows.end(), "untrained") != rows.end()) {
+      h << " <b>untrained</b>: the generator with random weights, a floor; it hardly moves, so its travel-time "
+        << "ratio, over the few episodes it finishes, is no measure of speed.";
+    }
+    h << "</p>\n";
     return h.str();
   });
 }

@@ -252,15 +252,40 @@ TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
   EXPECT_THROW(outcome_sentences(dir.file("episodes.csv"), {"gail"}, ""), Error);
 }
 
+// The quick preset's tables hold `untrained`, whose travel-time ratio of 3-4 reads as a
+// speed: the table's note says what it is, and only where it appears.
+TEST(ReportPage, ATableWithUntrainedSaysWhatItIs) {
+  std::vector<EpisodeMetrics> episodes;
+  for (const char* p : {"bc", "untrained"})
+    episodes.push_back(seeded(episode(p, "passing", Outcome::ReachedGoal, 1.0, 9.0), 1));
+  Evaluation ev;
+  ev.policies = {"bc", "untrained"};
+  ev.scenarios = {"passing"};
+  ev.episodes = episodes;
+  ev.summaries = summarise(episodes, ev.policies, ev.scenarios, "bc");
+  const TempFolder dir("untrained_note");
+  write_report(dir.path().string(), ev);
+  RunReport r;
+  r.evaluations.push_back({"test seeds", dir.file("summary.json"), ""});
+  EXPECT_NE(report_html(r).find("<b>untrained</b>: the generator with random weights"), std::string::npos);
+  write_report(dir.path().string(), [&] {
+    Evaluation bc_only = ev;
+    bc_only.policies = {"bc"};
+    bc_only.episodes.pop_back();
+    bc_only.summaries = summarise(bc_only.episodes, bc_only.policies, bc_only.scenarios, "bc");
+    return bc_only;
+  }());
+  EXPECT_EQ(report_html(r).find("<b>untrained</b>"), std::string::npos);
+}
+
 // Both policies hit the pillar in most episodes: the sentence says so first, apart from
 // collisions with people (it read "keeps as much distance as bc ... collisions 0.90 against 1.00").
 TEST(ReportPage, TheOutcomeInWordsLeadsWithObstacleCollisions) {
   std::vector<EpisodeMetrics> episodes;
   for (const std::uint64_t seed : {1, 2}) {
     episodes.push_back(seeded(episode("bc", "pillar", Outcome::ObstacleCollision, 1.0, 5.0), seed));
-    episodes.push_back(
-        seeded(episode("gail", "pillar", seed == 1 ? Outcome::ObstacleCollision : Outcome::ReachedGoal, 1.0, 9.0),
-               seed));
+    episodes.push_back(seeded(
+        episode("gail", "pillar", seed == 1 ? Outcome::ObstacleCollision : Outcome::ReachedGoal, 1.0, 9.0), seed));
   }
   Evaluation ev;
   ev.policies = {"bc", "gail"};
