@@ -2,7 +2,7 @@
 # load): socnav runs every command and hands the learning ones to socnav-learn.
 
 # what both share: the root options, the command checks and the error mapping, and
-# collection (a command of socnav, a stage of socnav-learn's demo)
+# collection (a command of socnav, a stage of socnav-learn's tour)
 add_library(socnav_front_end STATIC front_end.cpp cmd_collect.cpp)
 target_include_directories(socnav_front_end PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(socnav_front_end PRIVATE SOCNAV_DEFAULT_CONFIGS="${PROJECT_SOURCE_DIR}/configs")
@@ -16,7 +16,7 @@ target_link_libraries(socnav PRIVATE socnav_front_end socnav::data socnav::eval 
 # carry their dependencies' whole link lines (Cairo for the figures, which no command here draws)
 target_link_options(socnav PRIVATE LINKER:--as-needed)
 
-add_executable(socnav-learn main_learn.cpp cmd_demo.cpp cmd_evaluate.cpp cmd_export.cpp cmd_gail.cpp cmd_pipeline.cpp
+add_executable(socnav-learn main_learn.cpp cmd_tour.cpp cmd_evaluate.cpp cmd_export.cpp cmd_gail.cpp cmd_pipeline.cpp
                             cmd_train.cpp trained_platform.cpp)
 target_link_libraries(socnav-learn PRIVATE socnav_front_end socnav::deploy socnav::gail socnav::learn socnav::rollout socnav::eval socnav::expert socnav::sim
                                            socnav_warnings)

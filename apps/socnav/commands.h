@@ -43,7 +43,7 @@ struct GlobalOptions {
   dist::Communicator ranks;
 };
 
-/// What `socnav collect` is asked to do (the demo asks it too).
+/// What `socnav collect` is asked to do (the tour asks it too).
 struct CollectRequest {
   std::string config;  ///< preset name or YAML file
   std::string out;
@@ -53,7 +53,7 @@ struct CollectRequest {
   std::optional<std::uint64_t> seed;  ///< instead of the config's (written into the config the data set keeps)
 };
 
-/// The work behind `socnav collect` and `socnav train-bc`, which the demo runs too.
+/// The work behind `socnav collect` and `socnav train-bc`, which the tour runs too.
 void collect_dataset(const GlobalOptions& global, const CollectRequest& request);
 /// What every training command is given: its preset, the expert data set, the run folder
 /// and what to do with a run already there.
@@ -76,7 +76,7 @@ struct TrainGailRequest : TrainingRequest {
 };
 void train_gail(const GlobalOptions& global, const TrainGailRequest& request);
 
-/// What `socnav evaluate` is asked to do (the demo asks it too).
+/// What `socnav evaluate` is asked to do (the tour asks it too).
 struct EvaluateRequest {
   std::vector<std::string> policies, scenarios;  ///< scenarios empty: all
   std::string out, sim_config = "paper", sensor_config = "paper", platform;
@@ -99,7 +99,7 @@ void add_view_command(CLI::App& app, const GlobalOptions& global);
 
 // the commands of socnav-learn (main_learn.cpp), which socnav hands them to; a new one
 // goes in learning_commands() (front_end.cpp) too
-void add_demo_command(CLI::App& app, const GlobalOptions& global);
+void add_tour_command(CLI::App& app, const GlobalOptions& global);
 void add_train_bc_command(CLI::App& app, const GlobalOptions& global);
 void add_train_gail_command(CLI::App& app, const GlobalOptions& global);
 void add_model_command(CLI::App& app, const GlobalOptions& global);

@@ -73,7 +73,10 @@ bool report_command_word(const CLI::App& root, const std::vector<std::string>& a
         std::find_if(commands.begin(), commands.end(), [&](const CLI::App* c) { return c->get_name() == arg; });
     if (named == commands.end()) {
       std::cerr << "socnav: error: unknown command '" << path << arg << "'";
-      if (const CLI::App* near = nearest_command(commands, arg)) {
+      if (path.empty() && arg == "demo") {
+        // renamed so that one name means one thing: `make demo` is the pipeline's main job
+        std::cerr << " (the tour is `socnav tour`; `make demo` runs `socnav pipeline --preset quick`)";
+      } else if (const CLI::App* near = nearest_command(commands, arg)) {
         std::cerr << " (did you mean '" << path << near->get_name() << "'?)";
       }
       std::cerr << "\n";
@@ -137,9 +140,9 @@ bool report_unknown_option(const CLI::App& root, const std::vector<std::string>&
 const std::vector<CommandSummary>& learning_commands() {
   // the one list: socnav's help and hand-off, and each command's own definition, read it
   static const std::vector<CommandSummary> commands{
-      {"demo",
+      {"tour",
        "a one-minute tour without GAIL: the expert on every scenario, a data set, behavior cloning, its "
-       "evaluation"},
+       "evaluation (not `make demo`, which runs the pipeline)"},
       {"train-bc", "behavior cloning of the generator from the expert data set"},
       {"train-gail", "GAIL from a behavior-cloning start: Wasserstein critic and TRPO"},
       {"pipeline", "the main job (make demo runs it): data set, BC, GAIL, evaluation and report page in one command"},

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app;
   GlobalOptions global;
   add_global_options(app, global);
-  add_demo_command(app, global);
+  add_tour_command(app, global);
   add_train_bc_command(app, global);
   add_train_gail_command(app, global);
   add_pipeline_command(app, global);

@@ -130,9 +130,9 @@ TEST(Cli, RenderRejectsBadAgentAndBadCameraConfig) {
                         "cam.yaml: camera.width_px = 0 is outside the allowed range [1, 8192]");
 }
 
-TEST(Cli, DemoWritesTableTrajectoriesAndFigure) {
-  const fs::path dir = scratch("demo");
-  const CommandRun r = socnav("demo --expert-only --out " + dir.string());
+TEST(Cli, TourWritesTableTrajectoriesAndFigure) {
+  const fs::path dir = scratch("tour");
+  const CommandRun r = socnav("tour --expert-only --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* name :
        {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing",
@@ -172,7 +172,7 @@ std::string listed_description(const std::string& help, const std::string& comma
 }
 
 // written out here, apart from front_end's list, so that a command dropped from it shows
-const char* const kAllCommands[] = {"scenarios", "simulate", "demo",     "render",   "collect", "dataset", "train-bc",
+const char* const kAllCommands[] = {"scenarios", "simulate", "tour",     "render",   "collect", "dataset", "train-bc",
                                     "train-gail", "pipeline", "report", "model",    "evaluate", "export",  "view"};
 
 TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
@@ -186,9 +186,9 @@ TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
     EXPECT_EQ(listed_description(r.output, c.name), listed_description(learn.output, c.name)) << c.name;
     EXPECT_NE(listed_description(learn.output, c.name), "") << c.name;
   }
-  // the main job is the pipeline (README): the help says so, not of demo
+  // the main job is the pipeline (README): the help says so, not of tour
   EXPECT_NE(listed_description(r.output, "pipeline").find("the main job"), std::string::npos);
-  EXPECT_EQ(listed_description(r.output, "demo").find("the main job"), std::string::npos);
+  EXPECT_EQ(listed_description(r.output, "tour").find("the main job"), std::string::npos);
 }
 
 TEST(Cli, LearningCommandShowsItsOwnHelp) {
@@ -248,6 +248,15 @@ TEST(Cli, MistypedCommandSuggestsTheNearestAndListsTheCommands) {
   expect_unknown_command("", "socnav: error: missing command", all);
 }
 
+TEST(Cli, TheRenamedDemoCommandNamesTheTourAndTheMainJob) {
+  const CommandRun r = socnav("demo --expert-only");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown command 'demo' (the tour is `socnav tour`; `make demo` runs `socnav pipeline "
+                          "--preset quick`)"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(Cli, MistypedSubcommandSuggestsTheNearest) {
   expect_unknown_command("dataset inf", "socnav: error: unknown command 'dataset inf' (did you mean 'dataset info'?)",
                          {"info", "export"});
@@ -290,8 +299,8 @@ TEST(Cli, ConfigsIsAcceptedBeforeOrAfterTheCommand) {
 
 TEST(Cli, ConfigsIsAcceptedAfterALearningCommand) {
   const fs::path configs = configs_with_one_scenario("configs_learn");
-  const fs::path out = configs.parent_path() / "demo";
-  const CommandRun r = socnav("demo --expert-only --out " + out.string() + " --configs " + configs.string());
+  const fs::path out = configs.parent_path() / "tour";
+  const CommandRun r = socnav("tour --expert-only --out " + out.string() + " --configs " + configs.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("passing "), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("crossing "), std::string::npos) << r.output;

@@ -1,4 +1,4 @@
-// What `collect`, `render`, `dataset` and `demo` do with the mistakes users make: bad
+// What `collect`, `render`, `dataset` and `tour` do with the mistakes users make: bad
 // flags, outputs that exist or are being written, folders where files belong, Ctrl-C.
 
 #include <gtest/gtest.h>
@@ -251,13 +251,13 @@ TEST_F(CollectCli, RenderRejectsSizesStepsSeedsAndPrefixesItCannotHonour) {
   EXPECT_EQ(run(base + "--step 20 --force --out " + prefix).exit_code, 0);
 }
 
-TEST_F(CollectCli, DemoRefusesAnEarlierDemosOutputsUnlessForcedOrResumed) {
-  const std::string out = path("demo");
-  ASSERT_EQ(run("demo --expert-only --out " + out).exit_code, 0);
-  EXPECT_TRUE(failed_as_bad_input(run("demo --expert-only --out " + out),
-                                  "already holds a demo's outputs (trajectories, expert_trajectories.png)"));
-  EXPECT_EQ(run("demo --expert-only --force --out " + out).exit_code, 0);
-  EXPECT_EQ(run("demo --expert-only --resume --out " + out).exit_code, 0);
+TEST_F(CollectCli, TourRefusesAnEarlierToursOutputsUnlessForcedOrResumed) {
+  const std::string out = path("tour");
+  ASSERT_EQ(run("tour --expert-only --out " + out).exit_code, 0);
+  EXPECT_TRUE(failed_as_bad_input(run("tour --expert-only --out " + out),
+                                  "already holds a tour's outputs (trajectories, expert_trajectories.png)"));
+  EXPECT_EQ(run("tour --expert-only --force --out " + out).exit_code, 0);
+  EXPECT_EQ(run("tour --expert-only --resume --out " + out).exit_code, 0);
 }
 
 TEST_F(CollectCli, DemoRunsEveryStageEndToEndOnTinyPresets) {
@@ -267,8 +267,8 @@ TEST_F(CollectCli, DemoRunsEveryStageEndToEndOnTinyPresets) {
                                 "decay_factor: 0.5}\nloss: {action_weight: 1.0, social_force_weight: 1.0}\n"
                                 "epochs: 1\nbatch_size: 16\nseed: 1\nthreads: 2\ncheckpoint_every_epochs: 1\n"
                                 "shuffle_buffer: 1000\n");
-  const std::string out = path("demo");
-  const CommandRun r = run("demo --collect tiny --train tiny --out " + out);
+  const std::string out = path("tour");
+  const CommandRun r = run("tour --collect tiny --train tiny --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"expert_trajectories.png", "expert.h5", "bc/best.pt", "eval/summary.json", "eval/episodes.csv",
                         "eval/fig7_min_dist.png", "eval/fig8_trajectories.png"}) {

@@ -66,39 +66,39 @@ void expert_episodes(const sim::ConfigPaths& paths, const std::string& out, cons
   const std::string figure = out + "/expert_trajectories.png";
   eval::write_trajectory_figure(figure, panels, 3);
   print_table(rows);
-  spdlog::info("demo: expert trajectories in {}/trajectories, figure {}", out, figure);
+  spdlog::info("tour: expert trajectories in {}/trajectories, figure {}", out, figure);
 }
 
 }  // namespace
 
 namespace {
 
-// the demo's own outputs in its folder; nothing else there is touched
-const char* const kDemoOutputs[] = {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial",
+// the tour's own outputs in its folder; nothing else there is touched
+const char* const kTourOutputs[] = {"trajectories", "expert_trajectories.png", "expert.h5", "expert.h5.partial",
                                     "expert.h5.journal", "bc", "eval"};
 
-struct DemoOptions {
-  std::string out = "runs/demo", sim_config = "paper", collect = "dart", train = "bc_quick";
+struct TourOptions {
+  std::string out = "runs/tour", sim_config = "paper", collect = "dart", train = "bc_quick";
   bool expert_only = false, force = false, resume = false;
 };
 
-/// Settles what an earlier demo left in the folder: refused, replaced (--force) or continued (--resume).
-void prepare_folder(const DemoOptions& o) {
+/// Settles what an earlier tour left in the folder: refused, replaced (--force) or continued (--resume).
+void prepare_folder(const TourOptions& o) {
   namespace fs = std::filesystem;
   if (o.force && o.resume) throw Error("--resume and --force contradict each other: choose one");
   std::string found;
-  for (const char* item : kDemoOutputs) {
+  for (const char* item : kTourOutputs) {
     if (fs::exists(fs::path(o.out) / item)) found += (found.empty() ? "" : ", ") + std::string(item);
   }
   if (found.empty() || o.resume) return;
   if (!o.force) {
-    throw Error(o.out + " already holds a demo's outputs (" + found +
-                "): add --force to replace them, or --resume to continue an interrupted demo");
+    throw Error(o.out + " already holds a tour's outputs (" + found +
+                "): add --force to replace them, or --resume to continue an interrupted tour");
   }
-  for (const char* item : kDemoOutputs) fs::remove_all(fs::path(o.out) / item);
+  for (const char* item : kTourOutputs) fs::remove_all(fs::path(o.out) / item);
 }
 
-void run_demo(const GlobalOptions& global, const DemoOptions& o) {
+void run_tour(const GlobalOptions& global, const TourOptions& o) {
   namespace fs = std::filesystem;
   const sim::ConfigPaths paths{global.configs_dir};
   check_output_folder(o.out);
@@ -125,15 +125,15 @@ void run_demo(const GlobalOptions& global, const DemoOptions& o) {
     evaluation.force = true;
     evaluate_policies(global, evaluation);
   } catch (const Interrupted&) {
-    throw Interrupted("demo stopped; `socnav demo --out " + o.out + " --resume` continues it");
+    throw Interrupted("tour stopped; `socnav tour --out " + o.out + " --resume` continues it");
   }
 }
 
 }  // namespace
 
-void add_demo_command(CLI::App& app, const GlobalOptions& global) {
-  auto opts = std::make_shared<DemoOptions>();
-  auto* cmd = app.add_subcommand("demo", learning_command_description("demo"));
+void add_tour_command(CLI::App& app, const GlobalOptions& global) {
+  auto opts = std::make_shared<TourOptions>();
+  auto* cmd = app.add_subcommand("tour", learning_command_description("tour"));
   cmd->add_option("--out", opts->out, "output folder")->capture_default_str();
   cmd->add_option("--sim-config", opts->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
   cmd->add_option("--collect", opts->collect, "collection preset (configs/collect/) or YAML file")
@@ -141,9 +141,9 @@ void add_demo_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--train", opts->train, "behavior cloning preset (configs/train/) or YAML file")
       ->capture_default_str();
   cmd->add_flag("--expert-only", opts->expert_only, "only the expert episodes (seconds)");
-  cmd->add_flag("--force", opts->force, "replace the outputs an earlier demo left in --out");
-  cmd->add_flag("--resume", opts->resume, "continue an interrupted demo in --out");
-  cmd->callback([opts, &global] { run_demo(global, *opts); });
+  cmd->add_flag("--force", opts->force, "replace the outputs an earlier tour left in --out");
+  cmd->add_flag("--resume", opts->resume, "continue an interrupted tour in --out");
+  cmd->callback([opts, &global] { run_tour(global, *opts); });
 }
 
 }  // namespace socnav::app
