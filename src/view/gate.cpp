@@ -15,6 +15,7 @@
 #include <condition_variable>
 #include <cstring>
 #include <deque>
+#include <exception>
 #include <list>
 #include <mutex>
 #include <optional>
@@ -230,7 +231,11 @@ void run_gate(const Listener& listener, const std::function<void(GateStream&)>& 
     workers.emplace_back([&] {
       while (std::optional<Waiting> w = ready.pop()) {
         GateStream stream(w->fd, std::move(w->head), stopping);
-        answer(stream);
+        // the routes answer their own failures; whatever escapes costs this connection only
+        try {
+          answer(stream);
+        } catch (const std::exception&) {
+        }
       }
     });
   }
