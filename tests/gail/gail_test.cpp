@@ -616,6 +616,28 @@ TEST(Gail, ASameScenarioCriticMeetsTheExpertInEachSampledScenarioOrSaysWhichIsMi
   EXPECT_NE(error_of([&] { parse_gail_config(yaml, "bad.yaml"); }).find("expert_pairs"), std::string::npos);
 }
 
+// critic.action_scaling: expert_spread: the critic reads the action in the expert's spread,
+// so halving the speed moves its score by several times as much as in top-speed units,
+// from the same start and seed (measured: -0.029 and 0.138 after one iteration).
+TEST(Gail, ActionsInTheExpertsSpreadMoveTheCriticsScoreMoreThanInTopSpeedUnits) {
+  GailConfig c = small_gail(1, "socnav");
+  const std::string yaml = replaced(c.source, "warmup_steps: 12, chunk_size: 16}",
+                                    "warmup_steps: 12, chunk_size: 16, action_scaling: expert_spread}");
+  const GailConfig scaled = parse_gail_config(yaml, "scaled");
+  ASSERT_TRUE(scaled.critic_scale_actions);
+  ASSERT_FALSE(c.critic_scale_actions);
+  const double raw = train_gail(c, small_inputs(), (small_world().root / "actions_raw").string(), forced())
+                         .history.back()
+                         .action_sensitivity;
+  const double spread = train_gail(scaled, small_inputs(), (small_world().root / "actions_spread").string(), forced())
+                            .history.back()
+                            .action_sensitivity;
+  EXPECT_GT(std::abs(spread), 2.0 * std::abs(raw)) << "raw " << raw << ", in the expert's spread " << spread;
+  EXPECT_NE(error_of([&] { parse_gail_config(replaced(yaml, "expert_spread}", "spread}"), "bad.yaml"); })
+                .find("action_scaling"),
+            std::string::npos);
+}
+
 // anchor.scenarios: the anchor holds the start's behaviour only in the scenarios named.
 // Naming every sampled scenario is the default run bit for bit; naming one of two changes
 // the steps; a name that world.scenarios does not sample is refused. Anchored to the
