@@ -252,29 +252,30 @@ TEST(ReportPage, TheOutcomeInWordsComesFromTheSummary) {
   EXPECT_THROW(outcome_sentences(dir.file("episodes.csv"), {"gail"}, ""), Error);
 }
 
+/// The evaluation of `episodes` by `policies` on `scenarios`, bc the reference.
+Evaluation evaluation_of(const std::vector<EpisodeMetrics>& episodes, const std::vector<std::string>& policies,
+                         const std::vector<std::string>& scenarios) {
+  Evaluation ev;
+  ev.policies = policies;
+  ev.scenarios = scenarios;
+  ev.episodes = episodes;
+  ev.summaries = summarise(episodes, ev.policies, ev.scenarios, "bc");
+  return ev;
+}
+
 // The quick preset's tables hold `untrained`, whose travel-time ratio of 3-4 reads as a
 // speed: the table's note says what it is, and only where it appears.
 TEST(ReportPage, ATableWithUntrainedSaysWhatItIs) {
   std::vector<EpisodeMetrics> episodes;
   for (const char* p : {"bc", "untrained"})
     episodes.push_back(seeded(episode(p, "passing", Outcome::ReachedGoal, 1.0, 9.0), 1));
-  Evaluation ev;
-  ev.policies = {"bc", "untrained"};
-  ev.scenarios = {"passing"};
-  ev.episodes = episodes;
-  ev.summaries = summarise(episodes, ev.policies, ev.scenarios, "bc");
   const TempFolder dir("untrained_note");
-  write_report(dir.path().string(), ev);
+  write_report(dir.path().string(), evaluation_of(episodes, {"bc", "untrained"}, {"passing"}));
   RunReport r;
   r.evaluations.push_back({"test seeds", dir.file("summary.json"), ""});
   EXPECT_NE(report_html(r).find("<b>untrained</b>: the generator with random weights"), std::string::npos);
-  write_report(dir.path().string(), [&] {
-    Evaluation bc_only = ev;
-    bc_only.policies = {"bc"};
-    bc_only.episodes.pop_back();
-    bc_only.summaries = summarise(bc_only.episodes, bc_only.policies, bc_only.scenarios, "bc");
-    return bc_only;
-  }());
+  episodes.pop_back();
+  write_report(dir.path().string(), evaluation_of(episodes, {"bc"}, {"passing"}));
   EXPECT_EQ(report_html(r).find("<b>untrained</b>"), std::string::npos);
 }
 
@@ -287,13 +288,8 @@ TEST(ReportPage, TheOutcomeInWordsLeadsWithObstacleCollisions) {
     episodes.push_back(seeded(
         episode("gail", "pillar", seed == 1 ? Outcome::ObstacleCollision : Outcome::ReachedGoal, 1.0, 9.0), seed));
   }
-  Evaluation ev;
-  ev.policies = {"bc", "gail"};
-  ev.scenarios = {"pillar"};
-  ev.episodes = episodes;
-  ev.summaries = summarise(episodes, ev.policies, ev.scenarios, "bc");
   const TempFolder dir("outcome_obstacles");
-  write_report(dir.path().string(), ev);
+  write_report(dir.path().string(), evaluation_of(episodes, {"bc", "gail"}, {"pillar"}));
   const std::string s = outcome_sentences(dir.file("summary.json"), {"gail"}, "")[0];
   EXPECT_EQ(s.rfind("gail reaches the goal in 0.50 of its episodes against bc's 0.00 and collides with people or walls "
                     "in 0.00 against 0.00, with obstacles in 0.50 against 1.00 (means over 1 scenario); it ",
