@@ -44,13 +44,13 @@ void print_commands(const std::vector<const CLI::App*>& commands) {
 
 // the command nearest to a mistyped word, if it is near enough to be what was meant
 const CLI::App* nearest_command(const std::vector<const CLI::App*>& commands, const std::string& word) {
-  const CLI::App* best = nullptr;
-  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 3) + 1;
+  std::vector<std::string> names;
+  for (const CLI::App* c : commands) names.push_back(c->get_name());
+  const std::string best = socnav::nearest_word(word, names);
   for (const CLI::App* c : commands) {
-    const std::size_t d = socnav::edit_distance(word, c->get_name());
-    if (d < best_distance) best = c, best_distance = d;
+    if (c->get_name() == best) return c;
   }
-  return best;
+  return nullptr;
 }
 
 // After a parse error: a word where a command belongs that names none, or a command that
@@ -115,19 +115,19 @@ bool report_unknown_option(const CLI::App& root, const std::vector<std::string>&
       continue;
     }
     std::cerr << "socnav: error: unknown option '" << name << "'";
+    std::vector<std::string> known;
     std::string best;
-    std::size_t best_distance = std::max<std::size_t>(1, name.size() / 3) + 1;
     for (const CLI::App* l = level; l != nullptr; l = l->get_parent()) {
       for (const CLI::Option* o : l->get_options()) {
         for (const std::string& long_name : o->get_lnames()) {
-          const std::string known = "--" + long_name;
-          // a longer or shorter form of a known name (--output for --out) is as near as a typo
-          const bool prefix = known.rfind(name, 0) == 0 || name.rfind(known, 0) == 0;
-          const std::size_t d = prefix ? 1 : socnav::edit_distance(name, known);
-          if (d < best_distance) best = "--" + long_name, best_distance = d;
+          known.push_back("--" + long_name);
+          // a longer or shorter form of a known name (--output for --out) is what was meant
+          if (best.empty() && (known.back().rfind(name, 0) == 0 || name.rfind(known.back(), 0) == 0))
+            best = known.back();
         }
       }
     }
+    if (best.empty()) best = socnav::nearest_word(name, known);
     if (!best.empty()) std::cerr << " (did you mean '" << best << "'?)";
     std::cerr << " (--help lists the options)\n";
     return true;

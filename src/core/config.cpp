@@ -103,13 +103,7 @@ void require_map(const YAML::Node& node, const std::string& file) {
 std::string nearest(const std::string& word, const std::set<std::string>& candidates) {
   // short keys (x, y, n) are too alike to guess between
   if (word.size() < 4) return "";
-  std::string best;
-  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 4) + 1;
-  for (const std::string& c : candidates) {
-    const std::size_t d = edit_distance(word, c);
-    if (d < best_distance) best = c, best_distance = d;
-  }
-  return best;
+  return nearest_word(word, {candidates.begin(), candidates.end()}, 4);
 }
 
 }  // namespace

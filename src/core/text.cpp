@@ -22,6 +22,16 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return d[a.size()][b.size()];
 }
 
+std::string nearest_word(const std::string& word, const std::vector<std::string>& candidates, std::size_t share) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(1, word.size() / share) + 1;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_distance) best = c, best_distance = d;
+  }
+  return best;
+}
+
 std::string exact_number(double v) {
   char text[32];
   const std::to_chars_result r = std::to_chars(text, text + sizeof text, v);

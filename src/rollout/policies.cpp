@@ -69,8 +69,8 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions
     throw Error("--policy " + spec + ": no such file" +
                 (std::filesystem::exists(spec, ec) ? " (it is a folder; give a checkpoint, e.g. runs/bc/best.pt)" : ""));
   }
-  for (const char* known : {"expert", "straight", "untrained"}) {
-    if (edit_distance(spec, known) <= 2) throw Error("--policy " + spec + ": no such policy (did you mean " + known + "?)");
+  if (const std::string known = nearest_word(spec, {"expert", "straight", "untrained"}); !known.empty()) {
+    throw Error("--policy " + spec + ": no such policy (did you mean " + known + "?)");
   }
   throw Error("--policy " + spec +
               ": neither a policy name (expert, straight, untrained) nor a checkpoint file (e.g. runs/bc/best.pt)");

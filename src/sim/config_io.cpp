@@ -252,13 +252,7 @@ std::string known_names(const std::string& folder, const std::string& name) {
   }
   if (names.empty()) return "";
   std::sort(names.begin(), names.end());
-  std::string best;
-  std::size_t best_distance = std::max<std::size_t>(1, name.size() / 3) + 1;
-  for (const std::string& n : names) {
-    const std::size_t d = edit_distance(name, n);
-    if (d < best_distance) best = n, best_distance = d;
-  }
-  if (!best.empty()) return " (did you mean '" + best + "'?)";
+  if (const std::string best = nearest_word(name, names); !best.empty()) return " (did you mean '" + best + "'?)";
   std::string all;
   for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
   return " (known: " + all + ")";

@@ -5,12 +5,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace socnav {
 
 /// Edits (insert, delete, replace, swap of two neighbours) that turn `a` into `b`: how
 /// close a typo is to what was meant, for "did you mean" hints.
 std::size_t edit_distance(const std::string& a, const std::string& b);
+
+/// The candidate nearest to `word` if it is near enough to be a typo of it (fewer than
+/// word.size() / `share` + 1 edits, at least 2), else "": the one "did you mean" rule.
+std::string nearest_word(const std::string& word, const std::vector<std::string>& candidates, std::size_t share = 3);
 
 /// The shortest decimal text that reads back as exactly `v` (0.26, not 0.26000000000000001),
 /// for files that must round-trip and people read.
