@@ -5,7 +5,7 @@ add_custom_target(socnav_git_commit
                   BYPRODUCTS ${git_commit_source}
                   COMMENT "" VERBATIM)
 socnav_module(core
-  SOURCES config.cpp csv.cpp io.cpp json.cpp names.cpp output.cpp rng.cpp sectioned_file.cpp text.cpp version.cpp ${git_commit_source}
+  SOURCES config.cpp csv.cpp error.cpp io.cpp json.cpp names.cpp output.cpp rng.cpp sectioned_file.cpp text.cpp version.cpp ${git_commit_source}
   DEPENDS Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS yaml-cpp)
 add_dependencies(socnav_core socnav_git_commit)

@@ -27,6 +27,14 @@ TEST(Config, MissingKeyAndWrongTypeAreNamed) {
   EXPECT_EQ(error_of([&] { root.number("a", 0, 1); }), "x.yaml: a = 'hello' is not a number");
 }
 
+TEST(Config, AValueWithANulIsNamedWholeInTheError) {
+  // YAML's "\0" puts a NUL inside the value; what() is a C string and would end there
+  const ConfigNode root = ConfigNode::parse("iterations: \"1\\0x\"\n", "gail.yaml");
+  EXPECT_EQ(error_of([&] { root.integer("iterations", 1, 10); }),
+            "gail.yaml: iterations = '1\\x00x' is not an integer");
+  EXPECT_EQ(std::string(Error(std::string("a\0b\x1b[31m\nc\td", 12)).what()), "a\\x00b\\x1b[31m\nc\td");
+}
+
 TEST(Config, UnknownKeyIsRejectedAsTypo) {
   const ConfigNode root = ConfigNode::parse("k_soc: 1\nk_sco: 2\n", "x.yaml");
   root.number("k_soc", 0, 10);

@@ -8,9 +8,13 @@
 
 namespace socnav {
 
+/// `message` with every control character but newline and tab written as \xNN: a NUL
+/// from a user's value would otherwise end the message where `what()` is printed.
+std::string printable_message(const std::string& message);
+
 class Error : public std::runtime_error {
  public:
-  explicit Error(const std::string& message) : std::runtime_error(message) {}
+  explicit Error(const std::string& message) : std::runtime_error(printable_message(message)) {}
 };
 
 }  // namespace socnav
