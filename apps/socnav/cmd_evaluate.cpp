@@ -210,11 +210,17 @@ struct EvaluationSetup {
   std::vector<eval::Method> methods;
 };
 
-/// Runs every policy on `requests` and writes the report, figures and trajectories to `folder`.
-void evaluate_into(const std::string& folder, const EvaluationSetup& setup,
-                   const std::vector<rollout::EpisodeRequest>& requests, const std::string& seed_set,
-                   const EvaluateRequest& o,
-                   const InterruptGuard& interrupt, const dist::Communicator& ranks) {
+/// One seed set's episodes of every policy, evaluated, for `write_evaluation`.
+struct EvaluatedSet {
+  std::string folder;
+  eval::Evaluation evaluation;
+  std::vector<eval::EpisodeSet> sets;
+};
+
+/// Runs every policy on `requests`; only rank 0's result holds the episodes.
+EvaluatedSet evaluate_set(const std::string& folder, const EvaluationSetup& setup,
+                          const std::vector<rollout::EpisodeRequest>& requests, const std::string& seed_set,
+                          const EvaluateRequest& o, const InterruptGuard& interrupt, const dist::Communicator& ranks) {
   const std::vector<sim::WorldSpec>& worlds = setup.worlds;
   const std::vector<std::unique_ptr<rollout::Policy>>& policies = setup.policies;
   const std::vector<std::string>& names = setup.names;
@@ -238,36 +244,44 @@ void evaluate_into(const std::string& folder, const EvaluationSetup& setup,
     };
     std::vector<rollout::EpisodeResult> results = rollout::run_rollouts(worlds, setup.sensors, *policies[p], requests, ro);
     // agreed by every rank, whichever of them the signal reached
-    if (ranks.any(interrupt.requested())) throw Interrupted("evaluate stopped; nothing was written to " + folder);
+    if (ranks.any(interrupt.requested())) throw Interrupted("evaluate stopped; nothing was written to " + o.out);
     for (std::size_t w = 0; w < worlds.size(); ++w) grid[w][p] = {names[p], worlds[w].scenario.name, {}};
     for (rollout::EpisodeResult& r : results) grid[r.request.world][p].trajectories.push_back(std::move(r.trajectory));
   }
-  if (!ranks.is_root()) return;
+  EvaluatedSet out{folder, {}, {}};
+  if (!ranks.is_root()) return out;
   // scenario-major, as the figures read best: every policy of a scenario together
-  std::vector<eval::EpisodeSet> sets;
   for (std::vector<eval::EpisodeSet>& row : grid) {
     for (eval::EpisodeSet& set : row) {
-      if (!set.trajectories.empty()) sets.push_back(std::move(set));
+      if (!set.trajectories.empty()) out.sets.push_back(std::move(set));
     }
   }
-  eval::Evaluation ev = eval::evaluate(sets, eval::MetricsConfig::for_sim(worlds.front().sim), setup.methods);
+  eval::Evaluation& ev = out.evaluation;
+  ev = eval::evaluate(out.sets, eval::MetricsConfig::for_sim(worlds.front().sim), setup.methods);
   ev.seed_set = seed_set;
   for (std::size_t p = 0; p < names.size(); ++p) ev.sources[names[p]] = setup.sources.at(p);
   ev.sensor_config = setup.sensor_yaml;
   for (const sim::WorldSpec& w : worlds) ev.platform_specs[w.platform.name] = sim::platform_yaml(w.platform);
-  eval::write_report(folder, ev);
+  return out;
+}
+
+/// Writes a set's figures and trajectories, then its episodes.csv and summary.json: a
+/// folder holds a summary only once everything it names is there, so an evaluation killed
+/// while writing is seen as unfinished (`report` and `view` read nothing without one).
+void write_evaluation(const EvaluatedSet& set) {
+  const std::string& folder = set.folder;
   for (const char* ext : {".png", ".svg"}) {
-    eval::write_ratio_boxplot(folder + "/fig7_min_dist" + ext, ev, eval::RatioMetric::MinDist);
-    eval::write_ratio_boxplot(folder + "/fig7_travel_time" + ext, ev, eval::RatioMetric::TravelTime);
-    eval::write_policy_trajectories(folder + "/fig8_trajectories" + ext, sets);
+    eval::write_ratio_boxplot(folder + "/fig7_min_dist" + ext, set.evaluation, eval::RatioMetric::MinDist);
+    eval::write_ratio_boxplot(folder + "/fig7_travel_time" + ext, set.evaluation, eval::RatioMetric::TravelTime);
+    eval::write_policy_trajectories(folder + "/fig8_trajectories" + ext, set.sets);
   }
-  for (const eval::EpisodeSet& s : sets) {
+  for (const eval::EpisodeSet& s : set.sets) {
     for (const sim::Trajectory& t : s.trajectories) {
       eval::write_trajectory(path_inside(folder, fmt::format("trajectories/{}/{}_{}.json", s.policy, s.scenario, t.seed)),
                              t);
     }
   }
-  std::cout << eval::summary_table(ev) << std::flush;
+  eval::write_report(folder, set.evaluation);
 }
 
 /// Tables, figures and trajectory files are keyed by scenario name: two scenarios of one
@@ -311,9 +325,10 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
     if (platform) worlds.back().platform = *platform;
   }
   require_distinct_names(scenarios, worlds);
-  const std::string sensor_path = paths.resolve("sensors", o.sensor_config);
-  setup.sensors = sensors::load_sensor_config(sensor_path);
-  setup.sensor_yaml = read_file(sensor_path);
+  // and every policy sees through the camera the checkpoints were trained with
+  const ChosenSensors camera = sensors_for(checkpoints, o.sensor_config, paths);
+  setup.sensors = camera.config;
+  setup.sensor_yaml = camera.yaml;
   setup.policies = load_policies(specs, o.stochastic, setup.sensors, setup.names);
   // only now, with every input read and checked, is --out made: a refused command leaves none
   // (the output folder is rank 0's alone: the other ranks may run on hosts that do not see it)
@@ -322,8 +337,10 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
     lock.emplace(o.out, OutputLock::Target::Folder);
     if (const std::string there = list_folder(o.out); !there.empty()) {
       if (!o.force) {
-        throw Error(o.out + " already holds files (" + there +
-                    "): add --force to replace the evaluation there, or choose another --out");
+        const bool unfinished = !fs::exists(fs::path(o.out) / "summary.json");
+        throw Error(o.out + " already holds files (" + there + ")" +
+                    (unfinished ? ", an evaluation that was stopped before its summary.json was written" : "") +
+                    ": add --force to replace the evaluation there, or choose another --out");
       }
       for (const char* item : {"episodes.csv", "summary.json", "trajectories", "random"})
         fs::remove_all(fs::path(o.out) / item);
@@ -344,11 +361,19 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
                first.size(), final_set ? "final-set (" + o.seed_set + ")" : std::string("test"),
                !final_set && seeds > 0 ? fmt::format(" and {} randomized per scenario (in {}/random)", seeds, o.out) : "",
                ranks.size() > 1 ? fmt::format(", on {} ranks x {} threads", ranks.size(), o.threads) : "");
-  evaluate_into(o.out, setup, first, final_set ? o.seed_set : "test", o, interrupt, ranks);
+  std::vector<EvaluatedSet> evaluated;
+  evaluated.push_back(evaluate_set(o.out, setup, first, final_set ? o.seed_set : "test", o, interrupt, ranks));
   if (!final_set && seeds > 0) {
-    if (ranks.is_root()) std::cout << "\nrandomized seeds:\n";
-    evaluate_into(o.out + "/random", setup, rollout::randomized_requests(worlds, seeds), "randomized", o, interrupt,
-                  ranks);
+    evaluated.push_back(evaluate_set(o.out + "/random", setup, rollout::randomized_requests(worlds, seeds),
+                                     "randomized", o, interrupt, ranks));
+  }
+  if (ranks.is_root()) {
+    // the top folder's summary.json last of all: it says the whole evaluation is there
+    for (auto set = evaluated.rbegin(); set != evaluated.rend(); ++set) write_evaluation(*set);
+    for (const EvaluatedSet& set : evaluated) {
+      if (&set != &evaluated.front()) std::cout << "\nrandomized seeds:\n";
+      std::cout << eval::summary_table(set.evaluation) << std::flush;
+    }
   }
   const double seconds = seconds_since(start);
   spdlog::info("evaluate: done in {:.1f} s -> {}/summary.json, episodes.csv, fig7_*.png, fig8_trajectories.png",
@@ -383,7 +408,9 @@ void add_evaluate_command(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--sim-config", o->sim_config, "pedestrian model preset or YAML file")->capture_default_str();
-  cmd->add_option("--sensor-config", o->sensor_config, "sensor preset or YAML file")->capture_default_str();
+  cmd->add_option("--sensor-config", o->sensor_config,
+                  "sensor preset or YAML file (default: the one the checkpoints were trained with, else paper); "
+                  "another camera than theirs is refused");
   cmd->add_option("--platform", o->platform,
                   "robot platform preset or YAML file (default: the one the checkpoints were trained for, else each "
                   "scenario's)");

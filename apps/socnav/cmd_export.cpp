@@ -31,7 +31,7 @@ deploy::CropRegion parse_crop(const std::string& text) {
 
 void add_export_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
-    std::string policy, out, platform, sensor_config = "paper", crop = "400x250";
+    std::string policy, out, platform, sensor_config, crop = "400x250";
     bool force = false;
   };
   auto opts = std::make_shared<Options>();
@@ -40,8 +40,9 @@ void add_export_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--out", opts->out, "policy file to write (e.g. policy.socnav)")->required();
   cmd->add_option("--platform", opts->platform,
                   "platform preset or YAML file the policy was trained for (default: the one its checkpoint records)");
-  cmd->add_option("--sensor-config", opts->sensor_config, "sensor preset or YAML file it was trained with")
-      ->capture_default_str();
+  cmd->add_option("--sensor-config", opts->sensor_config,
+                  "sensor preset or YAML file it was trained with (default: the one its checkpoint records, else "
+                  "paper); another camera is refused");
   cmd->add_option("--crop", opts->crop, "centred crop of the robot's depth image that covers the trained field of view")
       ->capture_default_str();
   cmd->add_flag("--force", opts->force, "replace an existing --out file");
@@ -58,7 +59,7 @@ void add_export_command(CLI::App& app, const GlobalOptions& global) {
                   "name it with --platform");
     }
     r.platform = *platform;
-    const sensors::CameraConfig camera = sensors::load_sensor_config(paths.resolve("sensors", opts->sensor_config)).camera;
+    const sensors::CameraConfig camera = sensors_for({opts->policy}, opts->sensor_config, paths).config.camera;
     r.hfov_deg = camera.hfov_deg;
     r.near_m = camera.near_m;
     r.far_m = camera.far_m;

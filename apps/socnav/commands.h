@@ -79,7 +79,8 @@ void train_gail(const GlobalOptions& global, const TrainGailRequest& request);
 /// What `socnav evaluate` is asked to do (the tour asks it too).
 struct EvaluateRequest {
   std::vector<std::string> policies, scenarios;  ///< scenarios empty: all
-  std::string out, sim_config = "paper", sensor_config = "paper", platform;
+  /// sensor_config and platform empty: the checkpoints' own (trained_platform.h)
+  std::string out, sim_config = "paper", sensor_config, platform;
   /// "test": the test seeds, and `seeds` randomized ones in out/random; a final set's
   /// name (rollout/seed_sets.h): its first `seeds` (default 50) alone, in out.
   std::string seed_set = "test";

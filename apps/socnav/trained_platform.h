@@ -1,11 +1,12 @@
 #pragma once
-// The robot platform a checkpoint was trained for (recorded from its data set), and the
-// one a command runs it on.
+// The observation contract a checkpoint was trained under (recorded from its data set):
+// the robot platform and the camera, and the ones a command runs it with.
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "socnav/sensors/camera.h"
 #include "socnav/sim/config.h"
 
 namespace socnav::app {
@@ -18,5 +19,19 @@ std::optional<sim::PlatformSpec> recorded_platform(const std::string& checkpoint
 /// refused when two disagree; nullopt when neither says.
 std::optional<sim::PlatformSpec> platform_for(const std::vector<std::string>& checkpoints, const std::string& given,
                                               const sim::ConfigPaths& paths);
+
+/// A sensor config to run policies with, its YAML text (what summaries record) and where
+/// it came from ("--sensor-config X", a checkpoint's path, or the preset by default).
+struct ChosenSensors {
+  sensors::SensorConfig config;
+  std::string yaml, source;
+};
+
+/// The sensor config to run `checkpoints` with: `given` (a preset or YAML file) when set,
+/// refused with one line when its frames differ from a checkpoint's camera (size, field of
+/// view, depth range; other noise is used with a warning); else the one they record,
+/// refused when two disagree; else `fallback`, a preset.
+ChosenSensors sensors_for(const std::vector<std::string>& checkpoints, const std::string& given,
+                          const sim::ConfigPaths& paths, const std::string& fallback = "paper");
 
 }  // namespace socnav::app

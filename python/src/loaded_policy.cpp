@@ -25,6 +25,7 @@ struct LoadedPolicy::Impl {
   std::optional<deploy::DeployedPolicy> file;
   int width_px = 0, height_px = 0;
   std::optional<sim::PlatformSpec> platform;
+  std::optional<sensors::CameraConfig> camera;
 };
 
 LoadedPolicy LoadedPolicy::load(const std::string& spec, int untrained_width_px, int untrained_height_px,
@@ -40,13 +41,26 @@ LoadedPolicy LoadedPolicy::load(const std::string& spec, int untrained_width_px,
   } else if (ends_with(spec, ".socnav")) {
     impl->file.emplace(deploy::DeployedPolicy::load(spec));
     impl->kind = "policy_file";
-    impl->platform = impl->file->info().platform;
+    const deploy::PolicyInfo& info = impl->file->info();
+    impl->platform = info.platform;
+    sensors::CameraConfig camera;
+    camera.width_px = info.model.width_px;
+    camera.height_px = info.model.height_px;
+    camera.hfov_deg = info.hfov_deg;
+    camera.near_m = info.preprocessing.near_m;
+    camera.far_m = info.preprocessing.far_m;
+    impl->camera = camera;
   } else if (ends_with(spec, ".pt")) {
     impl->generator.emplace(learn::load_generator(spec));
     impl->kind = "checkpoint";
-    const std::string recorded = learn::read_checkpoint_meta(spec).platform;
-    if (!recorded.empty()) {
-      impl->platform = sim::parse_platform(ConfigNode::parse(recorded, spec + " (the platform it was trained for)"));
+    const learn::CheckpointMeta meta = learn::read_checkpoint_meta(spec);
+    if (!meta.platform.empty()) {
+      impl->platform = sim::parse_platform(ConfigNode::parse(meta.platform, spec + " (the platform it was trained for)"));
+    }
+    if (!meta.sensor_config.empty()) {
+      impl->camera =
+          sensors::parse_sensor_config(ConfigNode::parse(meta.sensor_config, spec + " (the sensor config it was trained with)"))
+              .camera;
     }
   } else {
     throw Error("load_policy " + spec + ": neither 'untrained', a checkpoint (.pt) nor a policy file (.socnav)");
@@ -71,6 +85,7 @@ const std::string& LoadedPolicy::kind() const { return impl_->kind; }
 int LoadedPolicy::width_px() const { return impl_->width_px; }
 int LoadedPolicy::height_px() const { return impl_->height_px; }
 const std::optional<sim::PlatformSpec>& LoadedPolicy::platform() const { return impl_->platform; }
+const std::optional<sensors::CameraConfig>& LoadedPolicy::camera() const { return impl_->camera; }
 
 void LoadedPolicy::act(const float* depth, const float* desired_force, std::size_t rows, float* actions) {
   const std::size_t pixels = std::size_t(impl_->width_px) * std::size_t(impl_->height_px);

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "socnav/sensors/camera.h"
 #include "socnav/sim/config.h"
 
 namespace socnav::python {
@@ -32,6 +33,10 @@ class LoadedPolicy {
   /// The robot it was trained for, as its checkpoint or policy file records it (none for
   /// `untrained` and for checkpoints from before platforms were recorded).
   const std::optional<sim::PlatformSpec>& platform() const;
+  /// The camera it was trained with: a checkpoint's recorded sensor config, or a policy
+  /// file's frame size, field of view and depth range (none for `untrained` and for
+  /// checkpoints from before cameras were recorded).
+  const std::optional<sensors::CameraConfig>& camera() const;
 
   /// Actions (rows x 2) for `rows` depth frames (height x width metres each, row-major)
   /// and desired forces (rows x 2).

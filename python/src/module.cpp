@@ -7,8 +7,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <random>
 
@@ -262,6 +264,19 @@ py::array_t<float> act(LoadedPolicy& policy, const py::array_t<float, py::array:
 }
 
 /// A policy to act in `env` must see its frames and be trained for its robot.
+/// How to make an environment that drives `platform`: its preset's name where the configs
+/// hold one of that name and those values, else a YAML file of them (VectorEnv takes a
+/// path wherever it takes a name).
+std::string platform_advice(const sim::PlatformSpec& platform, const std::string& configs_dir) {
+  const std::filesystem::path preset = std::filesystem::path(configs_dir) / "platforms" / (platform.name + ".yaml");
+  if (std::filesystem::is_regular_file(preset) &&
+      sim::platform_yaml(sim::load_platform(preset.string())) == sim::platform_yaml(platform)) {
+    return "make the VectorEnv with platform='" + platform.name + "'";
+  }
+  return "make the VectorEnv with platform= the path of a YAML file of platform " + platform.name +
+         " (in the layout of configs/platforms/*.yaml)";
+}
+
 LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, std::int64_t seed,
                          const VectorEnv* env) {
   if (env) width_px = env->width_px(), height_px = env->height_px();
@@ -273,13 +288,20 @@ LoadedPolicy load_policy(const std::string& spec, int width_px, int height_px, s
                 std::to_string(policy.height_px()) + " depth frames, the environment renders " +
                 std::to_string(env->width_px()) + " x " + std::to_string(env->height_px()));
   }
+  if (policy.camera()) {
+    if (const std::string d = sensors::camera_difference(*policy.camera(), env->camera(), false); !d.empty()) {
+      throw Error("load_policy " + spec + ": trained on another camera than the environment renders (" + d +
+                  ": its value, then the environment's): make the VectorEnv with sensor_config= the sensor config "
+                  "of the data set it learned from");
+    }
+  }
   if (!policy.platform()) return policy;
   for (int i = 0; i < env->num_envs(); ++i) {
     const sim::PlatformSpec& drives = env->platform(std::size_t(i));
     if (sim::platform_yaml(drives) == sim::platform_yaml(*policy.platform())) continue;
     throw Error("load_policy " + spec + ": trained for platform " + sim::platform_summary(*policy.platform()) +
-                ", but environment " + std::to_string(i) + " drives " + sim::platform_summary(drives) +
-                ": make the VectorEnv with platform='" + policy.platform()->name + "'");
+                ", but environment " + std::to_string(i) + " drives " + sim::platform_summary(drives) + ": " +
+                platform_advice(*policy.platform(), env->configs_dir()));
   }
   return policy;
 }

@@ -84,6 +84,8 @@ class VectorEnv {
   const sim::PlatformSpec& platform(std::size_t i) const { return envs_.at(i).world.spec().platform; }
   /// Depth readings lie in [0, depth_far_m]; 0 is no return.
   double depth_far_m() const { return observer_.config().camera.far_m; }
+  const sensors::CameraConfig& camera() const { return observer_.config().camera; }
+  const std::string& configs_dir() const { return config_.configs_dir; }
   int width_px() const { return observer_.width(); }
   int height_px() const { return observer_.height(); }
   const std::vector<std::string>& scenario_names() const { return scenario_names_; }

@@ -117,3 +117,41 @@ def test_a_checkpoint_and_its_exported_policy_file_act_alike(trained):
     # another generator (untrained, the same size) acts otherwise
     other = socnav.load_policy("untrained").act(obs["depth"], obs["desired_force"])
     assert not np.allclose(other, actions)
+
+
+def test_a_policy_refuses_an_environment_with_another_camera(trained, tmp_path):
+    """The camera is part of the contract: a 70-degree policy on an 87-degree camera would
+    act on frames it never saw, with no error."""
+    paper = pathlib.Path(__file__).resolve().parents[2] / "configs"
+    wide = (paper / "sensors" / "paper.yaml").read_text().replace("hfov_deg: 70.0", "hfov_deg: 87.0")
+    (tmp_path / "wide.yaml").write_text(wide)
+    env = socnav.VectorEnv("passing", num_envs=1, sensor_config=str(tmp_path / "wide.yaml"))
+    for spec in (trained / "bc" / "best.pt", trained / "policy.socnav"):
+        with pytest.raises(socnav.Error, match=r"trained on another camera than the environment renders "
+                                               r"\(hfov_deg 70 and 87: its value, then the environment's\)"):
+            socnav.load_policy(str(spec), env=env)
+    # the same camera by another file is the same contract
+    (tmp_path / "same.yaml").write_text((paper / "sensors" / "paper.yaml").read_text())
+    same = socnav.VectorEnv("passing", num_envs=1, sensor_config=str(tmp_path / "same.yaml"))
+    assert socnav.load_policy(str(trained / "bc" / "best.pt"), env=same).kind == "checkpoint"
+
+
+def test_a_policy_of_a_robot_without_a_preset_names_the_file_to_make_its_environment(tmp_path):
+    """A platform of your own has no preset name: the advice is its file, which VectorEnv takes."""
+    binary = os.environ.get("SOCNAV_BINARY")
+    if not binary:
+        pytest.skip("SOCNAV_BINARY (the socnav program) is not set; ctest sets it")
+    repo = pathlib.Path(__file__).resolve().parents[2]
+    mybot = (repo / "configs" / "platforms" / "sim_agent.yaml").read_text()
+    mybot = mybot.replace("name: sim_agent", "name: mybot").replace("max_speed_mps: 1.2", "max_speed_mps: 0.6")
+    (tmp_path / "mybot.yaml").write_text(mybot)
+    (tmp_path / "collect.yaml").write_text(TINY_COLLECT.replace('platform: ""', "platform: mybot.yaml"))
+    (tmp_path / "bc.yaml").write_text(TINY_BC)
+    for args in (["collect", "--config", "collect.yaml", "--out", "data.h5"],
+                 ["train-bc", "--config", "bc.yaml", "--data", "data.h5", "--out", "bc"]):
+        subprocess.run([binary, *args], cwd=tmp_path, check=True, capture_output=True)
+    checkpoint = str(tmp_path / "bc" / "best.pt")
+    with pytest.raises(socnav.Error, match=r"platform= the path of a YAML file of platform mybot"):
+        socnav.load_policy(checkpoint, env=socnav.VectorEnv("passing", num_envs=1))
+    env = socnav.VectorEnv("passing", num_envs=1, platform=str(tmp_path / "mybot.yaml"))
+    assert socnav.load_policy(checkpoint, env=env).platform == "mybot"

@@ -1,6 +1,7 @@
 #include "socnav/core/output.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -23,6 +24,23 @@ std::string read_pid(const std::string& path) {
   std::string pid;
   in >> pid;
   return pid.empty() ? "unknown" : pid;
+}
+
+/// Removes the temporaries a killed writer left (`NAME.tmp.PID`, write_file_atomically's)
+/// in `folder` whose name starts with `prefix`, when that process is gone: the lock now
+/// held says no other socnav writes there, and a live process's file is kept all the same.
+void remove_stale_temporaries(const fs::path& folder, const std::string& prefix) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder.empty() ? fs::path(".") : folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = pid_t(std::stol(digits));
+    if (::kill(pid, 0) == 0 || errno != ESRCH) continue;
+    fs::remove(entry.path(), ec);
+  }
 }
 
 }  // namespace
@@ -60,6 +78,11 @@ OutputLock::OutputLock(const std::string& target, Target kind)
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::write(fd_, pid.data(), pid.size()) != ssize_t(pid.size())) {
     // the pid is only for the other writer's message; the lock itself is held
+  }
+  if (kind == Target::Folder) {
+    remove_stale_temporaries(target, "");
+  } else {
+    remove_stale_temporaries(fs::path(target).parent_path(), fs::path(target).filename().string() + ".tmp.");
   }
 }
 

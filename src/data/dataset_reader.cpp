@@ -64,15 +64,6 @@ std::string number(double v) {
   return text;
 }
 
-/// The far limit of the sensor config a file names, or kMaxDepthM.
-float recorded_far_m(const Attributes& attributes, const std::string& path) {
-  const auto it = attributes.find("sensor_config");
-  if (it == attributes.end()) return kMaxDepthM;
-  const ConfigNode sensors = ConfigNode::parse(it->second, path + " (its sensor_config attribute)");
-  if (!sensors.has("camera") || !sensors.child("camera").has("far_m")) return kMaxDepthM;
-  return float(sensors.child("camera").number("far_m", 0.1, 1000.0));
-}
-
 /// The `scenario_names` attribute's names (a comma-separated list), or none.
 std::vector<std::string> scenario_names_in(const Attributes& attributes) {
   std::vector<std::string> names;
@@ -172,7 +163,7 @@ DatasetReader::DatasetReader(const std::string& path) : impl_(std::make_unique<I
   } catch (const H5::Exception&) {
     fail(path, "cannot read the file's structure: it is truncated or corrupt" + hdf5_detail());
   }
-  m.far_m = recorded_far_m(m.attributes, path);
+  if (const double far = recorded_far_m(m.attributes, path); far > 0) m.far_m = float(far);
   check_columns(columns(), m.attributes, path);
 }
 
@@ -237,6 +228,14 @@ DatasetReader::Columns DatasetReader::columns() const {
   read_into(kPerspective, out.perspective);
   read_into(kSplit, out.split);
   return out;
+}
+
+double recorded_far_m(const Attributes& attributes, const std::string& path) {
+  const auto it = attributes.find("sensor_config");
+  if (it == attributes.end()) return 0.0;
+  const ConfigNode sensors = ConfigNode::parse(it->second, path + " (its sensor_config attribute)");
+  if (!sensors.has("camera") || !sensors.child("camera").has("far_m")) return 0.0;
+  return sensors.child("camera").number("far_m", 0.1, 1000.0);
 }
 
 std::string recorded_platform(const Attributes& attributes) {

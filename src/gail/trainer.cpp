@@ -564,6 +564,7 @@ class Run {
     learn::CriticConfig k = c.critic;
     k.network.height_px = s.camera.height_px;
     k.network.width_px = s.camera.width_px;
+    k.network.max_depth_m = s.camera.far_m;  // depth scaled as the camera saturates it
     k.network.merged_inputs = 2;
     k.network.feature_size = k.input == learn::ImageInput::BcFeatures ? features : 0;
     return k;
@@ -572,6 +573,7 @@ class Run {
     learn::ScoreNetworkConfig v = c.value.network;
     v.height_px = s.camera.height_px;
     v.width_px = s.camera.width_px;
+    v.max_depth_m = s.camera.far_m;
     v.merged_inputs = 2;
     v.feature_size = c.value.input == learn::ImageInput::BcFeatures ? features : 0;
     return v;
@@ -959,29 +961,6 @@ class SharedFile {
   std::string path_, temporary_;
 };
 
-/// The first camera setting in which `a` and `b` differ ("hfov_deg 87 and 70"), or "".
-std::string camera_difference(const sensors::CameraConfig& a, const sensors::CameraConfig& b) {
-  const std::pair<const char*, std::pair<double, double>> settings[] = {
-      {"width_px", {a.width_px, b.width_px}},
-      {"height_px", {a.height_px, b.height_px}},
-      {"hfov_deg", {a.hfov_deg, b.hfov_deg}},
-      {"near_m", {a.near_m, b.near_m}},
-      {"far_m", {a.far_m, b.far_m}},
-      {"noise.enabled", {a.noise.enabled, b.noise.enabled}},
-      {"noise.sigma_base_m", {a.noise.sigma_base_m, b.noise.sigma_base_m}},
-      {"noise.sigma_per_m2", {a.noise.sigma_per_m2, b.noise.sigma_per_m2}},
-      {"noise.dropout_probability", {a.noise.dropout_probability, b.noise.dropout_probability}},
-      {"noise.quantisation_m", {a.noise.quantisation_m, b.noise.quantisation_m}}};
-  for (const auto& [name, values] : settings) {
-    if (values.first != values.second) {
-      std::ostringstream text;  // shortest form, as %g: 87, 0.05
-      text << name << " " << values.first << " and " << values.second;
-      return text.str();
-    }
-  }
-  return "";
-}
-
 /// The BC start, the demonstrations and the camera GAIL samples with must share one
 /// observation contract (robot platform and camera); throws naming both sides.
 void check_observation_contract(const GailInputs& in, const learn::CheckpointMeta& bc,
@@ -1000,14 +979,14 @@ void check_observation_contract(const GailInputs& in, const learn::CheckpointMet
   };
   if (!bc.sensor_config.empty()) {
     const sensors::CameraConfig trained = camera_of(bc.sensor_config, in.bc_checkpoint + " (sensor_config)");
-    if (const std::string d = camera_difference(in.sensors.camera, trained); !d.empty()) {
+    if (const std::string d = sensors::camera_difference(in.sensors.camera, trained); !d.empty()) {
       throw Error("train-gail: world.sensors renders another camera than " + in.bc_checkpoint + " was trained on (" +
                   d + "): set world.sensors to the sensor config of its data set");
     }
   }
   if (!expert.sensor_config.empty()) {
     const sensors::CameraConfig shown = camera_of(expert.sensor_config, in.data + " (sensor_config)");
-    if (const std::string d = camera_difference(in.sensors.camera, shown); !d.empty()) {
+    if (const std::string d = sensors::camera_difference(in.sensors.camera, shown); !d.empty()) {
       throw Error("train-gail: " + in.data + " was recorded with another camera than world.sensors renders (" + d +
                   "): give demonstrations of the BC start's camera");
     }

@@ -150,7 +150,7 @@ struct Run {
         best(out + "/best.pt"),
         reader(open_complete_dataset(data)),
         fingerprint(dataset_fingerprint(reader)),
-        trainer(c, sized_for(c.model, reader)),
+        trainer(c, sized_for(c.model, reader, data)),
         train(reader, data::Split::Train, c.batch_size, c.shuffle_buffer, c.seed),
         eval(reader, data::Split::Eval, c.batch_size, c.shuffle_buffer, c.seed) {
     if (train.size() == 0) throw Error(data_path + ": has no training pairs");
@@ -158,9 +158,12 @@ struct Run {
     summary.eval_pairs = eval.size();
   }
 
-  static GeneratorConfig sized_for(GeneratorConfig g, const data::DatasetReader& reader) {
+  /// The generator for the data set's frames: their size, and depth scaled by the far
+  /// limit of the camera that recorded them.
+  static GeneratorConfig sized_for(GeneratorConfig g, const data::DatasetReader& reader, const std::string& path) {
     g.height_px = reader.shape().height;
     g.width_px = reader.shape().width;
+    if (const double far = data::recorded_far_m(reader.attributes(), path); far > 0) g.max_depth_m = far;
     return g;
   }
 

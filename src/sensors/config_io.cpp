@@ -1,3 +1,6 @@
+#include <sstream>
+#include <utility>
+
 #include "socnav/core/error.h"
 #include "socnav/sensors/camera.h"
 
@@ -35,6 +38,31 @@ SensorConfig parse_sensor_config(const ConfigNode& root) {
   s.pedestrian_mount = sim::parse_camera_mount(root.child("pedestrian_mount"));
   root.reject_unknown_keys();
   return s;
+}
+
+std::string camera_difference(const CameraConfig& a, const CameraConfig& b, bool include_noise) {
+  const std::pair<const char*, std::pair<double, double>> settings[] = {
+      {"width_px", {a.width_px, b.width_px}},
+      {"height_px", {a.height_px, b.height_px}},
+      {"hfov_deg", {a.hfov_deg, b.hfov_deg}},
+      {"near_m", {a.near_m, b.near_m}},
+      {"far_m", {a.far_m, b.far_m}},
+      {"noise.enabled", {a.noise.enabled, b.noise.enabled}},
+      {"noise.sigma_base_m", {a.noise.sigma_base_m, b.noise.sigma_base_m}},
+      {"noise.sigma_per_m2", {a.noise.sigma_per_m2, b.noise.sigma_per_m2}},
+      {"noise.dropout_probability", {a.noise.dropout_probability, b.noise.dropout_probability}},
+      {"noise.quantisation_m", {a.noise.quantisation_m, b.noise.quantisation_m}}};
+  constexpr std::size_t kGeometry = 5;  // the settings before noise.*
+  std::size_t i = 0;
+  for (const auto& [name, values] : settings) {
+    if (!include_noise && i++ >= kGeometry) break;
+    if (values.first != values.second) {
+      std::ostringstream text;  // shortest form, as %g: 87, 0.05
+      text << name << " " << values.first << " and " << values.second;
+      return text.str();
+    }
+  }
+  return "";
 }
 
 }  // namespace socnav::sensors

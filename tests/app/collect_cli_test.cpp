@@ -175,7 +175,7 @@ TEST_F(CollectCli, KilledAtRandomMomentsOrAfterAnyWriteEveryResumeEqualsTheUnint
   const auto whole_ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
   std::mt19937 rng(11);
   int resumed = 0;
-  for (int cycle = 0; cycle < 12; ++cycle) {
+  for (int cycle = 0; cycle < socnav::testing::kill_cycles(12); ++cycle) {
     SCOPED_TRACE("cycle " + std::to_string(cycle));
     for (const char* suffix : {"", ".partial", ".journal"}) fs::remove(out + suffix);
     // even cycles: a SIGKILL within the uninterrupted run's time; odd: after write 2 to 60

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <nlohmann/json.hpp>
 
 #include "run_socnav.h"
@@ -159,6 +161,66 @@ TEST(EvaluateCli, APolicyNameThatCannotBeAFolderNameIsRefused) {
                                   "the name it would get from its path '..weird' does not start with a letter"));
   EXPECT_FALSE(fs::exists(dir / "e"));
   EXPECT_FALSE(fs::exists(dir / "trajectories"));
+}
+
+// A killed evaluation is either whole or plainly unfinished: its summary.json, which
+// `report` and `view` read, is the last file written, and a rerun names what happened.
+TEST(EvaluateCli, KilledAtRandomMomentsItLeavesNoSummaryOrTheWholeEvaluation) {
+  const fs::path dir = scratch("killed");
+  const std::vector<std::string> args{"evaluate", "--policy", "expert", "--policy", "straight", "--scenario",
+                                      "passing", "--scenario", "group_crossing", "--seeds", "10", "--out"};
+  const auto with_out = [&](const fs::path& out) {
+    std::vector<std::string> a = args;
+    a.push_back(out.string());
+    return a;
+  };
+  const auto files_of = [](const fs::path& folder) {
+    std::vector<std::string> files;
+    if (!fs::exists(folder)) return files;
+    for (const auto& e : fs::recursive_directory_iterator(folder)) {
+      if (e.path().filename() != ".lock") files.push_back(fs::relative(e.path(), folder));
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+  };
+  // when the uninterrupted run writes, from its files' times: the kills aim there
+  const auto start = fs::file_time_type::clock::now();
+  ASSERT_EQ(socnav::testing::socnav_killed(with_out(dir / "whole"), std::nullopt), 0);
+  auto first_write = fs::file_time_type::max(), last_write = fs::file_time_type::min();
+  for (const std::string& f : files_of(dir / "whole")) {
+    if (!fs::is_regular_file(dir / "whole" / f)) continue;
+    first_write = std::min(first_write, fs::last_write_time(dir / "whole" / f));
+    last_write = std::max(last_write, fs::last_write_time(dir / "whole" / f));
+  }
+  const auto ms = [&](fs::file_time_type t) {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(t - start).count();
+  };
+  std::uniform_int_distribution<long> kill_ms(std::max(0L, long(ms(first_write)) - 20), long(ms(last_write)) + 20);
+  std::mt19937 rng(5);
+  int unfinished = 0;
+  // the given cycles, and more (up to 30) until one kill has left an unfinished folder
+  for (int cycle = 0; cycle < socnav::testing::kill_cycles(6) || (unfinished == 0 && cycle < 30); ++cycle) {
+    SCOPED_TRACE("cycle " + std::to_string(cycle));
+    const fs::path out = dir / ("killed_" + std::to_string(cycle));
+    socnav::testing::socnav_killed(with_out(out), std::chrono::milliseconds(kill_ms(rng)));
+    std::string line;
+    for (const std::string& a : with_out(out)) line += " " + a;
+    if (files_of(out).empty()) {
+      // killed before its first file: the same command runs it
+      ASSERT_EQ(socnav(line).exit_code, 0);
+    } else if (!fs::exists(out / "summary.json")) {
+      ++unfinished;
+      EXPECT_TRUE(failed_as_bad_input(socnav("report " + out.string()), "no summary.json"));
+      EXPECT_TRUE(failed_as_bad_input(socnav(line), "stopped before its summary.json was written: add --force"));
+      ASSERT_EQ(socnav(line + " --force").exit_code, 0);
+    }
+    EXPECT_EQ(socnav::read_file((out / "episodes.csv").string()), socnav::read_file((dir / "whole/episodes.csv").string()));
+    EXPECT_EQ(socnav::read_file((out / "random/episodes.csv").string()),
+              socnav::read_file((dir / "whole/random/episodes.csv").string()));
+    EXPECT_EQ(files_of(out), files_of(dir / "whole"));
+    fs::remove_all(out);
+  }
+  EXPECT_GT(unfinished, 0) << "no kill landed before the end: the test tried nothing";
 }
 
 }  // namespace

@@ -188,13 +188,15 @@ int kill_and_resume(const std::string& command, const std::vector<std::string>& 
 }
 
 TEST_F(FullDiskResume, TrainBcAndTrainGailKilledAtRandomMomentsResumeToTheUninterruptedRun) {
-  EXPECT_GE(kill_and_resume("train-bc", {"--config", bc_config(6), "--data", path("data.h5")}, path("bc_kill"), 4), 2);
+  EXPECT_GE(kill_and_resume("train-bc", {"--config", bc_config(6), "--data", path("data.h5")}, path("bc_kill"),
+                            socnav::testing::kill_cycles(4)),
+            2);
   const CommandRun bc = socnav("train-bc --config " + bc_config(1) + " --data " + path("data.h5") + " --out " +
                                path("kill_bc"));
   ASSERT_EQ(bc.exit_code, 0) << bc.output;
   EXPECT_GE(kill_and_resume("train-gail",
                             {"--config", gail_config(6), "--bc", path("kill_bc/best.pt"), "--data", path("data.h5")},
-                            path("gail_kill"), 4),
+                            path("gail_kill"), socnav::testing::kill_cycles(4)),
             2);
 }
 

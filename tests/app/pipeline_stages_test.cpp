@@ -297,7 +297,7 @@ TEST_F(PipelineStages, KilledAtRandomMomentsARerunEvaluatesAsAnUninterruptedRun)
   const long whole_ms =
       std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start).count();
   std::mt19937 rng(3);
-  for (int cycle = 0; cycle < 4; ++cycle) {
+  for (int cycle = 0; cycle < socnav::testing::kill_cycles(4); ++cycle) {
     SCOPED_TRACE("cycle " + std::to_string(cycle));
     const std::string out = path("killed_" + std::to_string(cycle));
     socnav::testing::socnav_killed(
@@ -308,6 +308,7 @@ TEST_F(PipelineStages, KilledAtRandomMomentsARerunEvaluatesAsAnUninterruptedRun)
     EXPECT_EQ(socnav::read_file(out + "/eval/episodes.csv"), socnav::read_file(whole + "/eval/episodes.csv"));
     EXPECT_EQ(socnav::read_file(out + "/eval/random/episodes.csv"),
               socnav::read_file(whole + "/eval/random/episodes.csv"));
+    fs::remove_all(out);
   }
 }
 

@@ -171,6 +171,52 @@ TEST_F(PlatformCli, TrainGailRefusesDemonstrationsOfAnotherRobotOrCamera) {
   EXPECT_FALSE(fs::exists(path("gail_other_robot") + "/best.pt"));
 }
 
+// A camera of your own (wider, seeing farther) travels with the policy as the platform
+// does: BC scales depth by its far limit, GAIL samples with it, and evaluate and export
+// use it without being told, refusing another camera given by flag.
+TEST_F(PlatformCli, ACameraOfYourOwnTravelsFromTheDataSetToEveryLaterCommand) {
+  std::string wide = socnav::read_file(std::string(SOCNAV_CONFIGS_DIR) + "/sensors/paper.yaml");
+  wide.replace(wide.find("hfov_deg: 70.0"), 14, "hfov_deg: 87.0");
+  wide.replace(wide.find("far_m: 3.5"), 10, "far_m: 5.0");
+  write("wide5.yaml", wide);
+  write("collect_wide5.yaml", socnav::read_file(path("collect.yaml")) + "sensor_config: " + path("wide5.yaml") + "\n");
+  ASSERT_EQ(socnav("collect --config " + path("collect_wide5.yaml") + " --out " + path("wide5.h5")).exit_code, 0);
+  const CommandRun bc =
+      socnav("train-bc --config " + path("bc.yaml") + " --data " + path("wide5.h5") + " --out " + path("bc_wide5"));
+  ASSERT_EQ(bc.exit_code, 0) << bc.output;
+  write("gail_wide5.yaml", gail_config(", sensors: " + path("wide5.yaml")));
+  const CommandRun gail = socnav("train-gail --config " + path("gail_wide5.yaml") + " --bc " + path("bc_wide5/best.pt") +
+                                 " --data " + path("wide5.h5") + " --out " + path("gail_wide5"));
+  ASSERT_EQ(gail.exit_code, 0) << gail.output;
+
+  const CommandRun exported =
+      socnav("export --policy " + path("gail_wide5/best.pt") + " --out " + path("wide5.socnav"));
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  const socnav::deploy::PolicyInfo info = socnav::deploy::DeployedPolicy::load(path("wide5.socnav"), {0.4}).info();
+  EXPECT_DOUBLE_EQ(info.hfov_deg, 87.0);
+  EXPECT_DOUBLE_EQ(info.preprocessing.far_m, 5.0);
+  EXPECT_DOUBLE_EQ(info.model.max_depth_m, 5.0);  // the network scales depth by the camera's far limit
+  EXPECT_TRUE(failed_as_bad_input(socnav("export --policy " + path("gail_wide5/best.pt") + " --out " +
+                                         path("paper.socnav") + " --sensor-config paper"),
+                                  "was trained on another camera than --sensor-config paper (hfov_deg 87 and 70"));
+  EXPECT_FALSE(fs::exists(path("paper.socnav")));
+
+  const CommandRun e = socnav("evaluate --policy " + path("bc_wide5/best.pt") + " --policy " +
+                              path("gail_wide5/best.pt") + " --policy expert --scenario passing --out " +
+                              path("wide5_eval"));
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const nlohmann::json summary = nlohmann::json::parse(socnav::read_file(path("wide5_eval/summary.json")));
+  const std::string camera = summary.at("rendering").at("sensor_config").get<std::string>();
+  EXPECT_NE(camera.find("hfov_deg: 87.0"), std::string::npos) << camera;
+  EXPECT_NE(camera.find("far_m: 5.0"), std::string::npos) << camera;
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy " + path("bc_wide5/best.pt") +
+                                         " --scenario passing --sensor-config paper --out " + path("paper_eval")),
+                                  "was trained on another camera than --sensor-config paper (hfov_deg 87 and 70"));
+  EXPECT_TRUE(failed_as_bad_input(socnav("evaluate --policy " + path("bc_wide5/best.pt") + " --policy " +
+                                         path("bc/best.pt") + " --scenario passing --out " + path("mixed_eval")),
+                                  "evaluate policies of one camera together"));
+}
+
 // A preset of your own naming its stage configs by paths relative to itself: every stage
 // runs, and the evaluation drives the data set's robot, with no platform key anywhere.
 TEST_F(PlatformCli, APipelineOfYourOwnRunsEveryStageOnTheDataSetsPlatform) {

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -86,6 +87,13 @@ inline int socnav_killed(const std::vector<std::string>& args, std::optional<std
   }
   waitpid(pid, &status, 0);
   return status;
+}
+
+/// How many kill-and-resume cycles a test runs: `quick` in `make test`, or
+/// SOCNAV_KILL_CYCLES (bench/kill_resume.sh runs the long versions with 100).
+inline int kill_cycles(int quick) {
+  const char* given = std::getenv("SOCNAV_KILL_CYCLES");
+  return given != nullptr && std::atoi(given) > 0 ? std::atoi(given) : quick;
 }
 
 /// The run failed as bad input: exit code 2, a message naming `fragment`, in one line.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <cmath>
@@ -15,6 +17,7 @@
 #include "error_of.h"
 #include "socnav/core/error.h"
 #include "socnav/core/names.h"
+#include "socnav/core/output.h"
 #include "socnav/core/sectioned_file.h"
 #include "socnav/core/text.h"
 
@@ -53,6 +56,36 @@ TEST(AtomicWrite, ReplacesContentAndLeavesNoTemporary) {
 }
 
 // metrics.csv of BC and GAIL: what was not measured (NaN) or blew up (inf) is an empty cell
+// A writer killed inside write_file_atomically leaves NAME.tmp.PID; the next writer to
+// lock the output removes it, and never a live process's.
+TEST(OutputLock, TakingItRemovesTheTemporariesOfAKilledWriterOnly) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("socnav_stale_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);  // a pid that has ended
+  const std::string dead = std::to_string(child), alive = std::to_string(::getpid());
+  for (const std::string& name : {"summary.json.tmp." + dead, "summary.json.tmp." + alive, "data.h5.tmp." + dead,
+                                  "other.h5.tmp." + dead, std::string("notes.tmp.txt")}) {
+    write_file_atomically((dir / name).string(), "x");
+  }
+  { const OutputLock folder((dir / "eval").string(), OutputLock::Target::Folder); }
+  { const OutputLock file((dir / "data.h5").string(), OutputLock::Target::File); }
+  EXPECT_FALSE(std::filesystem::exists(dir / ("data.h5.tmp." + dead)));
+  EXPECT_TRUE(std::filesystem::exists(dir / ("other.h5.tmp." + dead)));  // not this file's
+  EXPECT_TRUE(std::filesystem::exists(dir / ("summary.json.tmp." + dead)));  // not inside the locked folder
+  std::filesystem::rename(dir / ("summary.json.tmp." + dead), dir / "eval" / ("summary.json.tmp." + dead));
+  std::filesystem::rename(dir / ("summary.json.tmp." + alive), dir / "eval" / ("summary.json.tmp." + alive));
+  std::filesystem::rename(dir / "notes.tmp.txt", dir / "eval" / "notes.tmp.txt");
+  { const OutputLock folder((dir / "eval").string(), OutputLock::Target::Folder); }
+  EXPECT_FALSE(std::filesystem::exists(dir / "eval" / ("summary.json.tmp." + dead)));
+  EXPECT_TRUE(std::filesystem::exists(dir / "eval" / ("summary.json.tmp." + alive)));
+  EXPECT_TRUE(std::filesystem::exists(dir / "eval" / "notes.tmp.txt"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(NumbersCsv, NineDigitsAndEmptyCellsForWhatIsNotFinite) {
   const fs::path dir = fs::temp_directory_path() / "socnav_csv_test";
   fs::remove_all(dir);

@@ -13,7 +13,8 @@ namespace socnav {
 
 /// An exclusive advisory lock (flock) held for the lifetime of the object. The lock file
 /// is `<target>.lock` beside a file output, or `<target>/.lock` inside a run folder; it
-/// holds the writer's pid and is removed on release.
+/// holds the writer's pid and is removed on release. Taking it removes the temporaries a
+/// killed writer left there (`NAME.tmp.PID` of a process that is gone).
 class OutputLock {
  public:
   enum class Target { File, Folder };

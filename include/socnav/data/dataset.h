@@ -56,6 +56,10 @@ using AttributeCheck = std::function<std::string(const std::string&, const std::
 /// collect writes), or "" when it names none or several.
 std::string recorded_platform(const Attributes& attributes);
 
+/// The far limit of the camera in a data set's "sensor_config" attribute (where its depth
+/// saturates), or 0 when it names none; `path` names the file in an error.
+double recorded_far_m(const Attributes& attributes, const std::string& path);
+
 struct DatasetShape {
   int height = 0;
   int width = 0;

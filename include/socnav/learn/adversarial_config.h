@@ -20,6 +20,7 @@ struct ScoreNetworkConfig {
   /// paper's Fig. 5b); n > 0: it reads n image features instead, the frozen trunk of the
   /// behavior-cloning generator (fully connected layers only).
   int feature_size = 0;
+  /// Depth is divided by this: train-gail sets it to its camera's far limit.
   double max_depth_m = 3.5;
 
   /// Throws socnav::Error naming the bad key under `prefix` ("critic.").

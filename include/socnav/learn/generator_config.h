@@ -12,7 +12,8 @@ struct GeneratorConfig {
   int stem_channels = 16;
   int stream_channels = 24;
   int hidden = 128;
-  /// Depth is divided by this inside the model (the camera's far limit).
+  /// Depth is divided by this inside the model: train-bc sets it to the far limit of the
+  /// camera its data set was recorded with (the paper camera's 3.5 m otherwise).
   double max_depth_m = 3.5;
   /// Initial log standard deviation of the action distribution.
   double initial_log_std = -1.0;

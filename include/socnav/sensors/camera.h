@@ -106,4 +106,9 @@ SensorConfig load_sensor_config(const std::string& path);
 /// The same from a parsed file (a sensor config another file carries as text).
 SensorConfig parse_sensor_config(const ConfigNode& root);
 
+/// The first camera setting in which `a` and `b` differ ("hfov_deg 87 and 70"), or "":
+/// what a policy trained on one camera and run on the other would not be told. Without
+/// `include_noise`, only what the frame shows (size, field of view, depth range).
+std::string camera_difference(const CameraConfig& a, const CameraConfig& b, bool include_noise = true);
+
 }  // namespace socnav::sensors
