@@ -51,7 +51,10 @@ void serve_run(const view::EvaluatedRun& run, const ViewRequest& r) {
 void add_view_command(CLI::App& app, const GlobalOptions& global) {
   auto r = std::make_shared<ViewRequest>();
   auto* cmd = app.add_subcommand("view", "watch evaluated episodes in the browser: map, the robot's camera, actions");
-  cmd->add_option("run", r->run, "an evaluation folder (summary.json) or a run folder holding eval/")->required();
+  cmd->add_option("run", r->run,
+                  "an evaluation folder (summary.json), a run folder holding eval/, or one trajectory file (.json) "
+                  "of simulate or evaluate")
+      ->required();
   cmd->add_option("--port", r->port, "port to listen on, 0 for any free one")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();

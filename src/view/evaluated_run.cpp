@@ -15,6 +15,7 @@
 #include "socnav/core/csv.h"
 #include "socnav/core/json.h"
 #include "socnav/core/names.h"
+#include "socnav/eval/metrics.h"
 #include "socnav/eval/report_page.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/sensors/camera.h"
@@ -161,6 +162,8 @@ class TrajectoryCache {
 
 struct EvaluatedRun::Impl {
   std::string dir;
+  /// A trajectory file shown alone (`socnav view FILE.json`); empty for an evaluation.
+  std::string single_file;
   Rendering rendering;
   std::vector<EpisodeEntry> episodes;
   std::map<std::string, std::size_t> by_id;
@@ -176,6 +179,7 @@ struct EvaluatedRun::Impl {
 
   std::string set_folder(const std::string& set) const { return set == "test" ? dir : dir + "/" + set; }
   std::string trajectory_path(const EpisodeEntry& e) const {
+    if (!single_file.empty()) return single_file;
     return set_folder(e.set) + "/trajectories/" + e.policy + "/" + e.scenario + "_" + e.seed + ".json";
   }
   /// The episode's trajectory, parsed once it is checked: a file inside the folder (a
@@ -199,6 +203,47 @@ struct EvaluatedRun::Impl {
       }
     }
     return trajectories.get(path);
+  }
+  /// `socnav view FILE.json`: one trajectory (of `socnav simulate`, or one an evaluation
+  /// wrote) as a run of one episode, its frames rendered with the paper camera and the
+  /// preset of its platform. Its policy: the folder's name inside an evaluation's
+  /// trajectories/POLICY/, else the expert, which drives `simulate`.
+  void open_trajectory_file(const std::string& file, const std::string& configs_dir) {
+    single_file = file;
+    dir = fs::path(file).parent_path().empty() ? "." : fs::path(file).parent_path().string();
+    const sim::ConfigPaths paths{configs_dir};
+    rendering.sensors = sensors::load_sensor_config(paths.resolve("sensors", "paper"));
+    const fs::path folder = fs::path(file).parent_path();
+    const std::string policy =
+        folder.parent_path().filename() == "trajectories" && path_name_problem(folder.filename().string()).empty()
+            ? folder.filename().string()
+            : "expert";
+    EpisodeEntry e;
+    e.set = "test";
+    e.policy = policy;
+    const std::shared_ptr<const sim::Trajectory> t = trajectory(e);
+    // the scenario names the episode (POLICY/SCENARIO/SEED); a platform without a preset
+    // leaves the map and the plots, not the frames
+    if (const std::string problem = path_name_problem(t->scenario); !problem.empty()) {
+      throw Error(file + ": scenario " + problem);
+    }
+    const fs::path preset = fs::path(configs_dir) / "platforms" / (t->platform + ".yaml");
+    if (path_name_problem(t->platform).empty() && fs::is_regular_file(preset)) {
+      rendering.platforms[t->platform] = sim::load_platform(preset.string());
+    }
+    const eval::EpisodeMetrics metrics = eval::compute_metrics(
+        *t, eval::MetricsConfig::for_sim(sim::load_sim_config(paths.resolve("sim", "paper"))), policy);
+    e.scenario = t->scenario;
+    e.seed = std::to_string(t->seed);
+    e.outcome = eval::to_string(metrics.outcome);
+    e.collisions = metrics.collisions;
+    e.steps = metrics.steps;
+    e.min_dist_m = metrics.min_dist_m.value_or(std::nan(""));  // no pedestrian: null in the table
+    e.travel_time_s = metrics.travel_time_s.value_or(-1.0);
+    e.id = e.set + "/" + e.policy + "/" + e.scenario + "/" + e.seed;
+    episodes = {e};
+    policies = {e.policy};
+    scenarios = {e.scenario};
   }
   /// The episode table as `/api/episodes` serves it (made once: the run does not change).
   std::string table_json() const {
@@ -228,6 +273,13 @@ struct EvaluatedRun::Impl {
 
 EvaluatedRun::EvaluatedRun(const std::string& dir, const std::string& configs_dir) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  if (fs::is_regular_file(dir)) {
+    m.open_trajectory_file(dir, configs_dir);
+    m.by_id[m.episodes.front().id] = 0;
+    m.episodes_json = m.table_json();
+    m.camera.emplace(m.rendering.sensors.camera);
+    return;
+  }
   m.dir = evaluation_folder(dir);
   const std::string summary_path = m.dir + "/summary.json";
   const nlohmann::json summary = eval::read_evaluation_summary(summary_path);
@@ -322,7 +374,8 @@ std::string EvaluatedRun::frame(const std::string& id, int step, FrameKind kind)
   }
   const auto platform = m.rendering.platforms.find(t->platform);
   if (platform == m.rendering.platforms.end()) {
-    throw Error(m.trajectory_path(e) + ": platform '" + t->platform + "' is not one the evaluation recorded");
+    throw Error(m.trajectory_path(e) + ": platform '" + t->platform + "' is not one the evaluation recorded" +
+                (m.single_file.empty() ? "" : " nor a preset in configs/platforms: its frames cannot be rendered"));
   }
   // what ObservationBuilder::update and observe do in the rollout, from the recorded state
   sim::WorldSpec spec;

@@ -107,6 +107,39 @@ TEST_F(View, ListsEveryEpisodeOfBothSeedSetsWithTheEvaluationsOutcomes) {
             "no episode 'bc/passing/1004' (POLICY/SCENARIO/SEED) in " + dir_ + "/eval");
 }
 
+// `socnav view FILE.json`: a trajectory file alone is a run of one episode, with the same
+// outcome and frames as in the evaluation that wrote it, and simulate's is the expert's.
+TEST_F(View, OneTrajectoryFileAloneIsARunOfItsEpisode) {
+  const std::string file = dir_ + "/eval/trajectories/straight/passing_1004.json";
+  const EvaluatedRun alone(file, SOCNAV_CONFIGS_DIR);
+  ASSERT_EQ(alone.episodes().size(), 1u);
+  const EpisodeEntry& e = alone.find("straight/passing/1004");
+  const EpisodeEntry& in_evaluation = run_->find("straight/passing/1004");
+  EXPECT_EQ(e.outcome, in_evaluation.outcome);
+  EXPECT_EQ(e.steps, in_evaluation.steps);
+  EXPECT_EQ(e.collisions, in_evaluation.collisions);
+  EXPECT_NEAR(e.min_dist_m, in_evaluation.min_dist_m, 1e-6);  // episodes.csv rounds
+  for (const int step : {0, e.steps / 2, e.steps}) {
+    EXPECT_EQ(alone.frame(e.id, step, FrameKind::Depth), run_->frame(in_evaluation.id, step, FrameKind::Depth));
+  }
+
+  const std::string simulated = dir_ + "/simulated.json";
+  const std::string command = std::string(SOCNAV_BINARY) + " simulate --scenario passing --seed 1004 --out " +
+                              simulated + " > " + dir_ + "_simulate.log 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir_ + "_simulate.log");
+  const EvaluatedRun expert(simulated, SOCNAV_CONFIGS_DIR);
+  ASSERT_EQ(expert.episodes().size(), 1u);
+  EXPECT_EQ(expert.episodes().front().id, "test/expert/passing/1004");
+  EXPECT_EQ(expert.episodes().front().outcome, "reached_goal");
+  EXPECT_EQ(nlohmann::json::parse(expert.episodes_json())["episodes"].size(), 1u);
+  EXPECT_EQ(expert.frame("test/expert/passing/1004", 0, FrameKind::Depth).size(),
+            std::size_t(expert.width_px() * expert.height_px()) * sizeof(float));
+  socnav::write_file_atomically(dir_ + "/not_a_trajectory.json", "{\"steps\": 3}");
+  EXPECT_NE(error_of([&] { EvaluatedRun(dir_ + "/not_a_trajectory.json", SOCNAV_CONFIGS_DIR); })
+                .find(dir_ + "/not_a_trajectory.json"),
+            std::string::npos);
+}
+
 // the frame is rendered again from the recorded poses: it must be what the policy saw
 TEST_F(View, TheServedFrameIsTheDepthTheRolloutSawBitForBit) {
   const sensors::SensorConfig sensors = sensors::load_sensor_config(kPaths.resolve("sensors", "paper"));
