@@ -12,6 +12,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
+#include <std_msgs/String.h>
 
 #include <algorithm>
 #include <atomic>
@@ -65,16 +66,19 @@ diagnostic_msgs::KeyValue key_value(const std::string& key, const std::string& v
   return kv;
 }
 
-/// The policy file ~policy names, refused when it was trained for another camera height.
+/// The policy file ~policy names, refused when it was trained for another camera height
+/// than ~camera_height_m. Beside socnav_sim, which renders the policy's own camera,
+/// ~camera_height_from_policy takes the file's height instead.
 deploy::DeployedPolicy load_policy(const ros::NodeHandle& pnh, std::string& path) {
   if (!pnh.getParam("policy", path)) throw Error("~policy is not set (the policy.socnav file to run)");
   double camera_height_m = 0.0;
-  if (!pnh.getParam("camera_height_m", camera_height_m)) {
+  deploy::PolicyExpectations expect;
+  if (pnh.getParam("camera_height_m", camera_height_m)) {
+    expect.camera_height_m = camera_height_m;
+  } else if (!param(pnh, "camera_height_from_policy", false)) {
     throw Error(
         "~camera_height_m is not set (this robot's camera height above the floor, metres; 0.104 on the Waffle)");
   }
-  deploy::PolicyExpectations expect;
-  expect.camera_height_m = camera_height_m;
   return deploy::DeployedPolicy::load(path, expect);
 }
 
@@ -220,6 +224,16 @@ int run() {
   const ros::Publisher cmd_pub =
       nh.advertise<geometry_msgs::Twist>(param<std::string>(pnh, "cmd_vel_topic", "/cmd_vel"), 1);
   const ros::Publisher diag_pub = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
+  // a simulated episode's end (socnav_sim): stop rather than wait for poses that never come
+  std::atomic<bool> episode_over{false};
+  const bool stop_at_episode_end = param(pnh, "stop_at_episode_end", true);
+  const ros::Subscriber end_sub = nh.subscribe<std_msgs::String>(
+      param<std::string>(pnh, "episode_end_topic", "/socnav/episode_end"), 1,
+      [&](const std_msgs::StringConstPtr& m) {
+        ROS_INFO("socnav_navigator: the episode ended (%s)%s", m->data.c_str(),
+                 stop_at_episode_end ? ": stopping" : "");
+        episode_over = stop_at_episode_end;
+      });
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
@@ -227,7 +241,7 @@ int run() {
   LatencyWindow latency;
   deploy::StopReason last_stop = deploy::StopReason::NoDepth;
   auto next_diagnostics = WallClock::now();
-  while (ros::ok()) {
+  while (ros::ok() && !episode_over) {
     inbox.wait(std::chrono::duration<double>(1.0 / rate_hz), publish_on_frame);
     deploy::NavigatorCommand c = navigator.decide(ros::Time::now().toSec());
     if (c.stop == deploy::StopReason::None && inbox.since_frame_s() > config.depth_timeout_s) {

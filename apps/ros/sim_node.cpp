@@ -4,7 +4,10 @@
 // real camera's resolution (a 640 x 480 image whose centred 400 x 250 crop covers the
 // simulated 70 degrees: deploy::full_frame_camera) as 16UC1 millimetres, and publishes it
 // with camera_info, /odom, /tf, the pedestrians and walls as markers and, once, the
-// scenario's goal on /move_base_simple/goal. Parameters (private, ~): docs/deployment.md, "Running on ROS 1".
+// scenario's goal on /move_base_simple/goal. Given the ~policy file the navigator runs, it
+// simulates the robot and the camera that file was trained for. At the episode's end it
+// publishes the outcome on /socnav/episode_end and stops (~stop_at_end). Parameters
+// (private, ~): docs/deployment.md, "Running on ROS 1".
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -14,6 +17,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -22,12 +26,14 @@
 #include <cstring>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "scene_markers.h"
 #include "socnav/core/error.h"
 #include "socnav/core/rng.h"
 #include "socnav/deploy/depth_preprocessor.h"
+#include "socnav/deploy/policy_file.h"
 #include "socnav/sensors/camera.h"
 #include "socnav/sensors/scene.h"
 #include "socnav/sim/world.h"
@@ -164,19 +170,46 @@ class CommandInbox {
   WallClock::time_point wall_{};
 };
 
+/// The world to simulate: ~platform, else the ~policy file's platform, else the Waffle;
+/// a ~platform other than the policy's is refused.
+sim::WorldSpec world_spec(const ros::NodeHandle& pnh, const sim::ConfigPaths& paths, const std::string& scenario,
+                          const std::optional<deploy::PolicyInfo>& policy) {
+  const std::string given = param<std::string>(pnh, "platform", "");
+  sim::WorldSpec spec = sim::load_world_spec(paths, scenario, param<std::string>(pnh, "sim_config", "paper"),
+                                             given.empty() && !policy ? "turtlebot3_waffle" : given);
+  if (!policy) return spec;
+  if (given.empty()) {
+    spec.platform = policy->platform;
+  } else if (sim::platform_yaml(spec.platform) != sim::platform_yaml(policy->platform)) {
+    throw Error("~platform " + given + " is not the platform the ~policy file was trained for, " +
+                sim::platform_summary(policy->platform) + ": drop ~platform to simulate that one");
+  }
+  return spec;
+}
+
 int run() {
   ros::NodeHandle nh, pnh("~");
   const sim::ConfigPaths paths{param<std::string>(pnh, "configs", SOCNAV_DEFAULT_CONFIGS)};
   const std::string scenario = param<std::string>(pnh, "scenario", "passing");
-  sim::World world(sim::load_world_spec(paths, scenario, param<std::string>(pnh, "sim_config", "paper"),
-                                        param<std::string>(pnh, "platform", "turtlebot3_waffle")));
-  const sensors::SensorConfig sensor =
+  std::optional<deploy::PolicyInfo> policy;
+  if (const std::string file = param<std::string>(pnh, "policy", ""); !file.empty()) {
+    policy = deploy::DeployedPolicy::load(file).info();
+  }
+  sim::World world(world_spec(pnh, paths, scenario, policy));
+  sensors::SensorConfig sensor =
       sensors::load_sensor_config(paths.resolve("sensors", param<std::string>(pnh, "sensor_config", "paper")));
+  deploy::CropRegion crop;
+  if (policy) {
+    // the camera the policy was trained with, behind the crop it expects
+    sensor.camera.hfov_deg = policy->hfov_deg;
+    sensor.camera.near_m = policy->preprocessing.near_m;
+    sensor.camera.far_m = policy->preprocessing.far_m;
+    crop = policy->preprocessing.crop;
+  }
   const int seed_param = param(pnh, "seed", -1);
   const std::uint64_t seed = seed_param >= 0 ? std::uint64_t(seed_param) : world.spec().scenario.test_seeds.at(0);
   world.reset(seed);
   const sim::PlatformSpec& platform = world.spec().platform;
-  deploy::CropRegion crop;
   crop.width_px = param(pnh, "crop_width_px", crop.width_px);
   crop.height_px = param(pnh, "crop_height_px", crop.height_px);
   sensors::DepthCamera camera(deploy::full_frame_camera(sensor.camera, param(pnh, "image_width_px", 640),
@@ -185,6 +218,7 @@ int run() {
   if (!(speedup > 0.0)) throw Error("~speedup must be above 0");
   const bool publish_clock = param(pnh, "publish_clock", speedup != 1.0);
   const double cmd_timeout_s = param(pnh, "cmd_timeout_s", 0.5);
+  const bool stop_at_end = param(pnh, "stop_at_end", true);
   const Frames frames{param<std::string>(pnh, "odom_frame", "odom"),
                       param<std::string>(pnh, "base_frame", "base_footprint"),
                       param<std::string>(pnh, "camera_frame", "camera_depth_optical_frame")};
@@ -197,6 +231,7 @@ int run() {
   const ros::Publisher tf_static_pub = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
   const ros::Publisher markers_pub = nh.advertise<visualization_msgs::MarkerArray>("/pedestrians", 1);
   const ros::Publisher goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
+  const ros::Publisher end_pub = nh.advertise<std_msgs::String>("/socnav/episode_end", 1, true);
   CommandInbox commands;
   const ros::Subscriber cmd_sub = nh.subscribe<geometry_msgs::Twist>(
       "/cmd_vel", 1, [&](const geometry_msgs::TwistConstPtr& m) { commands.take(m); }, ros::VoidConstPtr(),
@@ -241,7 +276,16 @@ int run() {
     if (world.state().done() && !end_reported) {
       ROS_INFO("socnav_sim: %s after %.1f s, %d collisions, min-dist %.2f m", sim::to_string(world.state().outcome),
                world.state().travel_time_s, world.state().collisions, world.state().min_dist_m);
+      std_msgs::String end;
+      end.data = sim::to_string(world.state().outcome);
+      end_pub.publish(end);
       end_reported = true;
+      if (stop_at_end) {
+        // long enough for the latched outcome and the last frame to reach the subscribers
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        ROS_INFO("socnav_sim: the episode is over: stopping (~stop_at_end)");
+        break;
+      }
     }
   }
   return 0;

@@ -18,6 +18,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <signal.h>
+#include <std_msgs/String.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -168,10 +169,13 @@ TEST_F(Ros, PolicyDrivesToThePassingGoalAndCmdVelFallsToZeroWhenDepthStops) {
   }
   // sim time, 4 times faster than real time: the Waffle's 40 s episode in about 10 s
   ros::param::set("/use_sim_time", true);
-  Process sim({SOCNAV_ROS_SIM, "_scenario:=passing", "_seed:=" SOCNAV_ROS_TEST_SEED, "_speedup:=4.0"},
+  // both go on after the episode's end: the test sends another goal
+  Process sim({SOCNAV_ROS_SIM, "_scenario:=passing", "_seed:=" SOCNAV_ROS_TEST_SEED, "_speedup:=4.0",
+               "_stop_at_end:=false"},
               dir + "/socnav_sim.log");
-  Process navigator({SOCNAV_ROS_NAVIGATOR, "_policy:=" + policy, "_camera_height_m:=0.104"},
-                    dir + "/socnav_navigator.log");
+  Process navigator(
+      {SOCNAV_ROS_NAVIGATOR, "_policy:=" + policy, "_camera_height_m:=0.104", "_stop_at_episode_end:=false"},
+      dir + "/socnav_navigator.log");
 
   ros::NodeHandle nh;
   Watch w;
@@ -235,18 +239,20 @@ TEST_F(Ros, PolicyDrivesToThePassingGoalAndCmdVelFallsToZeroWhenDepthStops) {
   ASSERT_TRUE(last_is_moving()) << "the navigator did not take the new goal; logs in " << dir;
   sim.stop();
   std::this_thread::sleep_for(std::chrono::seconds(2));
-  const std::lock_guard<std::mutex> lock(w.mutex);
-  double zero_after_s = INFINITY;
-  bool stayed_zero = true;
-  for (const auto& [t, c] : w.commands) {
-    if (t <= w.last_depth) continue;
-    const bool zero = c.linear.x == 0.0 && c.angular.z == 0.0;
-    if (zero && std::isinf(zero_after_s)) zero_after_s = std::chrono::duration<double>(t - w.last_depth).count();
-    if (!std::isinf(zero_after_s) && !zero) stayed_zero = false;
+  {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    double zero_after_s = INFINITY;
+    bool stayed_zero = true;
+    for (const auto& [t, c] : w.commands) {
+      if (t <= w.last_depth) continue;
+      const bool zero = c.linear.x == 0.0 && c.angular.z == 0.0;
+      if (zero && std::isinf(zero_after_s)) zero_after_s = std::chrono::duration<double>(t - w.last_depth).count();
+      if (!std::isinf(zero_after_s) && !zero) stayed_zero = false;
+    }
+    EXPECT_LT(zero_after_s, 0.5) << "logs in " << dir;
+    EXPECT_TRUE(stayed_zero);
+    std::printf("cmd_vel zero %.3f s after the last depth message\n", zero_after_s);
   }
-  EXPECT_LT(zero_after_s, 0.5) << "logs in " << dir;
-  EXPECT_TRUE(stayed_zero);
-  std::printf("cmd_vel zero %.3f s after the last depth message\n", zero_after_s);
 
   // a node that cannot start says why, on stderr, and exits 2 (names of their own, so that
   // the running navigator keeps its name)
@@ -256,6 +262,9 @@ TEST_F(Ros, PolicyDrivesToThePassingGoalAndCmdVelFallsToZeroWhenDepthStops) {
       {{SOCNAV_ROS_NAVIGATOR, "__name:=no_policy"}, "socnav_navigator: error: ~policy is not set"},
       {{SOCNAV_ROS_SIM, "__name:=bad_scenario", "_scenario:=no_such_scenario"},
        "socnav_sim: error: unknown scenario 'no_such_scenario'"},
+      {{SOCNAV_ROS_SIM, "__name:=other_robot", "_policy:=" + policy, "_platform:=sim_agent"},
+       "socnav_sim: error: ~platform sim_agent is not the platform the ~policy file was trained for, "
+       "turtlebot3_waffle"},
   };
   for (std::size_t i = 0; i < refusals.size(); ++i) {
     const std::string log = dir + "/refused_" + std::to_string(i) + ".log";
@@ -264,8 +273,55 @@ TEST_F(Ros, PolicyDrivesToThePassingGoalAndCmdVelFallsToZeroWhenDepthStops) {
     EXPECT_NE(read_file(log).find(refusals[i].second), std::string::npos) << read_file(log);
   }
   navigator.stop();
+
+  // given the policy file, the simulator runs its robot and camera; at the episode's end it
+  // says how it ended, and both nodes stop by themselves
+  std::string outcome;
+  const auto end_sub = nh.subscribe<std_msgs::String>("/socnav/episode_end", 1, [&](const std_msgs::StringConstPtr& m) {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    outcome = m->data;
+  });
+  Process own_sim({SOCNAV_ROS_SIM, "__name:=own_sim", "_policy:=" + policy, "_scenario:=passing",
+                   "_seed:=" SOCNAV_ROS_TEST_SEED, "_speedup:=4.0"},
+                  dir + "/own_sim.log");
+  Process own_navigator({SOCNAV_ROS_NAVIGATOR, "__name:=own_navigator", "_policy:=" + policy,
+                         "_camera_height_from_policy:=true"},
+                        dir + "/own_navigator.log");
+  EXPECT_EQ(own_sim.exit_code(120.0), 0) << read_file(dir + "/own_sim.log");
+  EXPECT_EQ(own_navigator.exit_code(30.0), 0) << read_file(dir + "/own_navigator.log");
+  EXPECT_NE(read_file(dir + "/own_sim.log").find("on turtlebot3_waffle"), std::string::npos)
+      << read_file(dir + "/own_sim.log");
+  EXPECT_NE(read_file(dir + "/own_navigator.log").find("the episode ended (reached_goal): stopping"),
+            std::string::npos)
+      << read_file(dir + "/own_navigator.log");
+  {
+    const std::lock_guard<std::mutex> lock(w.mutex);
+    EXPECT_EQ(outcome, "reached_goal");
+  }
   master.stop();
   if (!HasFailure()) fs::remove_all(dir);  // the logs stay when something failed
+}
+
+// The simulator's launch file: the simulator reads the policy's robot and camera, the
+// navigator takes the policy's camera height, and either node's end ends the launch.
+TEST(RosLaunch, TheSimFileTakesTheRobotFromThePolicyAndEndsWithEitherNode) {
+  const std::string launch =
+      (fs::path(SOCNAV_ROS_NAVIGATOR).parent_path() / "launch" / "socnav_sim.launch").string();
+  FILE* pipe = popen(("roslaunch --dump-params " + launch + " policy:=/runs/quick.socnav 2>&1").c_str(), "r");
+  std::string params;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) params.append(buf, n);
+  ASSERT_EQ(pclose(pipe), 0) << params;
+  for (const char* line : {"/socnav_sim/policy: /runs/quick.socnav", "/socnav_sim/platform: ''",
+                           "/socnav_navigator/camera_height_from_policy: true"}) {
+    EXPECT_NE(params.find(line), std::string::npos) << line << "\n" << params;
+  }
+  EXPECT_EQ(params.find("camera_height_m"), std::string::npos) << params;
+  const std::string text = read_file(launch);
+  std::size_t required = 0;
+  for (std::size_t at = text.find("required=\"true\""); at != std::string::npos; at = text.find("required=\"true\"", at + 1))
+    ++required;
+  EXPECT_EQ(required, 2u) << "both nodes end the launch";
 }
 
 // The navigator-only launch file of a real TurtleBot3: each camera gets its depth topic and
