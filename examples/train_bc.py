@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """Behavior cloning in Python: a small network trained with PyTorch on socnav's expert data
 set, then driven in closed loop in socnav.VectorEnv on the scenarios' test seeds, beside
-the expert and the blind `straight` floor.
+the expert and the blind `straight` floor. With --export it is saved as a TorchScript
+policy that `socnav evaluate`, `report` and `view` take like their own.
 
     socnav collect --config examples/small_dataset.yaml --out data/small.h5
-    PYTHONPATH=build/python python3 examples/train_bc.py data/small.h5 --epochs 3
+    PYTHONPATH=build/python python3 examples/train_bc.py data/small.h5 --epochs 3 --export mine.pt
+    socnav evaluate --policy mine=mine.pt --policy expert --scenario passing --out runs/eval_mine
 """
 import argparse
+import json
 import time
 
 import h5py
@@ -16,14 +19,13 @@ from torch import nn
 
 import socnav
 
-MAX_DEPTH_M = 3.5  # the camera's far_m (configs/sensors/paper.yaml)
-
-
 class Net(nn.Module):
-    """Depth frame and desired force in, action (velocity / top speed) out."""
+    """Depth frame and desired force in, action (velocity / top speed) out; depth is scaled
+    by the far limit of the camera that recorded the data."""
 
-    def __init__(self, height: int, width: int):
+    def __init__(self, height: int, width: int, max_depth_m: float):
         super().__init__()
+        self.max_depth_m = max_depth_m
         self.conv = nn.Sequential(
             nn.Conv2d(1, 16, 5, stride=2), nn.ReLU(),
             nn.Conv2d(16, 32, 3, stride=2), nn.ReLU(),
@@ -34,7 +36,7 @@ class Net(nn.Module):
         self.head = nn.Sequential(nn.Linear(features + 2, 128), nn.ReLU(), nn.Linear(128, 2))
 
     def forward(self, depth: torch.Tensor, desired_force: torch.Tensor) -> torch.Tensor:
-        x = self.conv(depth.unsqueeze(1) / MAX_DEPTH_M)
+        x = self.conv(depth.unsqueeze(1) / self.max_depth_m)
         return self.head(torch.cat([x, desired_force], dim=1))
 
 
@@ -43,6 +45,37 @@ def load(path: str):
         split = f["split"][:]
         columns = {k: torch.from_numpy(f[k][:]) for k in ("depth", "desired_force", "action")}
     return columns, torch.from_numpy(split == 0), torch.from_numpy(split == 1)
+
+
+def contract(path: str) -> dict:
+    """The observation contract socnav checks a TorchScript policy by: the frame size, and the
+    platform and sensor config the data set was recorded with (its provenance attributes)."""
+    with h5py.File(path, "r") as f:
+        attrs = f["provenance"].attrs
+        platforms = [k for k in attrs if k.startswith("platform.")]
+        if len(platforms) != 1:
+            raise SystemExit(f"{path}: records {len(platforms)} platforms; a policy is trained for one")
+        height, width = f["depth"].shape[1:]
+        return {"format": "socnav-torchscript-policy", "width_px": int(width), "height_px": int(height),
+                "platform": attrs[platforms[0]].decode(), "sensor_config": attrs["sensor_config"].decode()}
+
+
+def far_m(sensor_config: str) -> float:
+    """camera.far_m of a sensor config's YAML, without a YAML library: the line under camera:."""
+    in_camera = False
+    for line in sensor_config.splitlines():
+        if not line.startswith(" "):
+            in_camera = line.split("#")[0].strip() == "camera:"
+        elif in_camera and line.strip().startswith("far_m:"):
+            return float(line.split(":", 1)[1].split("#")[0])
+    raise SystemExit("the data set's sensor_config names no camera.far_m")
+
+
+def export(net: Net, contract_of: dict, out: str) -> None:
+    """The network as TorchScript, its contract in the extra file socnav reads."""
+    scripted = torch.jit.script(net.eval())
+    scripted.save(out, _extra_files={"socnav_contract.json": json.dumps(contract_of)})
+    print(f"saved {out}: socnav evaluate --policy NAME={out} runs it")
 
 
 def train(net: Net, data, train_rows, held_rows, epochs: int, batch: int) -> None:
@@ -90,14 +123,21 @@ def main() -> None:
     parser.add_argument("--epochs", type=int, default=3)
     parser.add_argument("--batch", type=int, default=64)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--export", metavar="FILE.pt", help="save the trained network as a TorchScript policy")
+    parser.add_argument("--no-closed-loop", action="store_true", help="skip the VectorEnv table")
     args = parser.parse_args()
     torch.manual_seed(args.seed)
     torch.set_num_threads(2)
 
     data, train_rows, held_rows = load(args.dataset)
     print(f"{int(train_rows.sum())} training pairs, {int(held_rows.sum())} held out")
-    net = Net(*data["depth"].shape[1:])
+    recorded = contract(args.dataset)
+    net = Net(*data["depth"].shape[1:], far_m(recorded["sensor_config"]))
     train(net, data, train_rows, held_rows, args.epochs, args.batch)
+    if args.export:
+        export(net, recorded, args.export)
+    if args.no_closed_loop:
+        return
 
     def learned(obs, info):
         with torch.no_grad():

@@ -6,6 +6,7 @@
 #include "socnav/core/error.h"
 #include "socnav/core/io.h"
 #include "socnav/core/sectioned_file.h"
+#include "socnav/learn/torchscript.h"
 
 namespace socnav::learn {
 namespace {
@@ -210,6 +211,7 @@ void save_checkpoint(const std::string& path, Generator& model, torch::optim::Op
 }
 
 CheckpointMeta read_checkpoint_meta(const std::string& path) {
+  if (std::filesystem::is_regular_file(path) && is_zip_archive(path)) return read_torchscript_meta(path);
   torch::serialize::InputArchive archive = open_archive(path);
   return read_meta(archive, path);
 }
@@ -240,7 +242,12 @@ CheckpointMeta load_checkpoint(const std::string& path, Generator& model, torch:
 }
 
 Generator load_generator(const std::string& path) {
-  Generator model(read_checkpoint_meta(path).model);
+  const CheckpointMeta meta = read_checkpoint_meta(path);
+  if (meta.kind == "torchscript") {
+    throw Error(path + ": a TorchScript policy, not a socnav generator checkpoint: evaluate runs it; training, "
+                       "export and the policy file need a checkpoint of train-bc or train-gail");
+  }
+  Generator model(meta.model);
   load_checkpoint(path, model, nullptr);
   return model;
 }

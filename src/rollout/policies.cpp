@@ -5,6 +5,7 @@
 #include "socnav/core/error.h"
 #include "socnav/core/text.h"
 #include "socnav/expert/social_force_expert.h"
+#include "socnav/learn/torchscript.h"
 #include "socnav/rollout/policy.h"
 
 namespace socnav::rollout {
@@ -63,7 +64,11 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions
   if (spec == "straight") return std::make_unique<StraightPolicy>();
   if (spec == "untrained") return make_untrained_generator(options);
   std::error_code ec;
-  if (std::filesystem::is_regular_file(spec, ec)) return make_generator_policy(spec, options);
+  if (std::filesystem::is_regular_file(spec, ec)) {
+    // a ZIP archive: a TorchScript policy with its contract (or refused, naming why)
+    if (learn::is_zip_archive(spec)) return make_torchscript_policy(spec, options);
+    return make_generator_policy(spec, options);
+  }
   // a path that is not there says so first; a name near a known one, which it meant
   if (spec.find('/') != std::string::npos || std::filesystem::path(spec).extension() == ".pt") {
     throw Error("--policy " + spec + ": no such file" +

@@ -14,6 +14,9 @@ namespace socnav::rollout {
 
 std::unique_ptr<Policy> make_generator_policy(const std::string& checkpoint, const PolicyOptions& options);
 std::unique_ptr<Policy> make_untrained_generator(const PolicyOptions& options);
+/// A TorchScript policy trained outside socnav (learn/torchscript.h), deciding a block of
+/// frames in one call; deterministic (refused with `options.stochastic`).
+std::unique_ptr<Policy> make_torchscript_policy(const std::string& path, const PolicyOptions& options);
 /// Drives with a copy of `model`'s current parameters (later changes to `model` do not reach
 /// it). With `keep_features` each batched step keeps its trunk features
 /// (`Policy::image_features`, StepRecord::image_features): GAIL reads them instead of
