@@ -25,7 +25,7 @@ for c in "${commands[@]}"; do
   start=$(date +%s)
   if SOCNAV_KILL_CYCLES=$cycles "$tests" --gtest_filter="${filter[$c]}" > "$log" 2>&1; then result=passed; else result=FAILED; status=1; fi
   # a failing cycle's messages carry its SCOPED_TRACE, "... cycle N"
-  failed=$(grep -o 'cycle [0-9]*$' "$log" | sort -u | wc -l)
+  failed=$({ grep -o 'cycle [0-9]*$' "$log" || true; } | sort -u | wc -l)
   echo "$c: $cycles cycles a command, $failed differed, $result ($(( $(date +%s) - start )) s)"
   [[ $result == passed ]] || tail -n 40 "$log"
   rm -f "$log"
