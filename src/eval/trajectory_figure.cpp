@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "canvas.h"
 #include "socnav/core/error.h"
@@ -112,13 +114,44 @@ void draw_path(cairo_t* cr, const View& v, const sim::Trajectory& t, std::size_t
   cairo_stroke(cr);
 }
 
+/// The panel's text size: a figure of many columns is shown scaled down to a page's width
+/// (report.html: about 1,100 px), where its text should still read at 11 px or more.
+double text_px(int columns) {
+  constexpr double kPageWidthPx = 1100.0, kSmallestOnPagePx = 11.0, kBasePx = 16.0;
+  return std::max(kBasePx, kSmallestOnPagePx * columns * kPanelWidthPx / kPageWidthPx);
+}
+
+/// The title at `size`, on two lines ("policy:" above the scenario) when one is wider than
+/// the panel, shrunk only if even that does not fit.
+void draw_title(cairo_t* cr, const std::string& title, double x0, double y0, double size) {
+  const double room = kPanelWidthPx - 20;
+  const auto width = [&](const std::string& text, double px) {
+    cairo_set_font_size(cr, px);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, text.c_str(), &e);
+    return e.x_advance;
+  };
+  std::vector<std::string> lines{title};
+  const std::size_t colon = title.find(": ");
+  if (width(title, size) > room && colon != std::string::npos) {
+    lines = {title.substr(0, colon + 1), title.substr(colon + 2)};
+  }
+  for (const std::string& line : lines) size = std::min(size, size * room / std::max(1.0, width(line, size)));
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_set_font_size(cr, size);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    cairo_move_to(cr, x0 + 10, y0 + 4 + size * (1.0 + 1.15 * double(i)));
+    cairo_show_text(cr, lines[i].c_str());
+  }
+}
+
 // the longest round length (1, 2, 5 or 10 m) under a quarter of the panel, 0.5 m when even 1 m is longer
-void draw_scale_bar(cairo_t* cr, const View& v, double x0, double y0) {
+void draw_scale_bar(cairo_t* cr, const View& v, double x0, double y0, double size) {
   double length_m = 0.5;
   for (const double l : {1.0, 2.0, 5.0, 10.0}) {
     if (l * v.scale <= 0.25 * kPanelWidthPx) length_m = l;
   }
-  const double x = x0 + 12, y = y0 + kPanelHeightPx - 12, len = length_m * v.scale;
+  const double x = x0 + 12, y = y0 + kPanelHeightPx - 0.75 * size, len = length_m * v.scale;
   cairo_set_source_rgb(cr, 0, 0, 0);
   cairo_set_line_width(cr, 2.0);
   cairo_move_to(cr, x, y - 4);
@@ -126,10 +159,10 @@ void draw_scale_bar(cairo_t* cr, const View& v, double x0, double y0) {
   cairo_line_to(cr, x + len, y);
   cairo_line_to(cr, x + len, y - 4);
   cairo_stroke(cr);
-  draw_text(cr, x + len + 6, y + 4, tick_label(length_m) + " m", 12);
+  draw_text(cr, x + len + 6, y + 0.3 * size, tick_label(length_m) + " m", 0.75 * size);
 }
 
-void draw_panel(cairo_t* cr, const FigurePanel& panel, double x0, double y0) {
+void draw_panel(cairo_t* cr, const FigurePanel& panel, double x0, double y0, double text_size) {
   cairo_save(cr);
   cairo_rectangle(cr, x0, y0, kPanelWidthPx, kPanelHeightPx);
   cairo_clip(cr);
@@ -160,11 +193,8 @@ void draw_panel(cairo_t* cr, const FigurePanel& panel, double x0, double y0) {
     cairo_line_to(cr, v.px(goal) + 6, v.py(goal) - 6);
     cairo_stroke(cr);
   }
-  draw_scale_bar(cr, v, x0, y0);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_set_font_size(cr, 16);
-  cairo_move_to(cr, x0 + 10, y0 + 20);
-  cairo_show_text(cr, panel.title.c_str());
+  draw_scale_bar(cr, v, x0, y0, text_size);
+  draw_title(cr, panel.title, x0, y0, text_size);
   cairo_restore(cr);
 }
 
@@ -187,7 +217,7 @@ void write_trajectory_figure(const std::string& path, const std::vector<FigurePa
     cairo_paint(cr);
     for (std::size_t i = 0; i < panels.size(); ++i) {
       const Vec2 o = panel_origin(i, columns);
-      draw_panel(cr, panels[i], o.x(), o.y());
+      draw_panel(cr, panels[i], o.x(), o.y(), text_px(columns));
     }
   });
 }

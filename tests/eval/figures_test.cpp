@@ -80,6 +80,48 @@ TEST(TrajectoryFigure, RobotPathIsRedAndPedestrianPathBlue) {
   }
 }
 
+// Fig. 8 of six scenarios is 3,120 px wide and shown at a page's width (about 1,100 px):
+// its panel titles must be drawn large enough to read there (11 px), on two lines where a
+// long policy and scenario name would not fit the panel.
+TEST(TrajectoryFigure, PanelTitlesOfAWideFigureReadAtAPagesWidth) {
+  const TempFolder dir("trajectory_titles");
+  const sim::Trajectory t = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});
+  std::vector<FigurePanel> panels(6, FigurePanel{"bc: passing", {&t}});
+  panels[1].title = "gail_quick_last: group_passing_between";
+  write_trajectory_figure(dir.file("fig.png"), panels, 6);
+  const Png png(dir.file("fig.png"));
+  ASSERT_TRUE(png.ok());
+  const double on_page = 1100.0 / png.width();
+  // the rows of dark ink in a panel's top band: the title's height
+  const auto ink_rows = [&](int x0) {
+    int first = -1, last = -1;
+    for (int y = 0; y < 160; ++y) {
+      for (int x = x0 + 2; x < x0 + 500; ++x) {
+        const Rgb c = png.at(x, y);
+        if (c.r < 90 && c.g < 90 && c.b < 90) {
+          if (first < 0) first = y;
+          last = y;
+          break;
+        }
+      }
+    }
+    return std::pair{first, last};
+  };
+  const auto [top, bottom] = ink_rows(0);
+  ASSERT_GE(top, 0) << "no title drawn";
+  // "bc: passing": ascender to descender is about 0.9 of the font size
+  EXPECT_GE((bottom - top) * on_page, 0.8 * 11.0) << "title " << bottom - top << " px tall in a " << png.width()
+                                                   << " px figure";
+  const int panel = png.width() / 6;
+  const auto [top2, bottom2] = ink_rows(panel);
+  EXPECT_GT(bottom2 - top2, 1.6 * (bottom - top)) << "the long title takes two lines";
+  // and it stays inside its panel: nothing dark at the right edge of its band
+  for (int y = top2; y <= bottom2; ++y) {
+    const Rgb c = png.at(2 * panel - 4, y);
+    EXPECT_FALSE(c.r < 90 && c.g < 90 && c.b < 90) << "row " << y;
+  }
+}
+
 TEST(TrajectoryFigure, ObstaclesAreDrawnWhereTheyStand) {
   const TempFolder dir("trajectory_obstacles");
   sim::Trajectory t = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});
