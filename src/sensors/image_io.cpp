@@ -64,6 +64,11 @@ std::array<std::uint8_t, 3> turbo(double t) {
 
 }  // namespace
 
+std::array<std::uint8_t, 3> depth_colour(float depth_m, double far_m) {
+  if (!(depth_m > 0.0f)) return {0, 0, 0};
+  return turbo(std::clamp(1.0 - depth_m / far_m, 0.0, 1.0));
+}
+
 void write_depth_png(const std::string& path, const std::vector<float>& depth_m, int width, int height) {
   check_size(path, depth_m.size(), width, height, 1);
   std::vector<std::uint8_t> bytes(2 * depth_m.size());
@@ -80,8 +85,7 @@ void write_depth_vis_png(const std::string& path, const std::vector<float>& dept
   check_size(path, depth_m.size(), width, height, 1);
   std::vector<std::uint8_t> bytes(3 * depth_m.size(), 0);
   for (std::size_t i = 0; i < depth_m.size(); ++i) {
-    if (depth_m[i] <= 0.0f) continue;  // no return stays black
-    const std::array<std::uint8_t, 3> c = turbo(std::clamp(1.0 - depth_m[i] / far_m, 0.0, 1.0));
+    const std::array<std::uint8_t, 3> c = depth_colour(depth_m[i], far_m);
     std::copy(c.begin(), c.end(), bytes.begin() + long(3 * i));
   }
   write_png(path, bytes, width, height, PNG_COLOR_TYPE_RGB, 8);

@@ -19,6 +19,7 @@
 #include "socnav/eval/report_page.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/sensors/camera.h"
+#include "socnav/sensors/image_io.h"
 #include "socnav/sensors/scene.h"
 #include "socnav/sim/config.h"
 
@@ -125,8 +126,17 @@ std::vector<EpisodeEntry> episodes_of(const std::string& folder, const std::stri
   return entries;
 }
 
+/// The camera as the page draws its frames: size, field of view, range and the colours of
+/// depth, 256 steps from 0 to far_m (socnav render's: sensors::depth_colour), and of no return.
 ordered_json camera_json(const sensors::CameraConfig& c) {
-  return {{"width_px", c.width_px}, {"height_px", c.height_px}, {"hfov_deg", c.hfov_deg}, {"far_m", c.far_m}};
+  ordered_json colours = ordered_json::array();
+  for (int i = 0; i < 256; ++i) {
+    const auto rgb = sensors::depth_colour(float(std::max(1e-6, c.far_m * i / 255.0)), c.far_m);
+    colours.push_back({rgb[0], rgb[1], rgb[2]});
+  }
+  const auto none = sensors::depth_colour(0.0f, c.far_m);
+  return {{"width_px", c.width_px}, {"height_px", c.height_px}, {"hfov_deg", c.hfov_deg},
+          {"far_m", c.far_m},       {"depth_colours", std::move(colours)}, {"no_return_colour", {none[0], none[1], none[2]}}};
 }
 
 /// Closest robot-pedestrian centre distance in a frame, or null without pedestrians.

@@ -23,6 +23,7 @@
 #include "socnav/core/io.h"
 #include "socnav/eval/trajectory_io.h"
 #include "socnav/rollout/engine.h"
+#include "socnav/sensors/image_io.h"
 #include "socnav/sim/config.h"
 #include "socnav/view/server.h"
 // last: it brings <resolv.h>, whose _res macro breaks Eigen's headers
@@ -138,6 +139,22 @@ TEST_F(View, OneTrajectoryFileAloneIsARunOfItsEpisode) {
   EXPECT_NE(error_of([&] { EvaluatedRun(dir_ + "/not_a_trajectory.json", SOCNAV_CONFIGS_DIR); })
                 .find(dir_ + "/not_a_trajectory.json"),
             std::string::npos);
+}
+
+// The page colours depth frames with what the server sends: socnav render's colours
+// (sensors::depth_colour), from 0 to far_m, and black for no return.
+TEST_F(View, TheDepthColoursServedAreSocnavRendersFromNearToFar) {
+  const nlohmann::json camera = nlohmann::json::parse(run_->episodes_json())["camera"];
+  const double far_m = camera["far_m"].get<double>();
+  ASSERT_EQ(camera["depth_colours"].size(), 256u);
+  for (const int i : {1, 64, 128, 200, 255}) {
+    const auto expected = sensors::depth_colour(float(far_m * i / 255.0), far_m);
+    EXPECT_EQ(camera["depth_colours"][i], nlohmann::json({expected[0], expected[1], expected[2]})) << i;
+  }
+  // near is warm (red over blue), far cool
+  EXPECT_GT(camera["depth_colours"][1][0].get<int>(), camera["depth_colours"][1][2].get<int>());
+  EXPECT_GT(camera["depth_colours"][200][2].get<int>(), camera["depth_colours"][200][0].get<int>());
+  EXPECT_EQ(camera["no_return_colour"], nlohmann::json({0, 0, 0}));
 }
 
 // the frame is rendered again from the recorded poses: it must be what the policy saw

@@ -10,16 +10,16 @@ const MAX_TABLE_ROWS = 2000;
 const HASH_THROTTLE_MS = 300;
 const MAX_TICK_MS = 250;        // a stalled tab resumes playing instead of jumping ahead
 
-// Depth colour map, near (0) to far (1): bright to dark.
-const DEPTH_STOPS = [
-  [0.0, [252, 255, 164]], [0.2, [250, 193, 39]], [0.4, [245, 125, 21]],
-  [0.6, [212, 72, 66]], [0.8, [101, 21, 110]], [1.0, [20, 11, 52]],
-];
-const NO_RETURN_RGB = [70, 120, 150];
 const ROBOT_COLOUR = '#1f5fbf';
 const GOAL_COLOUR = '#1c8a3a';
 const COLLISION_COLOUR = '#d11a2a';
 const OBSTACLE_COLOUR = '#966e46';  // (150, 110, 70), the camera's obstacle colour
+const LEGEND_BAND_PX = 20;     // the map's legend row, above the drawing
+// a scene this many times wider than tall gets the map across the view, its height following
+// the scene's shape within these (CSS px), so that a corridor is no strip
+const WIDE_SCENE_ASPECT = 2;
+const MAP_MIN_HEIGHT_PX = 170;
+const MAP_MAX_HEIGHT_SHARE = 0.5;  // of the window's height
 const PEDESTRIAN_COLOURS = ['#d9822b', '#2a9d8f', '#c2417a', '#7a5cc2', '#8a9a2b', '#b5651d', '#5d7f99'];
 
 const $ = (sel) => document.querySelector(sel);
@@ -72,21 +72,15 @@ function embeddedSource(data) {
 
 // ---------- frame decoding ----------
 
-function buildDepthLut() {
-  const lut = new Uint8Array(256 * 3);
-  for (let i = 0; i < 256; i++) {
-    const u = i / 255;
-    let j = 1;
-    while (j < DEPTH_STOPS.length - 1 && DEPTH_STOPS[j][0] < u) j++;
-    const [u0, c0] = DEPTH_STOPS[j - 1];
-    const [u1, c1] = DEPTH_STOPS[j];
-    const f = (u - u0) / (u1 - u0);
-    for (let c = 0; c < 3; c++) lut[i * 3 + c] = Math.round(c0[c] + f * (c1[c] - c0[c]));
+// The depth colours come with the camera from the server (socnav render's: near warm, far
+// cool, no return black): 256 steps from 0 to far_m.
+function depthLut(camera) {
+  if (!camera.lut) {
+    camera.lut = new Uint8Array(256 * 3);
+    camera.depth_colours.forEach((c, i) => camera.lut.set(c, i * 3));
   }
-  return lut;
+  return camera.lut;
 }
-
-const DEPTH_LUT = buildDepthLut();
 
 function depthToImage(buffer, camera) {
   const w = camera.width_px, h = camera.height_px, n = w * h;
@@ -95,13 +89,14 @@ function depthToImage(buffer, camera) {
   const img = new ImageData(w, h);
   const px = img.data;
   const scale = 255 / camera.far_m;
+  const lut = depthLut(camera), none = camera.no_return_colour;
   for (let i = 0; i < n; i++) {
     const d = src.getFloat32(i * 4, true);
     // 0 (and anything not a positive number) means no return.
     const rgb = d > 0 ? Math.min(255, Math.round(d * scale)) * 3 : -1;
-    px[i * 4] = rgb < 0 ? NO_RETURN_RGB[0] : DEPTH_LUT[rgb];
-    px[i * 4 + 1] = rgb < 0 ? NO_RETURN_RGB[1] : DEPTH_LUT[rgb + 1];
-    px[i * 4 + 2] = rgb < 0 ? NO_RETURN_RGB[2] : DEPTH_LUT[rgb + 2];
+    px[i * 4] = rgb < 0 ? none[0] : lut[rgb];
+    px[i * 4 + 1] = rgb < 0 ? none[1] : lut[rgb + 1];
+    px[i * 4 + 2] = rgb < 0 ? none[2] : lut[rgb + 2];
     px[i * 4 + 3] = 255;
   }
   return img;
@@ -244,10 +239,10 @@ function drawMap(canvas, view, step) {
   ctx.fillRect(0, 0, w, h);
   if (w === 0 || h === 0) return;
 
-  const pad = 6 * dpr;
-  const s = Math.min((w - 2 * pad) / (b.maxX - b.minX), (h - 2 * pad) / (b.maxY - b.minY));
+  const pad = 6 * dpr, top = LEGEND_BAND_PX * dpr;
+  const s = Math.min((w - 2 * pad) / (b.maxX - b.minX), (h - 2 * pad - top) / (b.maxY - b.minY));
   const ox = w / 2 - s * (b.minX + b.maxX) / 2;
-  const oy = h / 2 + s * (b.minY + b.maxY) / 2;
+  const oy = (h + top) / 2 + s * (b.minY + b.maxY) / 2;
   // Draw in world metres with y up; px is one CSS pixel in metres, for line widths.
   ctx.setTransform(s, 0, 0, -s, ox, oy);
   const px = dpr / s;
@@ -272,6 +267,7 @@ function drawMap(canvas, view, step) {
 
   ctx.setTransform(1, 0, 0, 1, 0, 0);
   drawScaleBar(ctx, s, dpr, h);
+  drawMapLegend(ctx, dpr, w);
 }
 
 function drawWalls(ctx, walls, px) {
@@ -401,6 +397,38 @@ function drawAgent(ctx, agent, st, colour, px, isRobot) {
   ctx.stroke();
 }
 
+// What the map's marks are, in a row along its top edge (in CSS pixels times dpr).
+function drawMapLegend(ctx, dpr, w) {
+  const items = [
+    ['robot', (x, y) => { ctx.fillStyle = ROBOT_COLOUR; ctx.beginPath(); ctx.arc(x, y, 4 * dpr, 0, 2 * Math.PI); ctx.fill(); }],
+    ['person', (x, y) => { ctx.fillStyle = PEDESTRIAN_COLOURS[0]; ctx.beginPath(); ctx.arc(x, y, 4 * dpr, 0, 2 * Math.PI); ctx.fill(); }],
+    ['goal', (x, y) => {
+      ctx.strokeStyle = GOAL_COLOUR; ctx.lineWidth = 1.5 * dpr; ctx.beginPath(); ctx.arc(x, y, 3.5 * dpr, 0, 2 * Math.PI);
+      ctx.moveTo(x - 5 * dpr, y); ctx.lineTo(x + 5 * dpr, y); ctx.moveTo(x, y - 5 * dpr); ctx.lineTo(x, y + 5 * dpr); ctx.stroke();
+    }],
+    ['camera', (x, y) => {
+      ctx.fillStyle = 'rgba(31, 95, 191, 0.25)'; ctx.beginPath(); ctx.moveTo(x - 5 * dpr, y);
+      ctx.arc(x - 5 * dpr, y, 10 * dpr, -0.6, 0.6); ctx.closePath(); ctx.fill();
+    }],
+    ['obstacle', (x, y) => { ctx.fillStyle = OBSTACLE_COLOUR; ctx.fillRect(x - 4 * dpr, y - 4 * dpr, 8 * dpr, 8 * dpr); }],
+    ['collision', (x, y) => {
+      ctx.strokeStyle = COLLISION_COLOUR; ctx.lineWidth = 2 * dpr; ctx.beginPath(); ctx.arc(x, y, 4 * dpr, 0, 2 * Math.PI); ctx.stroke();
+    }],
+  ];
+  ctx.font = `${11 * dpr}px system-ui, sans-serif`;
+  ctx.textBaseline = 'middle';
+  const gap = 10 * dpr, mark = 12 * dpr, y = 10 * dpr;
+  let x = w - 6 * dpr;
+  for (const [label] of items) x -= mark + ctx.measureText(label).width + gap;
+  for (const [label, draw] of items) {
+    draw(x + mark / 2, y);
+    ctx.fillStyle = '#5b6472';
+    ctx.fillText(label, x + mark + 2 * dpr, y);
+    x += mark + ctx.measureText(label).width + gap;
+  }
+  ctx.textBaseline = 'alphabetic';
+}
+
 function drawScaleBar(ctx, s, dpr, h) {
   const metres = s / dpr >= 40 ? 1 : s / dpr >= 8 ? 5 : 10;
   const x = 10 * dpr, y = h - 10 * dpr;
@@ -475,8 +503,7 @@ class EpisodeView {
       c.height = cam.height_px;
       delete c.dataset.frame;
     }
-    const legend = this.root.querySelector('.legend .range');
-    legend.textContent = `0 – ${cam.far_m} m`;
+    paintDepthLegend(this.root.querySelector('.legend'), cam);
     const result = (ep.outcome && ep.outcome.result) || (row && row.outcome) || '?';
     this.head.replaceChildren();
     const name = document.createElement('strong');
@@ -516,6 +543,15 @@ class EpisodeView {
   resizeMap() {
     const box = this.mapCanvas.parentElement;
     const dpr = window.devicePixelRatio || 1;
+    if (this.bounds) {
+      const b = this.bounds;
+      const wide = (b.maxX - b.minX) > WIDE_SCENE_ASPECT * (b.maxY - b.minY);
+      this.root.classList.toggle('wide-map', wide);
+      // a wide scene's map: as wide as the view, as tall as its shape asks (the observer calls again after)
+      const want = (box.clientWidth - 12) * (b.maxY - b.minY) / (b.maxX - b.minX) + 12 + LEGEND_BAND_PX;
+      const height = wide ? `${Math.round(clamp(want, MAP_MIN_HEIGHT_PX, window.innerHeight * MAP_MAX_HEIGHT_SHARE))}px` : '';
+      if (box.style.height !== height) box.style.height = height;
+    }
     const w = Math.round(box.clientWidth * dpr), h = Math.round(box.clientHeight * dpr);
     if (w !== this.mapCanvas.width || h !== this.mapCanvas.height) {
       this.mapCanvas.width = w;
@@ -968,10 +1004,13 @@ function onHashChange() {
 
 // ---------- start-up ----------
 
-function paintLegend() {
-  const stops = DEPTH_STOPS.map(([u, c]) => `rgb(${c.join(',')}) ${u * 100}%`).join(', ');
-  for (const ramp of document.querySelectorAll('.legend .ramp')) ramp.style.background = `linear-gradient(to right, ${stops})`;
-  for (const sw of document.querySelectorAll('.legend .swatch')) sw.style.background = `rgb(${NO_RETURN_RGB.join(',')})`;
+// The depth legend of one view: its camera's colours from near to far, and no return.
+function paintDepthLegend(legend, camera) {
+  const stops = [];
+  for (let i = 0; i <= 255; i += 51) stops.push(`rgb(${camera.depth_colours[i].join(',')}) ${(i / 255) * 100}%`);
+  legend.querySelector('.ramp').style.background = `linear-gradient(to right, ${stops.join(', ')})`;
+  legend.querySelector('.swatch').style.background = `rgb(${camera.no_return_colour.join(',')})`;
+  legend.querySelector('.range').textContent = `0 – ${camera.far_m} m`;
 }
 
 function setControlsEnabled(enabled) {
@@ -1005,7 +1044,6 @@ function bindControls() {
 async function start() {
   app.loader = new FrameLoader(app.source, onFrame);
   app.views = [$('#view1'), $('#view2')].map((root) => new EpisodeView(root, app.loader, renderStatus));
-  paintLegend();
   bindControls();
   setControlsEnabled(false);
   try {
