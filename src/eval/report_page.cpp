@@ -179,10 +179,19 @@ std::string evaluation_table(const ReportEvaluation& e, const std::string& viewe
         const auto& m = r.at("metrics");
         const bool method = r.contains("training_seeds");
         const nlohmann::json& seeds = method ? r.at("training_seeds") : nlohmann::json::object();
-        const auto mean = [&](const char* metric) {
-          return method               ? seeds.at(metric).value("mean", nlohmann::json())
-                 : m.contains(metric) ? m.at(metric).value("mean", nlohmann::json())
-                                      : nlohmann::json();
+        // a metric's mean +- its 95% half-width, as the printed table has them (over
+        // episodes; a method's over its training seeds)
+        const auto mean = [&](const char* metric, const char* format) {
+          const nlohmann::json stat = method ? seeds.value(metric, nlohmann::json())
+                                             : m.value(metric, nlohmann::json());
+          const nlohmann::json value = stat.is_object() ? stat.value("mean", nlohmann::json()) : nlohmann::json();
+          std::string cell = number(value, format);
+          if (stat.is_object() && stat.value("ci95_low", nlohmann::json()).is_number() &&
+              stat.value("ci95_high", nlohmann::json()).is_number()) {
+            const double half = 0.5 * (stat.at("ci95_high").get<double>() - stat.at("ci95_low").get<double>());
+            cell += " &plusmn; " + number(nlohmann::json(half), format);
+          }
+          return cell;
         };
         const std::string policy_cell = viewer_url.empty() || e.viewer_set.empty() || method
                                             ? escaped(p)
@@ -199,17 +208,18 @@ std::string evaluation_table(const ReportEvaluation& e, const std::string& viewe
           << "</td><td>"
           // summaries written before obstacles existed have no such rate: none happened
           << number(r.at("rates").value("obstacle_collision", 0.0), "%.2f") << "</td><td>"
-          << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>" << number(mean("min_dist_m"), "%.3f")
-          << "</td><td>" << number(mean("travel_time_s"), "%.2f") << "</td><td>"
+          << number(r.at("rates").at("timeout"), "%.2f") << "</td><td>" << mean("min_dist_m", "%.3f")
+          << "</td><td>" << mean("travel_time_s", "%.2f") << "</td><td>"
           << number(r.at("ratios").value("min_dist", nlohmann::json()), "%.3f") << "</td><td>"
           << number(r.at("ratios").value("travel_time", nlohmann::json()), "%.3f") << "</td><td>"
-          << number(mean("expert_gap"), "%.3f") << "</td><td>" << paired_cell(paired, "min_dist_m", "%+.3f")
+          << mean("expert_gap", "%.3f") << "</td><td>" << paired_cell(paired, "min_dist_m", "%+.3f")
           << "</td><td>" << paired_cell(paired, "travel_time_s", "%+.2f") << "</td><td>"
           << paired_cell(paired, "success", "%+.2f") << "</td></tr>\n";
         first = false;
       }
     }
-    h << "</tbody></table></div>\n<p class=\"note\">Ratios: the policy's mean over the mean of <b>"
+    h << "</tbody></table></div>\n<p class=\"note\">&plusmn;: the half-width of the 95% t-interval of the mean "
+      << "(over episodes; over training seeds for a method). Ratios: the policy's mean over the mean of <b>"
       << escaped(s.value("reference_policy", "")) << "</b> on the same scenario (the paper's Fig. 7). &Delta;: the "
       << "mean paired difference from it (this minus it, episodes of the same seed; over training seeds for a "
       << "method) with its 95% t-interval: <i>more</i> or <i>less</i> where the interval excludes 0, <i>tie</i> "

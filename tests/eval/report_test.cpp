@@ -279,6 +279,21 @@ TEST(ReportPage, ATableWithUntrainedSaysWhatItIs) {
   EXPECT_EQ(report_html(r).find("<b>untrained</b>"), std::string::npos);
 }
 
+// The page's table carries the intervals the printed table has: min-dist 1.0, 1.2, 1.4 m
+// have mean 1.2, std 0.2 and a 95% half-width of t(0.975, 2) * 0.2 / sqrt(3) = 0.497.
+TEST(ReportPage, TheTableGivesEachMeanItsIntervalAsThePrintedTableDoes) {
+  std::vector<EpisodeMetrics> episodes;
+  for (int i = 0; i < 3; ++i) episodes.push_back(seeded(episode("bc", "passing", Outcome::ReachedGoal, 1.0 + 0.2 * i, 9.0), i));
+  const TempFolder dir("intervals");
+  write_report(dir.path().string(), evaluation_of(episodes, {"bc"}, {"passing"}));
+  RunReport r;
+  r.evaluations.push_back({"test seeds", dir.file("summary.json"), ""});
+  const std::string page = report_html(r);
+  EXPECT_NE(page.find("<td>1.200 &plusmn; 0.497</td>"), std::string::npos) << page.substr(page.find("<tbody>"), 600);
+  // travel time 9.0 in every episode: no spread
+  EXPECT_NE(page.find("<td>9.00 &plusmn; 0.00</td>"), std::string::npos);
+}
+
 // Both policies hit the pillar in most episodes: the sentence says so first, apart from
 // collisions with people (it read "keeps as much distance as bc ... collisions 0.90 against 1.00").
 TEST(ReportPage, TheOutcomeInWordsLeadsWithObstacleCollisions) {
