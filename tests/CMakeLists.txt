@@ -43,7 +43,7 @@ target_compile_definitions(app_test PRIVATE SOCNAV_LEARN_BINARY="$<TARGET_FILE:s
                                             SOCNAV_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(app_test socnav socnav-learn)
 socnav_test(data_test SOURCES data/dataset_test.cpp LIBS socnav::data socnav::data_hdf5_for_tests)
-socnav_test(rollout_test SOURCES rollout/rollout_test.cpp
+socnav_test(rollout_test SOURCES rollout/rollout_test.cpp rollout/orca_test.cpp
             LIBS socnav::rollout socnav::collect socnav::data socnav::expert)
 socnav_test(eval_test SOURCES eval/metrics_test.cpp eval/statistics_test.cpp eval/report_test.cpp eval/figures_test.cpp
                              eval/paired_test.cpp

@@ -174,11 +174,16 @@ Expanded expand_methods(const std::vector<PolicySpec>& specs) {
 /// The policies, with names made unique for tables and folders.
 std::vector<std::unique_ptr<rollout::Policy>> load_policies(const std::vector<PolicySpec>& specs, bool stochastic,
                                                             const sensors::SensorConfig& sensors,
+                                                            const std::string& configs_dir,
                                                             std::vector<std::string>& names) {
   rollout::PolicyOptions po;
   po.stochastic = stochastic;
   po.width_px = sensors.camera.width_px;
   po.height_px = sensors.camera.height_px;
+  // a model-based baseline sees the people within the camera the learned policies see through
+  po.camera_hfov_deg = sensors.camera.hfov_deg;
+  po.camera_far_m = sensors.camera.far_m;
+  po.configs_dir = configs_dir;
   std::vector<std::unique_ptr<rollout::Policy>> policies;
   std::map<std::string, int> seen;
   for (const PolicySpec& s : specs) seen[s.name] = 1;
@@ -329,7 +334,7 @@ void evaluate_policies(const GlobalOptions& global, const EvaluateRequest& o) {
   const ChosenSensors camera = sensors_for(checkpoints, o.sensor_config, paths);
   setup.sensors = camera.config;
   setup.sensor_yaml = camera.yaml;
-  setup.policies = load_policies(specs, o.stochastic, setup.sensors, setup.names);
+  setup.policies = load_policies(specs, o.stochastic, setup.sensors, global.configs_dir, setup.names);
   // only now, with every input read and checked, is --out made: a refused command leaves none
   // (the output folder is rank 0's alone: the other ranks may run on hosts that do not see it)
   std::optional<OutputLock> lock;

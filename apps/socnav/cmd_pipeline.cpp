@@ -23,6 +23,7 @@
 #include "socnav/core/config.h"
 #include "socnav/core/csv.h"
 #include "socnav/core/error.h"
+#include "socnav/rollout/policy.h"
 #include "socnav/core/io.h"
 #include "socnav/core/json.h"
 #include "socnav/core/output.h"
@@ -66,9 +67,10 @@ PipelinePreset load_preset(const std::string& path) {
   p.seeds = int(e.integer("seeds", 0, 100000));
   p.scenarios = e.references("scenarios");
   if (e.has("baselines")) p.baselines = e.texts("baselines");
+  const std::vector<std::string>& known = rollout::builtin_policy_names();
   for (const std::string& b : p.baselines) {
-    if (b != "expert" && b != "straight" && b != "untrained") {
-      e.fail("baselines", "'" + b + "' is not one of expert, straight, untrained");
+    if (std::find(known.begin(), known.end(), b) == known.end()) {
+      e.fail("baselines", "'" + b + "' is not one of " + fmt::format("{}", fmt::join(known, ", ")));
     }
   }
   p.threads = int(e.integer("threads", 1, 256, p.threads));

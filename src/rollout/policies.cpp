@@ -1,6 +1,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "planners.h"
 #include "socnav/rollout/generator_policy.h"
 #include "socnav/core/error.h"
 #include "socnav/core/text.h"
@@ -59,10 +60,21 @@ sim::VelocityCommand to_command(const Action& action, const sim::PlatformSpec& p
   return {double(a[0]) * platform.max_speed_mps, double(a[1]) * platform.max_speed_mps};
 }
 
+const std::vector<std::string>& builtin_policy_names() {
+  static const std::vector<std::string> names{"expert", "straight", "untrained", "orca", "dwa"};
+  return names;
+}
+
 std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions& options) {
   if (spec == "expert") return std::make_unique<ExpertPolicy>();
   if (spec == "straight") return std::make_unique<StraightPolicy>();
   if (spec == "untrained") return make_untrained_generator(options);
+  if (spec == "orca" || spec == "dwa") {
+    if (options.configs_dir.empty()) throw Error("--policy " + spec + ": no configs folder to read baselines/ from");
+    const std::string config = options.configs_dir + "/baselines/" + spec + ".yaml";
+    const CameraView camera{options.camera_hfov_deg, options.camera_far_m};
+    return spec == "orca" ? make_orca_policy(config, camera) : make_dwa_policy(config, camera);
+  }
   std::error_code ec;
   if (std::filesystem::is_regular_file(spec, ec)) {
     // a ZIP archive: a TorchScript policy with its contract (or refused, naming why)
@@ -74,11 +86,13 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions
     throw Error("--policy " + spec + ": no such file" +
                 (std::filesystem::exists(spec, ec) ? " (it is a folder; give a checkpoint, e.g. runs/bc/best.pt)" : ""));
   }
-  if (const std::string known = nearest_word(spec, {"expert", "straight", "untrained"}); !known.empty()) {
+  if (const std::string known = nearest_word(spec, builtin_policy_names()); !known.empty()) {
     throw Error("--policy " + spec + ": no such policy (did you mean " + known + "?)");
   }
-  throw Error("--policy " + spec +
-              ": neither a policy name (expert, straight, untrained) nor a checkpoint file (e.g. runs/bc/best.pt)");
+  std::string names;
+  for (const std::string& n : builtin_policy_names()) names += (names.empty() ? "" : ", ") + n;
+  throw Error("--policy " + spec + ": neither a policy name (" + names +
+              ") nor a checkpoint file (e.g. runs/bc/best.pt)");
 }
 
 }  // namespace socnav::rollout

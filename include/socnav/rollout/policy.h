@@ -85,10 +85,18 @@ struct PolicyOptions {
   /// Seed and input size of an untrained generator's weights (the camera's size).
   std::uint64_t untrained_seed = 1;
   int width_px = 80, height_px = 50;
+  /// The camera's field of view and far limit: a model-based baseline sees the people in it.
+  double camera_hfov_deg = 70.0, camera_far_m = 3.5;
+  /// Where the baselines' parameters are (`<configs>/baselines/NAME.yaml`).
+  std::string configs_dir;
 };
 
-/// `expert`, `straight`, `untrained` or a generator checkpoint (`.pt`). Throws
-/// socnav::Error with one line for an unknown name or a foreign, truncated or corrupt file.
+/// The policies make_policy knows by name: expert, straight, untrained, orca, dwa.
+const std::vector<std::string>& builtin_policy_names();
+
+/// `expert`, `straight`, `untrained`, `orca` or `dwa` (configs/baselines/NAME.yaml), a generator
+/// checkpoint or a TorchScript policy (`.pt`). Throws socnav::Error with one line for an
+/// unknown name or a foreign, truncated or corrupt file.
 std::unique_ptr<Policy> make_policy(const std::string& spec, const PolicyOptions& options = {});
 
 }  // namespace socnav::rollout
