@@ -17,11 +17,18 @@ bool is_zip_archive(const std::string& path) {
 
 CheckpointMeta read_torchscript_meta(const std::string& path) {
   torch::jit::ExtraFilesMap extra{{kTorchScriptContract, ""}};
+  bool has_forward = false;
   try {
-    torch::jit::load(path, c10::nullopt, extra);
+    has_forward = torch::jit::load(path, c10::nullopt, extra).find_method("forward").has_value();
   } catch (const c10::Error&) {
     throw Error(path + ": a ZIP archive that is no TorchScript module socnav can read (nor a socnav checkpoint, "
                        "which carries a checksum; one of an earlier socnav must be trained again)");
+  }
+  // LibTorch's plain archives (socnav's checkpoints before they carried a checksum) hold
+  // weights and no method
+  if (!has_forward) {
+    throw Error(path + ": a checkpoint of an earlier socnav, without a checksum (or a LibTorch archive without a "
+                       "forward method): train it again with this socnav");
   }
   const std::string& text = extra.at(kTorchScriptContract);
   const std::string how = " (docs/python.md, \"Your own policy in socnav's evaluation\")";
