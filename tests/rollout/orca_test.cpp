@@ -85,14 +85,13 @@ TEST(Orca, AStaticPointIsNotReachedWithinTheObstacleHorizon) {
   }
 }
 
-// Closed loop: ORCA drives the robot (sim_agent) past the walker of passing and across the
-// walker of crossing on their test seeds, reading the people its camera could see.
-TEST(Orca, ThePolicyReachesTheGoalInPassingAndCrossing) {
+/// How many of the test episodes of passing and crossing `name` (a baseline) ends at the goal.
+int goals_reached_in_passing_and_crossing(const std::string& name) {
   const sim::ConfigPaths paths{SOCNAV_CONFIGS_DIR};
   PolicyOptions options;
   options.configs_dir = SOCNAV_CONFIGS_DIR;
-  const std::unique_ptr<Policy> orca = make_policy("orca", options);
-  EXPECT_FALSE(orca->needs_observation());
+  const std::unique_ptr<Policy> policy = make_policy(name, options);
+  EXPECT_FALSE(policy->needs_observation()) << "it reads the state, not the frame";
   const std::vector<sim::WorldSpec> worlds{sim::load_world_spec(paths, "passing"),
                                            sim::load_world_spec(paths, "crossing")};
   std::vector<EpisodeRequest> requests;
@@ -101,12 +100,17 @@ TEST(Orca, ThePolicyReachesTheGoalInPassingAndCrossing) {
   }
   const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", "paper"));
   int reached = 0;
-  for (const EpisodeResult& r : run_rollouts(worlds, sensors, *orca, requests, {})) {
+  for (const EpisodeResult& r : run_rollouts(worlds, sensors, *policy, requests, {})) {
     reached += r.trajectory.summary.outcome == sim::EpisodeOutcome::ReachedGoal;
   }
-  EXPECT_GE(reached, 18) << "of " << requests.size();
-  std::printf("orca reached the goal in %d of %zu test episodes of passing and crossing\n", reached, requests.size());
+  std::printf("%s reached the goal in %d of %zu test episodes of passing and crossing\n", name.c_str(), reached,
+              requests.size());
+  return reached;
 }
+
+// Closed loop: ORCA drives the robot (sim_agent) past the walker of passing and across the
+// walker of crossing on their test seeds, reading the people its camera could see.
+TEST(Orca, ThePolicyReachesTheGoalInPassingAndCrossing) { EXPECT_GE(goals_reached_in_passing_and_crossing("orca"), 18); }
 
 TEST(Orca, ABadConfigNamesTheFileAndKey) {
   const std::filesystem::path dir =
@@ -153,25 +157,7 @@ TEST(Dwa, TheWindowIsWhatTheAccelerationsReachWithinTheLimits) {
 }
 
 // Closed loop, as ORCA: DWA reaches the goal in passing and crossing's test seeds.
-TEST(Dwa, ThePolicyReachesTheGoalInPassingAndCrossing) {
-  const sim::ConfigPaths paths{SOCNAV_CONFIGS_DIR};
-  PolicyOptions options;
-  options.configs_dir = SOCNAV_CONFIGS_DIR;
-  const std::unique_ptr<Policy> dwa = make_policy("dwa", options);
-  const std::vector<sim::WorldSpec> worlds{sim::load_world_spec(paths, "passing"),
-                                           sim::load_world_spec(paths, "crossing")};
-  std::vector<EpisodeRequest> requests;
-  for (std::size_t w = 0; w < worlds.size(); ++w) {
-    for (const std::uint64_t seed : worlds[w].scenario.test_seeds) requests.push_back({w, seed});
-  }
-  const sensors::SensorConfig sensors = sensors::load_sensor_config(paths.resolve("sensors", "paper"));
-  int reached = 0;
-  for (const EpisodeResult& r : run_rollouts(worlds, sensors, *dwa, requests, {})) {
-    reached += r.trajectory.summary.outcome == sim::EpisodeOutcome::ReachedGoal;
-  }
-  std::printf("dwa reached the goal in %d of %zu test episodes of passing and crossing\n", reached, requests.size());
-  EXPECT_GE(reached, 18) << "of " << requests.size();
-}
+TEST(Dwa, ThePolicyReachesTheGoalInPassingAndCrossing) { EXPECT_GE(goals_reached_in_passing_and_crossing("dwa"), 18); }
 
 }  // namespace
 }  // namespace socnav::rollout
