@@ -37,7 +37,9 @@ void serve_run(const view::EvaluatedRun& run, const ViewRequest& r) {
         const std::string host = r.host == "0.0.0.0"                     ? "this machine's address"
                                  : r.host.find(':') != std::string::npos ? "[" + r.host + "]"
                                                                          : r.host;
-        std::cout << "socnav view: " << run.episodes().size() << " episodes of " << run.dir() << " at http://" << host
+        const std::size_t n = run.episodes().size();
+        std::cout << "socnav view: " << n << (n == 1 ? " episode of " : " episodes of ") << run.dir() << " at http://"
+                  << host
                   << ":" << port << "/ (Ctrl-C stops)" << std::endl;
         if (r.host != "127.0.0.1" && r.host != "localhost" && r.host != "::1") {
           spdlog::warn("view: listening on {}: anyone who can reach it sees the run (there is no password)", r.host);

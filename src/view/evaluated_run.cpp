@@ -219,8 +219,9 @@ struct EvaluatedRun::Impl {
   /// preset of its platform. Its policy: the folder's name inside an evaluation's
   /// trajectories/POLICY/, else the expert, which drives `simulate`.
   void open_trajectory_file(const std::string& file, const std::string& configs_dir) {
+    // the file is the run: what the page and the start-up line name
     single_file = file;
-    dir = fs::path(file).parent_path().empty() ? "." : fs::path(file).parent_path().string();
+    dir = file;
     const sim::ConfigPaths paths{configs_dir};
     rendering.sensors = sensors::load_sensor_config(paths.resolve("sensors", "paper"));
     const fs::path folder = fs::path(file).parent_path();

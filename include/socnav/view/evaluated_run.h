@@ -40,7 +40,7 @@ class EvaluatedRun {
   ~EvaluatedRun();
   EvaluatedRun(EvaluatedRun&&) noexcept;
 
-  /// The evaluation folder.
+  /// The evaluation folder, or the trajectory file shown alone.
   const std::string& dir() const;
   const std::vector<EpisodeEntry>& episodes() const;
   /// The episode `id` names (NotFound if none).
