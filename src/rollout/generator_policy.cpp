@@ -5,20 +5,13 @@
 #include <cmath>
 #include <filesystem>
 
+#include "block_inputs.h"
 #include "socnav/core/rng.h"
 #include "socnav/learn/checkpoint.h"
-#include "socnav/learn/chunked_gradient.h"
 #include "socnav/learn/generator.h"
 
 namespace socnav::rollout {
 namespace {
-
-/// Rollout workers are the parallelism; LibTorch's own threads would only contend with
-/// them (learn/chunked_gradient.h says why). OpenMP's thread count is per thread.
-void single_torch_thread() {
-  learn::use_single_threaded_kernels();
-  at::init_num_threads();
-}
 
 /// A generator deciding one frame at a time: the Gaussian's mean, or a draw from it.
 /// With `keep_features` it keeps the trunk's features of act_batch's frames.
@@ -66,15 +59,10 @@ class GeneratorPolicy : public Policy {
     const std::int64_t n = std::int64_t(slots.size()), pixels = std::int64_t(input_height()) * input_width();
     out.resize(slots.size());
     if (n == 0) return;
-    // the block's frames side by side in buffers kept between steps
-    depth_.resize(std::size_t(n * pixels));
-    desired_.resize(std::size_t(2 * n));
-    for (std::int64_t i = 0; i < n; ++i) {
-      std::copy(observations[i]->depth.begin(), observations[i]->depth.end(), depth_.begin() + i * pixels);
-      std::copy(observations[i]->desired_force.begin(), observations[i]->desired_force.end(), desired_.begin() + 2 * i);
-    }
-    const torch::Tensor depth = torch::from_blob(depth_.data(), {n, 1, input_height(), input_width()}, torch::kFloat32);
-    const torch::Tensor desired = torch::from_blob(desired_.data(), {n, 2}, torch::kFloat32);
+    inputs_.pack(observations, pixels);
+    const torch::Tensor depth =
+        torch::from_blob(inputs_.depth.data(), {n, 1, input_height(), input_width()}, torch::kFloat32);
+    const torch::Tensor desired = torch::from_blob(inputs_.desired.data(), {n, 2}, torch::kFloat32);
     torch::Tensor mean;
     if (keep_features_) {
       features_ = model_->trunk(depth).contiguous();
@@ -120,7 +108,7 @@ class GeneratorPolicy : public Policy {
   torch::Tensor features_;
   Rng rng_{0};
   std::vector<Rng> slot_rngs_;
-  std::vector<float> depth_, desired_;
+  BlockInputs inputs_;
 };
 
 /// "bc" for runs/bc/best.pt, the file's stem for anything else.

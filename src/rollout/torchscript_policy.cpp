@@ -3,8 +3,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "block_inputs.h"
 #include "socnav/core/error.h"
-#include "socnav/learn/chunked_gradient.h"
 #include "socnav/learn/torchscript.h"
 #include "socnav/rollout/generator_policy.h"
 
@@ -24,10 +24,7 @@ class TorchScriptPolicy : public Policy {
   std::unique_ptr<Policy> clone() const override {
     return std::make_unique<TorchScriptPolicy>(module_.clone(), path_, name_, width_, height_);
   }
-  void prepare_thread() override {
-    learn::use_single_threaded_kernels();
-    at::init_num_threads();
-  }
+  void prepare_thread() override { single_torch_thread(); }
   int input_width() const override { return width_; }
   int input_height() const override { return height_; }
 
@@ -45,18 +42,13 @@ class TorchScriptPolicy : public Policy {
     const std::int64_t n = std::int64_t(slots.size()), pixels = std::int64_t(width_) * height_;
     out.resize(slots.size());
     if (n == 0) return;
-    depth_.resize(std::size_t(n * pixels));
-    desired_.resize(std::size_t(2 * n));
-    for (std::int64_t i = 0; i < n; ++i) {
-      std::copy(observations[i]->depth.begin(), observations[i]->depth.end(), depth_.begin() + i * pixels);
-      std::copy(observations[i]->desired_force.begin(), observations[i]->desired_force.end(), desired_.begin() + 2 * i);
-    }
+    inputs_.pack(observations, pixels);
     torch::NoGradGuard no_grad;
     torch::Tensor actions;
     try {
       const torch::jit::IValue result =
-          module_.forward({torch::from_blob(depth_.data(), {n, height_, width_}, torch::kFloat32),
-                           torch::from_blob(desired_.data(), {n, 2}, torch::kFloat32)});
+          module_.forward({torch::from_blob(inputs_.depth.data(), {n, height_, width_}, torch::kFloat32),
+                           torch::from_blob(inputs_.desired.data(), {n, 2}, torch::kFloat32)});
       if (!result.isTensor()) throw Error(path_ + ": forward returned no tensor (socnav needs the actions, N x 2)");
       actions = result.toTensor().to(torch::kFloat32).contiguous();
     } catch (const c10::Error& e) {
@@ -87,7 +79,7 @@ class TorchScriptPolicy : public Policy {
   torch::jit::script::Module module_;
   std::string path_, name_;
   int width_, height_;
-  std::vector<float> depth_, desired_;
+  BlockInputs inputs_;
 };
 
 }  // namespace
@@ -97,7 +89,7 @@ std::unique_ptr<Policy> make_torchscript_policy(const std::string& path, const P
     throw Error("--policy " + path + ": a TorchScript policy gives one action per frame: drop --stochastic");
   }
   const learn::CheckpointMeta meta = learn::read_torchscript_meta(path);
-  learn::use_single_threaded_kernels();
+  single_torch_thread();
   torch::jit::script::Module module;
   try {
     module = torch::jit::load(path);
