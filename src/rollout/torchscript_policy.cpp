@@ -21,8 +21,12 @@ class TorchScriptPolicy : public Policy {
   }
 
   std::string name() const override { return name_; }
+  // Every worker's copy shares the one module: Module::clone registers a new class type in
+  // the shared compilation unit, which two workers cloning at once corrupted (heap errors in
+  // about 1 of 12 evaluations beside a generator); TorchScript runs a module's forward from
+  // several threads at once.
   std::unique_ptr<Policy> clone() const override {
-    return std::make_unique<TorchScriptPolicy>(module_.clone(), path_, name_, width_, height_);
+    return std::make_unique<TorchScriptPolicy>(module_, path_, name_, width_, height_);
   }
   void prepare_thread() override { single_torch_thread(); }
   int input_width() const override { return width_; }
