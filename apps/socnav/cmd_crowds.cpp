@@ -8,7 +8,7 @@
 
 #include "commands.h"
 #include "socnav/crowds/prediction.h"
-#include "socnav/crowds/recording.h"
+#include "socnav/sim/recording.h"
 #include "socnav/crowds/social_force_predictor.h"
 #include "socnav/crowds/statistics.h"
 #include "socnav/sim/config.h"
@@ -32,12 +32,12 @@ void print_density(const std::vector<crowds::DensityWindow>& windows) {
 }
 
 void print_info(const std::string& path) {
-  const crowds::Recording r = crowds::load_recording(path);
+  const sim::Recording r = sim::load_recording(path);
   const crowds::CrowdSummary s = crowds::summarize(r);
   const crowds::Area& a = s.area;
   std::cout << fmt::format("{}\n", path);
   std::cout << fmt::format("frames               {} (frame numbers step by {}, {:g} s apart)\n", s.frames, r.frame_step,
-                           crowds::kFramePeriodS);
+                           sim::kFramePeriodS);
   std::cout << fmt::format("pedestrians          {}\n", s.pedestrians);
   std::cout << fmt::format("duration             {:.1f} s\n", s.duration_s);
   std::cout << fmt::format(
@@ -54,15 +54,15 @@ void print_info(const std::string& path) {
 }
 
 void print_prediction(const std::string& path, const std::string& configs_dir) {
-  const crowds::Recording r = crowds::load_recording(path);
+  const sim::Recording r = sim::load_recording(path);
   const sim::SimConfig paper = sim::load_sim_config(sim::ConfigPaths{configs_dir}.sim("paper"));
   const crowds::PredictionTest test;
   const crowds::PredictionScore cv = crowds::score_predictor(r, crowds::predict_constant_velocity, test);
   const crowds::PredictionScore sf = crowds::score_predictor(r, crowds::social_force_predictor(paper), test);
   std::cout << fmt::format(
       "{}: observe {} frames ({:g} s), predict {} ({:g} s), over {} windows of {} consecutive frames\n", path,
-      test.observed_frames, test.observed_frames * crowds::kFramePeriodS, test.predicted_frames,
-      test.predicted_frames * crowds::kFramePeriodS, cv.windows, test.frames());
+      test.observed_frames, test.observed_frames * sim::kFramePeriodS, test.predicted_frames,
+      test.predicted_frames * sim::kFramePeriodS, cv.windows, test.frames());
   std::cout << fmt::format("{:<20} {:>8} {:>8}\n", "predictor", "ADE (m)", "FDE (m)");
   std::cout << fmt::format("{:<20} {:>8.3f} {:>8.3f}\n", "constant velocity", cv.ade_m, cv.fde_m);
   std::cout << fmt::format("{:<20} {:>8.3f} {:>8.3f}\n", "social force", sf.ade_m, sf.fde_m);

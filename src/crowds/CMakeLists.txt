@@ -1,3 +1,3 @@
 socnav_module(crowds
-  SOURCES prediction.cpp recording.cpp social_force_predictor.cpp statistics.cpp
+  SOURCES prediction.cpp social_force_predictor.cpp statistics.cpp
   DEPENDS socnav::core socnav::sim)

@@ -4,6 +4,9 @@
 
 namespace socnav::crowds {
 
+using sim::Recording;
+using sim::TrackPoint;
+
 std::vector<TrackWindow> full_windows(const Recording& r, const PredictionTest& test) {
   std::vector<TrackWindow> windows;
   const std::size_t frames = static_cast<std::size_t>(test.frames());

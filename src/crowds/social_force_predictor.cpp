@@ -8,11 +8,16 @@
 #include "socnav/sim/pedestrian_step.h"
 
 namespace socnav::crowds {
+
+using sim::Recording;
+using sim::RecordedPerson;
+using sim::TrackPoint;
+using sim::kFramePeriodS;
 namespace {
 
 /// Where a recorded person is at `t_s`, moving at the velocity of the annotated piece
 /// around it; nothing when they are not annotated then.
-std::optional<sim::Body> recorded_body(const Pedestrian& p, long frame_step, double t_s) {
+std::optional<sim::Body> recorded_body(const RecordedPerson& p, long frame_step, double t_s) {
   const std::vector<TrackPoint>& track = p.track;
   if (track.size() < 2 || t_s < p.start_s() || t_s > p.end_s()) return std::nullopt;
   // the piece [k - 1, k] holding t_s; the last piece holds the track's end
@@ -45,10 +50,10 @@ sim::AgentState observed_walker(const std::vector<TrackPoint>& track, std::size_
 }
 
 /// The others who are annotated at some time of the prediction.
-std::vector<const Pedestrian*> others_during(const Recording& r, std::size_t self, double from_s, double to_s) {
-  std::vector<const Pedestrian*> others;
+std::vector<const RecordedPerson*> others_during(const Recording& r, std::size_t self, double from_s, double to_s) {
+  std::vector<const RecordedPerson*> others;
   for (std::size_t p = 0; p < r.pedestrians.size(); ++p) {
-    const Pedestrian& other = r.pedestrians[p];
+    const RecordedPerson& other = r.pedestrians[p];
     if (p != self && other.start_s() <= to_s && other.end_s() >= from_s) others.push_back(&other);
   }
   return others;
@@ -69,7 +74,7 @@ Predictor social_force_predictor(const sim::SimConfig& sim) {
     sim::AgentState walker = observed_walker(track, window.first, last);
     Vec2 facing = unit_from_angle(walker.heading);
     const double t0_s = track[last].t_s;
-    const std::vector<const Pedestrian*> others =
+    const std::vector<const RecordedPerson*> others =
         others_during(r, window.pedestrian, t0_s, t0_s + test.predicted_frames * kFramePeriodS);
 
     std::vector<Vec2> predicted_m;
@@ -77,7 +82,7 @@ Predictor social_force_predictor(const sim::SimConfig& sim) {
     for (int step = 0; step < test.predicted_frames * steps_per_frame; ++step) {
       // the others where the recording has them at the start of the step
       neighbours.clear();
-      for (const Pedestrian* other : others) {
+      for (const RecordedPerson* other : others) {
         if (const std::optional<sim::Body> body = recorded_body(*other, r.frame_step, t0_s + step * step_s)) {
           neighbours.push_back(*body);
         }

@@ -5,12 +5,17 @@
 #include <numeric>
 
 namespace socnav::crowds {
+
+using sim::Recording;
+using sim::RecordedPerson;
+using sim::TrackPoint;
+using sim::kFramePeriodS;
 namespace {
 
 Area bounding_box(const Recording& r) {
   Area a;
   a.min_m = a.max_m = r.pedestrians.front().track.front().position_m;
-  for (const Pedestrian& p : r.pedestrians) {
+  for (const RecordedPerson& p : r.pedestrians) {
     for (const TrackPoint& q : p.track) {
       a.min_m = a.min_m.cwiseMin(q.position_m);
       a.max_m = a.max_m.cwiseMax(q.position_m);
@@ -42,7 +47,7 @@ std::vector<DensityWindow> density_windows(const Recording& r, double area_m2, d
 
 std::vector<double> walkers_speeds_mps(const Recording& r) {
   std::vector<double> speeds_mps;
-  for (const Pedestrian& p : r.pedestrians) {
+  for (const RecordedPerson& p : r.pedestrians) {
     if (p.track.size() >= 2) speeds_mps.push_back(p.preferred_speed_mps);
   }
   return speeds_mps;

@@ -10,6 +10,9 @@
 #include "socnav/sim/config.h"
 
 namespace socnav::crowds {
+
+using sim::Recording;
+using sim::parse_recording;
 namespace {
 
 /// A recording of one person (id 1) at these positions, frames 0, 10, 20, ... except `skipped`.

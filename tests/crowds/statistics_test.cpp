@@ -2,13 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include "crowds/small_recording.h"
+#include "sim/small_recording.h"
 
 namespace socnav::crowds {
 namespace {
 
 TEST(CrowdSummary, CountsPeopleAreaAndSpeedsOfTheSmallRecording) {
-  const CrowdSummary s = summarize(testing::small_recording());
+  const CrowdSummary s = summarize(sim::testing::small_recording());
   EXPECT_EQ(s.frames, 5u);
   EXPECT_EQ(s.pedestrians, 2u);
   EXPECT_DOUBLE_EQ(s.duration_s, 1.6);
@@ -27,7 +27,7 @@ TEST(CrowdSummary, CountsPeopleAreaAndSpeedsOfTheSmallRecording) {
 
 TEST(CrowdSummary, DensityIsTheMeanOverEachWindowsFrames) {
   // 0.8 s windows: frames at 0 and 0.4 s (2, 2 people), 0.8 and 1.2 s (1, 2), 1.6 s (1); 20 m^2
-  const CrowdSummary s = summarize(testing::small_recording(), 0.8);
+  const CrowdSummary s = summarize(sim::testing::small_recording(), 0.8);
   ASSERT_EQ(s.density.size(), 3u);
   EXPECT_DOUBLE_EQ(s.density[0].start_s, 0);
   EXPECT_NEAR(s.density[0].people_per_m2, 2.0 / 20, 1e-12);

@@ -8,7 +8,7 @@
 #include <functional>
 #include <vector>
 
-#include "socnav/crowds/recording.h"
+#include "socnav/sim/recording.h"
 
 namespace socnav::crowds {
 
@@ -26,16 +26,16 @@ struct TrackWindow {
 };
 
 /// Every window of every person, sliding by one frame, as the field's benchmark counts them.
-std::vector<TrackWindow> full_windows(const Recording& recording, const PredictionTest& test);
+std::vector<TrackWindow> full_windows(const sim::Recording& recording, const PredictionTest& test);
 
 /// A predictor sees the whole recording (a crowd model needs the others) but must use only
 /// the predicted person's observed frames (the social-force predictor also reads the
 /// others' recorded future, and says so); it returns `test.predicted_frames` positions,
 /// one frame apart.
-using Predictor = std::function<std::vector<Vec2>(const Recording&, const TrackWindow&, const PredictionTest&)>;
+using Predictor = std::function<std::vector<Vec2>(const sim::Recording&, const TrackWindow&, const PredictionTest&)>;
 
 /// Walks on at the last observed velocity (the last two observed positions).
-std::vector<Vec2> predict_constant_velocity(const Recording& recording, const TrackWindow& window,
+std::vector<Vec2> predict_constant_velocity(const sim::Recording& recording, const TrackWindow& window,
                                             const PredictionTest& test);
 
 struct PredictionScore {
@@ -45,7 +45,7 @@ struct PredictionScore {
 };
 
 /// `predictor` on every full window of `recording`; zero windows give zero errors.
-PredictionScore score_predictor(const Recording& recording, const Predictor& predictor,
+PredictionScore score_predictor(const sim::Recording& recording, const Predictor& predictor,
                                 const PredictionTest& test = {});
 
 }  // namespace socnav::crowds

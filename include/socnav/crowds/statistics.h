@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "socnav/crowds/recording.h"
+#include "socnav/sim/recording.h"
 
 namespace socnav::crowds {
 
@@ -46,7 +46,7 @@ struct CrowdSummary {
 /// 10 s: long enough to smooth one frame's count, short enough to show a crowd come and go.
 inline constexpr double kDensityWindowS = 10.0;
 
-CrowdSummary summarize(const Recording& recording, double window_s = kDensityWindowS);
+CrowdSummary summarize(const sim::Recording& recording, double window_s = kDensityWindowS);
 
 /// The p-th percentile (p in [0, 1]) of `values`, linear between neighbours; 0 when empty.
 double percentile(std::vector<double> values, double p);

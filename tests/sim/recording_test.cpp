@@ -1,13 +1,13 @@
-#include "socnav/crowds/recording.h"
+#include "socnav/sim/recording.h"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "crowds/small_recording.h"
+#include "sim/small_recording.h"
 #include "error_of.h"
 
-namespace socnav::crowds {
+namespace socnav::sim {
 namespace {
 
 using socnav::testing::error_of;
@@ -29,7 +29,7 @@ TEST(Recording, DerivesTheFrameStepFromThePeoplesGaps) {
 TEST(Recording, KeepsASkippedFrameOutOfTheTrackAndItsSpeedRight) {
   const Recording r = testing::small_recording();
   ASSERT_EQ(r.pedestrians.size(), 2u);
-  const Pedestrian& p = r.pedestrians[0];
+  const RecordedPerson& p = r.pedestrians[0];
   EXPECT_EQ(p.id, 1);
   ASSERT_EQ(p.track.size(), 4u);
   EXPECT_DOUBLE_EQ(p.track[2].t_s, 1.2);  // frame 30, after the missing 20
@@ -41,7 +41,7 @@ TEST(Recording, KeepsASkippedFrameOutOfTheTrackAndItsSpeedRight) {
 }
 
 TEST(Recording, PreferredSpeedIsTheMedianOverTheTrack) {
-  const Pedestrian& p = testing::small_recording().pedestrians[1];
+  const RecordedPerson& p = testing::small_recording().pedestrians[1];
   // 1 m/s, 1 m/s, 2 m/s: the median is 1 m/s, the mean would be 1.33
   EXPECT_NEAR(p.preferred_speed_mps, 1.0, 1e-12);
   EXPECT_NEAR(p.path_m, 1.6, 1e-12);
@@ -94,4 +94,4 @@ TEST(Recording, RealScenesHaveTheReadmesCounts) {
 }
 
 }  // namespace
-}  // namespace socnav::crowds
+}  // namespace socnav::sim

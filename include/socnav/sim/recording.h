@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// A recording of real pedestrians (ETH/UCY text form): each person's track in time and
-/// space, as `socnav crowds` and the prediction test read it.
+/// space, as `socnav crowds`, the prediction test and the real-crowd scenarios read it.
 
 #include <istream>
 #include <string>
@@ -9,7 +9,7 @@
 
 #include "socnav/core/geometry.h"
 
-namespace socnav::crowds {
+namespace socnav::sim {
 
 /// ETH and UCY annotate every 0.4 s (2.5 Hz), whatever the video's frame rate.
 inline constexpr double kFramePeriodS = 0.4;
@@ -22,7 +22,7 @@ struct TrackPoint {
 };
 
 /// One person's rows, in frame order; frames where they were not annotated are missing.
-struct Pedestrian {
+struct RecordedPerson {
   long id = 0;
   std::vector<TrackPoint> track;  ///< at least one point
   double path_m = 0;              ///< summed straight pieces between consecutive points
@@ -39,7 +39,7 @@ struct Recording {
   /// consecutive frames (6 in biwi_eth, 10 in the others), since the files do not say.
   long frame_step = 1;
   std::vector<long> frames;             ///< the distinct frame numbers, ascending
-  std::vector<Pedestrian> pedestrians;  ///< by id, ascending
+  std::vector<RecordedPerson> pedestrians;  ///< by id, ascending
   /// People annotated in each of `frames`, same order.
   std::vector<int> people_per_frame;
 
@@ -56,4 +56,4 @@ Recording parse_recording(std::istream& in, const std::string& source);
 /// parse_recording of the file at `path`; a missing or unreadable file is a socnav::Error.
 Recording load_recording(const std::string& path);
 
-}  // namespace socnav::crowds
+}  // namespace socnav::sim

@@ -1,4 +1,4 @@
-#include "socnav/crowds/recording.h"
+#include "socnav/sim/recording.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -13,7 +13,7 @@
 
 #include "socnav/core/error.h"
 
-namespace socnav::crowds {
+namespace socnav::sim {
 namespace {
 
 struct Row {
@@ -97,8 +97,8 @@ double median(std::vector<double> v) {
   return 0.5 * (v[half] + *std::max_element(v.begin(), v.begin() + half));
 }
 
-Pedestrian make_pedestrian(long id, const std::map<long, Vec2>& frames, long first_frame, long frame_step) {
-  Pedestrian p;
+RecordedPerson make_pedestrian(long id, const std::map<long, Vec2>& frames, long first_frame, long frame_step) {
+  RecordedPerson p;
   p.id = id;
   for (const auto& [frame, position_m] : frames) {
     p.track.push_back({frame, static_cast<double>(frame - first_frame) / frame_step * kFramePeriodS, position_m});
@@ -145,4 +145,4 @@ Recording load_recording(const std::string& path) {
   return parse_recording(in, path);
 }
 
-}  // namespace socnav::crowds
+}  // namespace socnav::sim

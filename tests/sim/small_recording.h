@@ -3,9 +3,9 @@
 
 #include <sstream>
 
-#include "socnav/crowds/recording.h"
+#include "socnav/sim/recording.h"
 
-namespace socnav::crowds::testing {
+namespace socnav::sim::testing {
 
 // Two people, frames stepping by 10: person 1 walks +x at 0.5 m per frame (1.25 m/s) and is
 // not annotated in frame 20; person 2 walks -y at 0.4 m, 0.4 m, then 0.8 m per frame.
@@ -25,4 +25,4 @@ inline Recording small_recording() {
   return parse_recording(in, "small.txt");
 }
 
-}  // namespace socnav::crowds::testing
+}  // namespace socnav::sim::testing
