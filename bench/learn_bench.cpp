@@ -60,8 +60,8 @@ void BM_Decision(benchmark::State& state) {
   const torch::Tensor depth = torch::rand({batch, 1, 50, 80}) * 3.5, desired = torch::rand({batch, 2});
   for (auto _ : state) benchmark::DoNotOptimize(g->forward(depth, desired).action_mean.data_ptr<float>());
   state.SetItemsProcessed(state.iterations() * batch);
-  state.counters["us_per_decision"] =
-      benchmark::Counter(double(state.iterations() * batch) / 1e6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_decision"] = benchmark::Counter(double(state.iterations() * batch) / 1e6,
+                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 namespace fs = std::filesystem;

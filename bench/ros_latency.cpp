@@ -17,8 +17,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <string>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
     odom.header.stamp = ros::Time::now();
     odom.header.frame_id = "odom";
     odom.pose.pose.position.x = robot.position.x(), odom.pose.pose.position.y = robot.position.y();
-    odom.pose.pose.orientation.z = std::sin(robot.heading / 2), odom.pose.pose.orientation.w = std::cos(robot.heading / 2);
+    odom.pose.pose.orientation.z = std::sin(robot.heading / 2),
+    odom.pose.pose.orientation.w = std::cos(robot.heading / 2);
     odom_pub.publish(odom);
     std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the pose first, as a robot's odometry runs ahead
     std::unique_lock<std::mutex> lock(mutex);
@@ -100,8 +101,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no /cmd_vel came back\n");
     return 1;
   }
-  std::printf("depth message -> /cmd_vel over ROS: %zu of %d frames answered, median %.2f ms, p99 %.2f ms, max %.2f ms\n",
-              ms.size(), frames, ms[ms.size() / 2], ms[std::min(ms.size() - 1, std::size_t(0.99 * double(ms.size())))],
-              ms.back());
+  std::printf(
+      "depth message -> /cmd_vel over ROS: %zu of %d frames answered, median %.2f ms, p99 %.2f ms, max %.2f ms\n",
+      ms.size(), frames, ms[ms.size() / 2], ms[std::min(ms.size() - 1, std::size_t(0.99 * double(ms.size())))],
+      ms.back());
   return 0;
 }

@@ -1,8 +1,9 @@
 // World step cost: the nine scenarios, corridor crowds of scenario size (2-6 walkers), the
-// same corridor with 10 static obstacles, and large crowds (100, 1,000) at a fixed density,
-// one thread. Targets (issue 2): at least 200,000 steps/s for six pedestrians, 2,000
+// same corridor with 10 static obstacles, and crowds of 1 to 1,000 at a fixed density, one
+// thread. Targets (issue 2): at least 200,000 steps/s for six pedestrians, 2,000
 // steps/s for 1,000, cost linear in crowd size; (issue 21) a step with 10 obstacles and 6
-// pedestrians at most 1.5 times one without.
+// pedestrians at most 1.5 times one without; (issue 39) the cost per pedestrian-step from 10
+// to 1,000 pedestrians grows at most 2x.
 
 #include <benchmark/benchmark.h>
 
@@ -131,9 +132,8 @@ void BM_ExpertCommand(benchmark::State& state) {
 }
 
 const int kRegistered = [] {
-  for (const char* name :
-       {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing",
-        "pillar_corridor", "doorway", "hall_boxes"}) {
+  for (const char* name : {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between",
+                           "group_crossing", "pillar_corridor", "doorway", "hall_boxes"}) {
     benchmark::RegisterBenchmark((std::string("BM_ScenarioStep/") + name).c_str(), BM_ScenarioStep, std::string(name));
   }
   return 0;
@@ -143,6 +143,6 @@ const int kRegistered = [] {
 
 BENCHMARK(BM_CorridorStep)->Arg(2)->Arg(4)->Arg(6);
 BENCHMARK(BM_CorridorStepWithObstacles)->Arg(6);
-BENCHMARK(BM_CrowdStep)->Arg(100)->Arg(1000);
+BENCHMARK(BM_CrowdStep)->Arg(1)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Arg(1000);
 BENCHMARK(BM_ExpertCommand);
 BENCHMARK_MAIN();

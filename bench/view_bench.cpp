@@ -51,7 +51,10 @@ void FrameRequestedOverLoopback(benchmark::State& state) {
   const int steps = run.episode(kEpisode).steps;
   std::atomic<int> port{0};
   std::atomic<bool> stop{false};
-  std::thread server([&] { view::serve(run, {"127.0.0.1", 0}, [&](int p) { port = p; }, [&] { return stop.load(); }); });
+  std::thread server([&] {
+    view::serve(
+        run, {"127.0.0.1", 0}, [&](int p) { port = p; }, [&] { return stop.load(); });
+  });
   while (port == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   httplib::Client client("127.0.0.1", port);
   client.set_keep_alive(true);

@@ -21,7 +21,7 @@ endfunction()
 socnav_test(core_test SOURCES core/config_test.cpp core/geometry_test.cpp core/io_test.cpp core/rng_test.cpp
             LIBS socnav::core)
 socnav_test(sim_test SOURCES sim/social_force_test.cpp sim/world_test.cpp sim/pedestrian_test.cpp sim/obstacle_test.cpp
-                             sim/scenario_test.cpp sim/recording_test.cpp
+                             sim/scenario_test.cpp sim/recording_test.cpp sim/recorded_crowd_test.cpp
             LIBS socnav::sim socnav::expert nlohmann_json::nlohmann_json Threads::Threads)
 # the recordings of data/eth_ucy, which the recording test reads
 target_compile_definitions(sim_test PRIVATE SOCNAV_ETH_UCY_DIR="${PROJECT_SOURCE_DIR}/data/eth_ucy")
@@ -29,7 +29,8 @@ socnav_test(sensors_test SOURCES sensors/camera_test.cpp sensors/scene_test.cpp
             LIBS socnav::sensors opencv_imgcodecs opencv_core)
 target_include_directories(sensors_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 socnav_test(expert_test SOURCES expert/labels_test.cpp LIBS socnav::expert)
-socnav_test(crowds_test SOURCES crowds/prediction_test.cpp crowds/statistics_test.cpp LIBS socnav::crowds)
+socnav_test(crowds_test SOURCES crowds/free_run_test.cpp crowds/prediction_test.cpp crowds/statistics_test.cpp
+            LIBS socnav::crowds)
 socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect socnav::data)
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp
                              learn/chunked_gradient_test.cpp learn/critic_test.cpp learn/trpo_test.cpp

@@ -7,11 +7,12 @@
 #include <memory>
 
 #include "commands.h"
+#include "socnav/crowds/free_run.h"
 #include "socnav/crowds/prediction.h"
-#include "socnav/sim/recording.h"
 #include "socnav/crowds/social_force_predictor.h"
 #include "socnav/crowds/statistics.h"
 #include "socnav/sim/config.h"
+#include "socnav/sim/recording.h"
 
 namespace socnav::app {
 namespace {
@@ -68,6 +69,33 @@ void print_prediction(const std::string& path, const std::string& configs_dir) {
   std::cout << fmt::format("{:<20} {:>8.3f} {:>8.3f}\n", "social force", sf.ade_m, sf.fde_m);
 }
 
+std::string shape_row(const std::string& name, const crowds::CrowdShape& c) {
+  return fmt::format("{:<24} {:>9} {:>5.2f} {:>5.2f} {:>5.2f} {:>6.2f} {:>5.2f} {:>5.2f} {:>8.3f}\n", name,
+                     c.person_frames, c.speed_mps.p10, c.speed_mps.median, c.speed_mps.p90, c.nearest_m.p10,
+                     c.nearest_m.median, c.nearest_m.p90, c.near_contact_rate);
+}
+
+void print_comparison(const std::string& path, const std::vector<std::string>& sim_configs, double radius_m,
+                      const std::string& configs_dir) {
+  const sim::Recording r = sim::load_recording(path);
+  const sim::ConfigPaths paths{configs_dir};
+  std::cout << fmt::format(
+      "{}: every {:g} s of {:.0f} s, the recorded people replayed and the same people as socnav's pedestrians\n"
+      "(from their recorded start toward their path's waypoints, no robot); bodies of {:g} m, near contact: a gap "
+      "under {:g} m\n",
+      path, sim::kFramePeriodS, r.duration_s(), radius_m, crowds::kNearContactM);
+  std::cout << fmt::format("{:<24} {:>9} {:>17} {:>18} {:>8}\n", "", "person-", "speed (m/s)", "nearest (m)", "near");
+  std::cout << fmt::format("{:<24} {:>9} {:>5} {:>5} {:>5} {:>6} {:>5} {:>5} {:>8}\n", "crowd", "frames", "p10", "p50",
+                           "p90", "p10", "p50", "p90", "contact");
+  bool recorded_shown = false;
+  for (const std::string& name : sim_configs) {
+    const crowds::FreeRun run = crowds::free_run(r, sim::load_sim_config(paths.sim(name)), radius_m);
+    if (!recorded_shown) std::cout << shape_row("recorded", run.recorded);
+    recorded_shown = true;
+    std::cout << shape_row("socnav (" + name + ")", run.simulated);
+  }
+}
+
 }  // namespace
 
 void add_crowds_command(CLI::App& app, const GlobalOptions& global) {
@@ -77,9 +105,22 @@ void add_crowds_command(CLI::App& app, const GlobalOptions& global) {
   auto* info = cmd->add_subcommand("info", "frames, people, area, density over time and walking speeds");
   info->add_option("file", *file, "recording: rows 'frame id x y', e.g. data/eth_ucy/biwi_eth.txt")->required();
   info->callback([file] { print_info(*file); });
-  auto* predict = cmd->add_subcommand("predict", "ADE and FDE of constant velocity and social force, 12 frames (4.8 s) from 8 (3.2 s)");
+  auto* predict = cmd->add_subcommand(
+      "predict", "ADE and FDE of constant velocity and social force, 12 frames (4.8 s) from 8 (3.2 s)");
   predict->add_option("file", *file, "recording: rows 'frame id x y'")->required();
   predict->callback([file, &global] { print_prediction(*file, global.configs_dir); });
+  auto sim_configs = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"paper"});
+  auto radius_m = std::make_shared<double>(0.25);
+  auto* compare = cmd->add_subcommand(
+      "compare", "speeds, distance to the nearest neighbour and near contacts, recorded and as socnav's pedestrians");
+  compare->add_option("file", *file, "recording: rows 'frame id x y'")->required();
+  compare->add_option("--sim-config", *sim_configs, "pedestrian model preset or YAML file; repeat for more")
+      ->capture_default_str();
+  compare->add_option("--radius-m", *radius_m, "body radius of everyone, metres, 0.05 to 2")
+      ->check(CLI::Range(0.05, 2.0))
+      ->capture_default_str();
+  compare->callback(
+      [file, sim_configs, radius_m, &global] { print_comparison(*file, *sim_configs, *radius_m, global.configs_dir); });
 }
 
 }  // namespace socnav::app

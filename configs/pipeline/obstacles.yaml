@@ -9,6 +9,6 @@ gail: gail_socnav_obstacles
 gail_collect: gail_demos_obstacles
 evaluate:
   seeds: 50
-  scenarios: []      # every scenario in configs/scenarios/
+  scenarios: [passing, overtaking, crossing, group_passing_out, group_passing_between, group_crossing, pillar_corridor, doorway, hall_boxes]
   baselines: [expert, straight]
   threads: 2

@@ -1,3 +1,3 @@
 socnav_module(crowds
-  SOURCES prediction.cpp social_force_predictor.cpp statistics.cpp
+  SOURCES free_run.cpp prediction.cpp social_force_predictor.cpp statistics.cpp
   DEPENDS socnav::core socnav::sim)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "socnav/core/error.h"
 
@@ -33,24 +34,36 @@ struct Deviation {
   double mean_m = 0.0, max_m = 0.0;
 };
 
-// pedestrian i's distance from itself in the other run, at the same frames
-Deviation deviation(const sim::Trajectory& a, const sim::Trajectory& b, std::size_t frames, std::size_t i) {
+bool on_stage(const sim::Trajectory& t, std::size_t k, std::size_t i) { return !sim::offstage(t.frames[k][i]); }
+
+// pedestrian i's distance from itself in the other run, at the frames where it is in the
+// scene in both (a recorded person enters and may leave); nothing when there are none
+std::optional<Deviation> deviation(const sim::Trajectory& a, const sim::Trajectory& b, std::size_t frames,
+                                   std::size_t i) {
   Deviation d;
+  int shared = 0;
   for (std::size_t k = 0; k < frames; ++k) {
+    if (!on_stage(a, k, i) || !on_stage(b, k, i)) continue;
     const double gap = (a.frames[k][i].position - b.frames[k][i].position).norm();
     d.mean_m += gap;
     d.max_m = std::max(d.max_m, gap);
+    ++shared;
   }
-  d.mean_m /= double(frames);
+  if (shared == 0) return std::nullopt;
+  d.mean_m /= double(shared);
   return d;
 }
 
 // when pedestrian i reached its goal: the first frame where the simulator turned it back
-// (its goal became its start); else the end plus the rest of the way at its preferred speed
+// (its goal became its start) or, for a recorded person, moved it on to another waypoint
+// or took it off the stage; else the end plus the rest of the way at its preferred speed.
+// The goal counts from the frame where it came on stage.
 double arrival_s(const sim::Trajectory& t, std::size_t frames, std::size_t i, double switch_radius_m) {
-  const Vec2 goal = t.frames.front()[i].goal;
-  for (std::size_t k = 1; k < frames; ++k) {
-    if (t.frames[k][i].goal != goal) return t.t_s[k];
+  std::size_t first = 0;
+  while (first < frames && !on_stage(t, first, i)) ++first;
+  const Vec2 goal = t.frames[first][i].goal;
+  for (std::size_t k = first + 1; k < frames; ++k) {
+    if (!on_stage(t, k, i) || t.frames[k][i].goal != goal) return t.t_s[k];
   }
   const sim::AgentState& last = t.frames[frames - 1][i];
   const double rest_m = std::max(0.0, (goal - last.position).norm() - switch_radius_m);
@@ -63,6 +76,7 @@ double social_work(const sim::Trajectory& t, std::size_t frames, std::size_t i, 
                    double k_soc) {
   double work = 0.0;
   for (std::size_t k = 0; k + 1 < frames; ++k) {
+    if (!on_stage(t, k, i) || !on_stage(t, k + 1, i)) continue;
     const std::vector<sim::AgentState>& f = t.frames[k];
     const sim::Body self(f[i].position, f[i].velocity, f[i].heading);
     Vec2 force = Vec2::Zero();
@@ -83,11 +97,14 @@ void add_crowd_effect(const sim::Trajectory& episode, const sim::Trajectory& wit
   if (agents < 2 || frames == 0) return;
   const sim::SocialForceModel model(config.social_force);
   double mean_sum = 0.0, max = 0.0, delay_sum = 0.0, work_sum = 0.0;
-  int walkers = 0;
+  int walkers = 0, present = 0;
   for (std::size_t i = 1; i < agents; ++i) {
-    const Deviation d = deviation(episode, without, frames, i);
-    mean_sum += d.mean_m;
-    max = std::max(max, d.max_m);
+    // a recorded person who never came on stage in both runs was not there to disturb
+    const std::optional<Deviation> d = deviation(episode, without, frames, i);
+    if (!d) continue;
+    ++present;
+    mean_sum += d->mean_m;
+    max = std::max(max, d->max_m);
     work_sum +=
         social_work(episode, frames, i, model, config.k_soc) - social_work(without, frames, i, model, config.k_soc);
     // someone standing still has no way to go
@@ -97,8 +114,8 @@ void add_crowd_effect(const sim::Trajectory& episode, const sim::Trajectory& wit
     ++walkers;
   }
   // a run without the robot that ended in a numerical error has nothing to compare
-  if (!std::isfinite(mean_sum + max + work_sum + delay_sum)) return;
-  const double pedestrians = double(agents - 1);
+  if (!std::isfinite(mean_sum + max + work_sum + delay_sum) || present == 0) return;
+  const double pedestrians = double(present);
   m.ped_deviation_mean_m = mean_sum / pedestrians;
   m.ped_deviation_max_m = max;
   m.ped_extra_work_jpkg = work_sum / pedestrians;

@@ -56,12 +56,19 @@ std::size_t finite_prefix(const sim::Trajectory& t) {
 // robot-to-pedestrian vector of pedestrian i in frame k
 Vec2 relative(const Frame& frame, std::size_t i) { return frame[i].position - frame[0].position; }
 
+// whether pedestrian i is in the scene at both ends of the step from frame k - 1 to k: a
+// recorded person's step onto or off the stage is no motion through the scene
+bool on_stage(const sim::Trajectory& t, std::size_t k, std::size_t i) {
+  return !sim::offstage(t.frames[k - 1][i]) && !sim::offstage(t.frames[k][i]);
+}
+
 double min_centre_distance(const sim::Trajectory& t, std::size_t usable) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 1; i < t.frames.front().size(); ++i) {
-    if (usable == 1) best = std::min(best, relative(t.frames[0], i).norm());
+    if (usable == 1 && !sim::offstage(t.frames[0][i])) best = std::min(best, relative(t.frames[0], i).norm());
     // closest approach along the straight relative motion of each step
     for (std::size_t k = 1; k < usable; ++k) {
+      if (!on_stage(t, k, i)) continue;
       const Segment motion{relative(t.frames[k - 1], i), relative(t.frames[k], i)};
       best = std::min(best, distance_to(motion, Vec2::Zero()));
     }
@@ -89,6 +96,7 @@ double time_within(const sim::Trajectory& t, std::size_t usable, double gap_m) {
     const Frame &f0 = t.frames[k - 1], &f1 = t.frames[k];
     parts.clear();
     for (std::size_t i = 1; i < f0.size(); ++i) {
+      if (!on_stage(t, k, i)) continue;
       const Vec2 a = relative(f0, i);
       const auto part = inside_part(a, relative(f1, i) - a, gap_m + f0[0].radius_m + f0[i].radius_m);
       if (part) parts.push_back(*part);
@@ -293,6 +301,38 @@ double social_impulse(const sim::Trajectory& t, std::size_t usable, const Metric
   return impulse;
 }
 
+// the robot's mean speed toward `toward` over the `window_s` before frame k
+double approach_speed_mps(const sim::Trajectory& t, std::size_t k, const Vec2& toward, double window_s) {
+  std::size_t from = k;
+  while (from > 0 && t.t_s[k] - t.t_s[from - 1] <= window_s + 1e-9) --from;
+  const double elapsed_s = t.t_s[k] - t.t_s[from];
+  if (elapsed_s <= 0.0) return 0.0;
+  const Vec2 moved = t.frames[k][0].position - t.frames[from][0].position;
+  return moved.dot(unit_or_zero(toward)) / elapsed_s;
+}
+
+// contacts with pedestrians that began while the robot was not moving toward them: each step
+// where some pedestrian's body comes to touch the robot's along the step's relative motion,
+// as the simulator tests it, after a step where it did not
+int pedestrian_caused_contacts(const sim::Trajectory& t, std::size_t usable, const MetricsConfig& config) {
+  int caused = 0;
+  for (std::size_t i = 1; i < t.frames.front().size(); ++i) {
+    bool touching = false;
+    for (std::size_t k = 1; k < usable; ++k) {
+      const double contact_m = t.frames[k][0].radius_m + t.frames[k][i].radius_m;
+      const bool now = on_stage(t, k, i) && distance_to(Segment{relative(t.frames[k - 1], i), relative(t.frames[k], i)},
+                                                        Vec2::Zero()) < contact_m;
+      if (now && !touching &&
+          approach_speed_mps(t, k, relative(t.frames[k], i), config.robot_caused_window_s) <=
+              config.robot_caused_speed_mps) {
+        ++caused;
+      }
+      touching = now;
+    }
+  }
+  return caused;
+}
+
 std::optional<double> mean_expert_gap(const sim::Trajectory& t) {
   double sum = 0.0;
   int n = 0;
@@ -347,6 +387,8 @@ void MetricsConfig::validate() const {
   positive("near_miss_m", near_miss_m);
   positive("close_pass_m", close_pass_m);
   positive("still_speed_mps", still_speed_mps);
+  positive("robot_caused_speed_mps", robot_caused_speed_mps);
+  positive("robot_caused_window_s", robot_caused_window_s);
   const auto ordered = [](const char* inner, double a, const char* outer, double b, const char* why) {
     if (a > b) {
       throw Error(std::string("metrics: ") + inner + " = " + std::to_string(a) + " exceeds " + outer + " = " +
@@ -406,7 +448,8 @@ EpisodeMetrics compute_metrics(const sim::Trajectory& t, const MetricsConfig& co
   if (m.outcome == Outcome::ReachedGoal) m.travel_time_s = m.duration_s;
   const std::size_t usable = finite_prefix(t);
   if (usable == 0) return m;
-  if (t.frames.front().size() > 1) m.min_dist_m = min_centre_distance(t, usable);
+  // absent too where nobody came on stage (a recorded crowd's empty window)
+  if (const double d = min_centre_distance(t, usable); std::isfinite(d)) m.min_dist_m = d;
   m.path_length_m = path_length(t, usable);
   m.intimate_time_s = time_within(t, usable, config.intimate_m);
   m.personal_time_s = time_within(t, usable, config.personal_m);
@@ -417,6 +460,8 @@ EpisodeMetrics compute_metrics(const sim::Trajectory& t, const MetricsConfig& co
   // the union of each pedestrian's zone grows with the gap, so the band is a difference
   m.social_zone_time_s = std::max(0.0, time_within(t, usable, config.social_m) - m.personal_time_s);
   m.min_ttc_s = min_time_to_collision(t, usable);
+  m.pedestrian_caused_collisions = std::min(m.collisions, pedestrian_caused_contacts(t, usable, config));
+  m.robot_caused_collisions = m.collisions - m.pedestrian_caused_collisions;
   add_path_efficiency(t, usable, m);
   m.path_irregularity_rad = path_irregularity(t, usable);
   m.time_not_moving_s = time_not_moving(t, usable, config.still_speed_mps);

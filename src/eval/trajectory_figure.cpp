@@ -21,7 +21,7 @@ struct Bounds {
   double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
   double max_x = -std::numeric_limits<double>::infinity(), max_y = max_x;
   void add(const Vec2& p) {
-    if (!p.allFinite()) return;
+    if (!p.allFinite() || sim::offstage(p)) return;
     min_x = std::min(min_x, p.x());
     max_x = std::max(max_x, p.x());
     min_y = std::min(min_y, p.y());
@@ -91,24 +91,30 @@ void draw_path(cairo_t* cr, const View& v, const sim::Trajectory& t, std::size_t
   // polyline per band keeps SVGs small and translucent joints free of darker dots
   constexpr double kBandPx = 0.25;
   double band_width = -1.0;
+  bool pen_down = false;
   for (std::size_t k = 1; k < n; ++k) {
     const double width = 1.0 + kBandPx * std::round(5.0 / kBandPx * double(k) / double(n - 1));
     const Vec2& p0 = t.frames[k - 1][agent].position;
     const Vec2& p1 = t.frames[k][agent].position;
-    // a numerical error's last frame would put the whole drawing in cairo's error state
-    if (!p0.allFinite() || !p1.allFinite()) continue;
-    if (width != band_width) {
+    // a numerical error's last frame would put the whole drawing in cairo's error state; a
+    // recorded person's way onto or off the stage is no path
+    if (!p0.allFinite() || !p1.allFinite() || sim::offstage(p0) || sim::offstage(p1)) {
+      pen_down = false;
+      continue;
+    }
+    if (width != band_width || !pen_down) {
       cairo_stroke(cr);
       cairo_set_line_width(cr, width);
       cairo_move_to(cr, v.px(p0), v.py(p0));
       band_width = width;
+      pen_down = true;
     }
     cairo_line_to(cr, v.px(p1), v.py(p1));
   }
   cairo_stroke(cr);
   // the final footprint, to scale
   const auto& last = t.frames.back()[agent];
-  if (!last.position.allFinite()) return;
+  if (!last.position.allFinite() || sim::offstage(last)) return;
   cairo_set_line_width(cr, 1.5);
   cairo_arc(cr, v.px(last.position), v.py(last.position), v.scale * last.radius_m, 0, 2 * kPi);
   cairo_stroke(cr);

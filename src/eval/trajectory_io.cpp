@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "socnav/core/error.h"
@@ -253,7 +254,9 @@ void read_states(const TrajectoryParser& p, const nlohmann::json& step, const st
       return p.within(states[i], key, at, -kMaxCoordinate_m, kMaxCoordinate_m);
     };
     const auto speed = [&](const char* key) { return p.within(states[i], key, at, -kMaxSpeed_mps, kMaxSpeed_mps); };
-    a.position = {place("x"), place("y")};
+    // a recorded person waiting outside the scene stands at their offstage position
+    const Vec2 written(p.number(states[i], "x", at), p.number(states[i], "y", at));
+    a.position = written == sim::offstage_position(i) ? written : Vec2(place("x"), place("y"));
     a.velocity = {speed("vx"), speed("vy")};
     a.heading = p.number(states[i], "heading", at);
     a.goal = {place("goal_x"), place("goal_y")};
@@ -313,7 +316,10 @@ sim::Trajectory trajectory_from_json(const std::string& text, const std::string&
   t.summary.outcome = episode_outcome(p, p.text(outcome, "result", "outcome"));
   t.summary.collisions = p.whole(outcome, "collisions", "outcome", 0, int(kMaxSteps));
   t.summary.travel_time_s = p.number(outcome, "travel_time_s", "outcome");
-  t.summary.min_dist_m = p.number(outcome, "min_dist_m", "outcome");
+  // null where nobody came near (JSON has no infinity)
+  const auto min_dist = outcome.find("min_dist_m");
+  t.summary.min_dist_m = min_dist != outcome.end() && min_dist->is_null() ? std::numeric_limits<double>::infinity()
+                                                                          : p.number(outcome, "min_dist_m", "outcome");
   t.summary.steps = int(t.frames.size()) - 1;
   return t;
 }

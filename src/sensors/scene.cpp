@@ -128,6 +128,8 @@ void build_scene(const sim::WorldSpec& spec, const sim::WorldState& state, const
   add_walls(spec, style, scene);
   add_obstacles(state.obstacles, style, scene);
   for (const sim::AgentState& a : state.agents) {
+    // someone not in the scene (yet, or any more) is nothing to see
+    if (sim::offstage(a)) continue;
     if (a.kind == sim::AgentKind::Robot) {
       add_robot(a, spec.platform, style, scene);
     } else {

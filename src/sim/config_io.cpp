@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "socnav/core/error.h"
+#include "socnav/core/io.h"
 #include "socnav/core/names.h"
 #include "socnav/core/text.h"
 #include "socnav/sim/config.h"
@@ -11,6 +12,8 @@ namespace socnav::sim {
 namespace {
 
 constexpr double kBig = 1e6;
+// a scenario is a page of YAML; the recording it names is read apart
+constexpr std::uint64_t kMaxScenarioBytes = std::uint64_t(1) << 20;
 
 SocialForceParams parse_social_force(const ConfigNode& n) {
   SocialForceParams p;
@@ -67,8 +70,7 @@ EpisodeRules parse_episode(const ConfigNode& n) {
   e.goal_radius_m = n.number("goal_radius_m", 0.01, 10.0);
   e.on_collision =
       n.choice("on_collision", {"end", "count"}) == "end" ? CollisionPolicy::EndEpisode : CollisionPolicy::Count;
-  e.max_recorded_agent_steps =
-      n.integer("max_recorded_agent_steps", 1, 1000000000, e.max_recorded_agent_steps);
+  e.max_recorded_agent_steps = n.integer("max_recorded_agent_steps", 1, 1000000000, e.max_recorded_agent_steps);
   n.reject_unknown_keys();
   return e;
 }
@@ -110,6 +112,34 @@ ObstacleSpawn parse_obstacle(const ConfigNode& n) {
   o.height_m = n.number("height_m", 0.01, 100.0, o.height_m);
   n.reject_unknown_keys();
   return o;
+}
+
+RecordedCrowdSpec parse_crowd(const ConfigNode& n) {
+  RecordedCrowdSpec c;
+  c.recording_path = n.reference("recording");
+  c.mode = n.choice("mode", {"replay", "reactive"}) == "replay" ? CrowdMode::Replay : CrowdMode::Reactive;
+  c.window_start_s = n.interval("window_start_s", 0.0, kBig);
+  c.rotate_deg = n.number("rotate_deg", -360.0, 360.0, c.rotate_deg);
+  if (n.has("translate_m")) {
+    const std::vector<double> xy = n.numbers("translate_m", 2, -kBig, kBig);
+    c.translate_m = Vec2(xy[0], xy[1]);
+  }
+  c.radius_m = n.number("radius_m", 0.05, 2.0, c.radius_m);
+  c.waypoint_spacing_m = n.number("waypoint_spacing_m", 0.1, 100.0, c.waypoint_spacing_m);
+  n.reject_unknown_keys();
+  Recording people;
+  try {
+    people = load_recording(c.recording_path);
+  } catch (const Error& e) {
+    n.fail("recording", std::string("does not load: ") + e.what());
+  }
+  if (c.window_start_s.hi > people.duration_s()) {
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%.1f", people.duration_s());
+    n.fail("window_start_s", std::string("must end within the recording's ") + seconds + " s");
+  }
+  c.people = std::make_shared<const Recording>(transformed(std::move(people), deg_to_rad(c.rotate_deg), c.translate_m));
+  return c;
 }
 
 Segment parse_wall(const ConfigNode& layout, std::size_t i, const std::vector<double>& xy) {
@@ -229,6 +259,7 @@ ScenarioSpec parse_scenario(const ConfigNode& root) {
     s.groups.push_back(spawn);
   }
   for (const ConfigNode& o : root.children("obstacles")) s.obstacles.push_back(parse_obstacle(o));
+  if (root.has("crowd")) s.crowd = parse_crowd(root.child("crowd"));
   for (const auto seed : root.integers("test_seeds", 0, std::int64_t(1) << 62)) {
     s.test_seeds.push_back(static_cast<std::uint64_t>(seed));
   }
@@ -237,7 +268,10 @@ ScenarioSpec parse_scenario(const ConfigNode& root) {
   return s;
 }
 
-ScenarioSpec load_scenario(const std::string& path) { return parse_scenario(ConfigNode::load_file(path)); }
+ScenarioSpec load_scenario(const std::string& path) {
+  // a variant (a recorded crowd in another mode) may name its scenario as `base`
+  return parse_scenario(ConfigNode::parse(resolve_base(read_file(path, kMaxScenarioBytes), path), path));
+}
 
 namespace {
 
@@ -294,6 +328,8 @@ std::vector<std::string> ConfigPaths::scenario_names() const {
   for (const auto& [label, name] : labelled) names.push_back(name);
   return names;
 }
+
+const char* to_string(CrowdMode mode) { return mode == CrowdMode::Replay ? "replay" : "reactive"; }
 
 double episode_timeout_s(const WorldSpec& spec) {
   const double stretch = spec.scenario.timeout_reference_speed_mps / spec.platform.max_speed_mps;

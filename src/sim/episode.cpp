@@ -46,8 +46,8 @@ std::string obstacle_problem(const WorldState& s, const ScenarioSpec& sc) {
       for (const auto& [point, what] : places) {
         const double d = nearest_surface(o, point).distance_m;
         if (d >= a.radius_m) continue;
-        return "obstacles[" + std::to_string(k) + "] (a " + to_string(o.shape) + ") covers " + who + " " + what +
-               " (" + metres(d) + " m from its outline, radius " + metres(a.radius_m) + " m); check obstacles[" +
+        return "obstacles[" + std::to_string(k) + "] (a " + to_string(o.shape) + ") covers " + who + " " + what + " (" +
+               metres(d) + " m from its outline, radius " + metres(a.radius_m) + " m); check obstacles[" +
                std::to_string(k) + "] and " + key + "." + what + " in the scenario";
       }
     }
@@ -169,8 +169,7 @@ EpisodeSummary run_episode(World& world, std::uint64_t seed, const Controller& c
 
 Trajectory run_without_robot(World& world, std::uint64_t seed) {
   std::vector<AgentState> agents = world.reset(seed).agents;
-  // farther than scenario coordinates go (1e6 m) plus any neighbour range (100 m at most)
-  agents[0].position += Vec2(1e7, 1e7);
+  agents[0].position = offstage_position(0);
   agents[0].velocity = Vec2::Zero();
   world.set_agents(agents);
   Trajectory trajectory;

@@ -13,12 +13,17 @@ namespace socnav::sim {
 
 class NeighbourGrid {
  public:
-  /// Sorts `bodies` into cells at least `cell_m` wide; allocates only when the crowd grows.
-  void build(const std::vector<Body>& bodies, double cell_m) {
+  /// Sorts the `bodies` that `keep` accepts into cells at least `cell_m` wide; allocates
+  /// only when the crowd grows.
+  template <typename Keep>
+  void build(const std::vector<Body>& bodies, double cell_m, Keep&& keep) {
     const std::size_t n = bodies.size();
     double min_x = 0.0, max_x = 0.0, min_y = 0.0, max_y = 0.0;
     bool first = true;
+    std::size_t kept = 0;
     for (const Body& b : bodies) {
+      if (!keep(b)) continue;
+      ++kept;
       // a non-finite position (the world ends that episode) must not break the grid
       if (!std::isfinite(b.position.x()) || !std::isfinite(b.position.y())) continue;
       if (first) {
@@ -42,16 +47,17 @@ class NeighbourGrid {
 
     cell_start_.assign(std::size_t(nx_) * ny_ + 1, 0);
     cell_of_.resize(n);
-    items_.resize(n);
+    items_.resize(kept);
     for (std::size_t i = 0; i < n; ++i) {
-      cell_of_[i] = cell_index(cell_x(bodies[i].position.x()), cell_y(bodies[i].position.y()));
-      ++cell_start_[cell_of_[i] + 1];
+      cell_of_[i] = keep(bodies[i]) ? cell_index(cell_x(bodies[i].position.x()), cell_y(bodies[i].position.y())) : -1;
+      if (cell_of_[i] >= 0) ++cell_start_[cell_of_[i] + 1];
     }
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     // a copy in cell order, so that a query reads contiguous memory
-    sorted_.resize(n);
+    sorted_.resize(kept);
     for (std::size_t i = 0; i < n; ++i) {
+      if (cell_of_[i] < 0) continue;
       const int slot = fill_[cell_of_[i]]++;
       items_[slot] = int(i);
       sorted_[slot] = bodies[i];

@@ -32,7 +32,10 @@ void move_pedestrian(AgentState& a, Vec2& facing, const Vec2& acc, const Pedestr
     facing = a.heading == target ? Vec2(a.velocity / speed) : unit_from_angle(a.heading);
   }
   a.position += a.velocity * dt;
-  if ((a.goal - a.position).norm() < d.target_switch_radius_m) std::swap(a.goal, a.start);
+}
+
+void turn_back_at_goal(AgentState& a, double switch_radius_m) {
+  if ((a.goal - a.position).norm() < switch_radius_m) std::swap(a.goal, a.start);
 }
 
 void step_pedestrian(AgentState& a, Vec2& facing, const std::vector<Body>& neighbours, const SocialForceModel& model,
@@ -42,6 +45,7 @@ void step_pedestrian(AgentState& a, Vec2& facing, const std::vector<Body>& neigh
   const Vec2 acc = d.k_soc * model.social_force(self, neighbours) +
                    d.k_des * SocialForceModel::desired_force(a.position, a.goal, a.preferred_speed_mps);
   move_pedestrian(a, facing, acc, d, dt);
+  turn_back_at_goal(a, d.target_switch_radius_m);
 }
 
 }  // namespace socnav::sim

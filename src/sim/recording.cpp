@@ -145,4 +145,11 @@ Recording load_recording(const std::string& path) {
   return parse_recording(in, path);
 }
 
+Recording transformed(Recording r, double rotate_rad, const Vec2& translate_m) {
+  for (RecordedPerson& p : r.pedestrians) {
+    for (TrackPoint& q : p.track) q.position_m = rotate(q.position_m, rotate_rad) + translate_m;
+  }
+  return r;
+}
+
 }  // namespace socnav::sim

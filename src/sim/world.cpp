@@ -3,8 +3,10 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "neighbour_grid.h"
+#include "recorded_crowd.h"
 #include "socnav/core/error.h"
 #include "socnav/core/rng.h"
 #include "socnav/sim/pedestrian_step.h"
@@ -46,6 +48,8 @@ struct World::Impl {
   NeighbourGrid grid;
   // state.obstacles, prepared for distance queries
   ObstacleField obstacle_field;
+  // the scenario's recorded people, if it has any
+  std::optional<RecordedCrowd> crowd;
 
   // the scenario's limit stretched for the platform's speed
   double timeout_s;
@@ -66,8 +70,12 @@ struct World::Impl {
       b.heading = a.heading;
       if (recompute_facing) b.facing = unit_from_angle(a.heading);
     }
-    if (agent_count() > kGridThreshold) grid.build(bodies, kGridCellM);
+    if (agent_count() > kGridThreshold) {
+      grid.build(bodies, kGridCellM, [](const Body& b) { return !offstage(b.position); });
+    }
   }
+
+  bool force_driven(std::size_t i) const { return !crowd || crowd->force_driven(i); }
 
   Vec2 social_force_on(std::size_t i) const {
     Vec2 sum = Vec2::Zero();
@@ -146,6 +154,7 @@ struct World::Impl {
     const AgentState& r = s.agents[0];
     bool contact = false;
     for (std::size_t i = 1; i < agent_count(); ++i) {
+      if (offstage(s.agents[i])) continue;
       const Segment relative{bodies[i].position - bodies[0].position, s.agents[i].position - r.position};
       const double d = distance_to(relative, Vec2::Zero());
       s.min_dist_m = std::min(s.min_dist_m, d);
@@ -220,7 +229,7 @@ void World::Impl::place_agents(Rng& rng) {
             int(g));
     }
   }
-  assert(next == agent_count());
+  assert(next == agent_count() - (crowd ? crowd->slots() : 0));
 }
 
 void World::Impl::place_obstacles(Rng& rng) {
@@ -261,6 +270,10 @@ World::World(WorldSpec spec) : impl_(std::make_unique<Impl>(std::move(spec))) {
   for (std::size_t g = 0; g < sc.groups.size(); ++g) {
     for (int m = 0; m < sc.groups[g].size; ++m) impl_->groups[g].members.push_back(int(count++));
   }
+  if (sc.crowd) {
+    impl_->crowd.emplace(*sc.crowd, impl_->timeout_s, count);
+    count += impl_->crowd->slots();
+  }
   impl_->state.agents.resize(count);
   impl_->state.obstacles.resize(sc.obstacles.size());
   impl_->bodies.resize(count);
@@ -276,6 +289,7 @@ const WorldState& World::reset(std::uint64_t seed) {
   Rng rng(seed);
   impl_->place_agents(rng);
   impl_->place_obstacles(rng);
+  if (impl_->crowd) impl_->crowd->reset(rng, impl_->state.robot(), impl_->state.agents);
   impl_->obstacle_field.assign(impl_->state.obstacles);
   impl_->refresh_bodies(true);
   impl_->initialise_episode();
@@ -287,9 +301,9 @@ DriveCommand platform_controller(const VelocityCommand& command, const PlatformS
   const Vec2 u(command.forward_mps, command.left_mps);
   const double u_norm = std::isfinite(u.norm()) ? u.norm() : 0.0;
   const double heading_error = u_norm > 1e-9 ? std::atan2(u.y(), u.x()) : 0.0;
-  return {std::clamp(u_norm * std::max(0.0, std::cos(heading_error)), 0.0, platform.max_speed_mps),
-          std::clamp(platform.heading_gain_per_s * heading_error, -platform.max_turn_rate_rps,
-                     platform.max_turn_rate_rps)};
+  return {
+      std::clamp(u_norm * std::max(0.0, std::cos(heading_error)), 0.0, platform.max_speed_mps),
+      std::clamp(platform.heading_gain_per_s * heading_error, -platform.max_turn_rate_rps, platform.max_turn_rate_rps)};
 }
 
 const WorldState& World::step(const VelocityCommand& command) {
@@ -309,12 +323,17 @@ const WorldState& World::step_drive(const DriveCommand& drive) {
 
   for (int k = 0; k < cfg.substeps && !s.done(); ++k) {
     // forces from the state at the start of the substep (bodies), then move everyone
-    for (std::size_t i = 1; i < w.agent_count(); ++i) w.accelerations[i] = w.acceleration_of(i);
     for (std::size_t i = 1; i < w.agent_count(); ++i) {
+      if (w.force_driven(i)) w.accelerations[i] = w.acceleration_of(i);
+    }
+    for (std::size_t i = 1; i < w.agent_count(); ++i) {
+      if (!w.force_driven(i)) continue;
       move_pedestrian(s.agents[i], w.bodies[i].facing, w.accelerations[i], cfg.dynamics, dt);
+      if (!w.crowd || !w.crowd->recorded(i)) turn_back_at_goal(s.agents[i], cfg.dynamics.target_switch_radius_m);
     }
     w.move_robot(speed_mps, turn_rate_rps, dt);
     s.t_s += dt;
+    if (w.crowd) w.crowd->advance(s.t_s, cfg.dynamics.target_switch_radius_m, s.agents, w.bodies);
     w.check_episode();
     w.refresh_bodies(false);
   }

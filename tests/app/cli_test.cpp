@@ -36,10 +36,11 @@ fs::path scratch(const std::string& name) {
 
 int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
-TEST(Cli, ScenariosListsTheNineWithDescriptions) {
+TEST(Cli, ScenariosListsTheSeventeenWithDescriptions) {
   const CommandRun r = socnav("scenarios");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(lines(r.output), 9);
+  // the paper's six, three with obstacles, four real crowds in two modes each
+  EXPECT_EQ(lines(r.output), 17);
   EXPECT_EQ(r.output.rfind("passing ", 0), 0u);
   EXPECT_NE(r.output.find("\nhall_boxes "), std::string::npos) << r.output;
 }
@@ -136,11 +137,11 @@ TEST(Cli, TourWritesTableTrajectoriesAndFigure) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* name :
        {"passing", "overtaking", "crossing", "group_passing_out", "group_passing_between", "group_crossing",
-        "pillar_corridor", "doorway", "hall_boxes"}) {
+        "pillar_corridor", "doorway", "hall_boxes", "crowd_eth", "crowd_univ_replay"}) {
     EXPECT_NE(r.output.find(std::string(name) + " "), std::string::npos) << name;
   }
   EXPECT_NE(r.output.find("10/10"), std::string::npos);
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "trajectories"), fs::directory_iterator()), 90);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "trajectories"), fs::directory_iterator()), 170);
   EXPECT_TRUE(fs::exists(dir / "expert_trajectories.png"));
 }
 
@@ -172,9 +173,9 @@ std::string listed_description(const std::string& help, const std::string& comma
 }
 
 // written out here, apart from front_end's list, so that a command dropped from it shows
-const char* const kAllCommands[] = {"scenarios", "simulate", "tour",     "render",   "collect", "dataset", "train-bc",
-                                    "train-gail", "pipeline", "report", "model",    "evaluate", "export",  "view",
-                                    "crowds"};
+const char* const kAllCommands[] = {"scenarios", "simulate", "tour",       "render",   "collect",
+                                    "dataset",   "train-bc", "train-gail", "pipeline", "report",
+                                    "model",     "evaluate", "export",     "view",     "crowds"};
 
 TEST(Cli, HelpListsEveryCommandWithTheDescriptionItsProgramGives) {
   const CommandRun r = socnav("--help");

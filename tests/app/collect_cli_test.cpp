@@ -37,6 +37,8 @@ class CollectCli : public ::testing::Test {
     fs::create_directories(dir_);
     // a configs folder of our own, so that a preset name can be tested
     fs::copy(SOCNAV_CONFIGS_DIR, dir_ / "configs", fs::copy_options::recursive);
+    // beside it, the recordings that the real-crowd scenarios name as ../../data/eth_ucy
+    fs::create_directory_symlink(fs::path(SOCNAV_CONFIGS_DIR).parent_path() / "data", dir_ / "data");
     write_preset("tiny", "[passing]", 40, 4, 2);
   }
   /// configs/collect/NAME.yaml of our configs folder: `pairs` pairs of `scenarios`, every

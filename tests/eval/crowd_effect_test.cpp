@@ -85,6 +85,29 @@ TEST(CrowdEffect, DeviationAndDelayOfAHandBuiltPair) {
       << "no run without the robot, no effect";
 }
 
+// recorded people: one enters at 2 s and leaves at 8 s in both runs, 0.1 t off their path
+// with the robot; a second never comes on stage
+TEST(CrowdEffect, ARecordedPersonCountsWhileOnStageInBothRunsAndSomeoneNeverThereNotAtAll) {
+  const Mover robot{Vec2(0, -50), Vec2::Zero(), 0.0};
+  const Mover unused{Vec2::Zero(), Vec2::Zero(), 0.0};
+  sim::Trajectory without =
+      straight_lines({robot, Mover{Vec2(0, 1), Vec2(1, 0), 0.0}, unused}, 100, 0.1, sim::EpisodeOutcome::Timeout);
+  sim::Trajectory episode =
+      straight_lines({robot, Mover{Vec2(0, 1), Vec2(1, 0.1), 0.0}, unused}, 100, 0.1, sim::EpisodeOutcome::Timeout);
+  for (sim::Trajectory* t : {&without, &episode}) {
+    for (std::size_t k = 0; k < t->frames.size(); ++k) {
+      if (k < 20 || k >= 80) t->frames[k][1].position = sim::offstage_position(1);
+      t->frames[k][1].goal = Vec2(20, 1);
+      t->frames[k][2].position = sim::offstage_position(2);
+    }
+  }
+  const EpisodeMetrics m = compute_metrics(episode, MetricsConfig{}, "bc", &without);
+  // 0.1 t at t = 2.0, 2.1, ..., 7.9: mean 0.495 m, largest 0.79 m, over the one who was there
+  EXPECT_NEAR(*m.ped_deviation_mean_m, 0.495, 1e-12);
+  EXPECT_NEAR(*m.ped_deviation_max_m, 0.79, 1e-12);
+  EXPECT_NEAR(*m.ped_delay_s, 0.0, 1e-12) << "left at 8 s in both runs";
+}
+
 // the pedestrian backs away (0.01 m a step) from a robot standing 1 m ahead of it, both
 // recorded still: the pair force is exp(-d / gamma) along the line between them (pedsim's
 // form with |D| = 1, theta = 0), so its work over a step is k_soc exp(-d / gamma) 0.01 m

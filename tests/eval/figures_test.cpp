@@ -80,6 +80,30 @@ TEST(TrajectoryFigure, RobotPathIsRedAndPedestrianPathBlue) {
   }
 }
 
+// a recorded person who enters at (5, 2) at 5 s: their wait offstage widens nothing and
+// their entrance draws no line across the panel
+TEST(TrajectoryFigure, SomeoneOffstageIsLeftOutOfTheViewAndThePaths) {
+  const TempFolder dir("trajectory_figure_offstage");
+  sim::Trajectory t = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});
+  for (std::size_t k = 0; k < 50; ++k) t.frames[k][1].position = sim::offstage_position(1);
+  const std::vector<FigurePanel> panels = {{"crowd", {&t}}};
+  write_trajectory_figure(dir.file("fig.png"), panels, 1);
+  const Png png(dir.file("fig.png"));
+  ASSERT_TRUE(png.ok());
+  const sim::Trajectory on_stage_only = robot_pass({Mover{Vec2(10, 2), Vec2(-1, 0), kPi}});
+  const std::vector<FigurePanel> reference = {{"crowd", {&on_stage_only}}};
+  EXPECT_EQ(trajectory_figure_pixel(panels, 1, 0, Vec2(3, 1)), trajectory_figure_pixel(reference, 1, 0, Vec2(3, 1)))
+      << "the same view as if they had always been there";
+  for (double x = 5.5; x < 9.6; x += 0.5) {
+    const Vec2 ped_px = trajectory_figure_pixel(panels, 1, 0, Vec2(x, 2.0));
+    EXPECT_TRUE(white(png.at(int(ped_px.x()), int(ped_px.y())))) << "not there before 5 s, x = " << x;
+  }
+  for (double x = 0.5; x < 4.6; x += 0.5) {
+    const Vec2 ped_px = trajectory_figure_pixel(panels, 1, 0, Vec2(x, 2.0));
+    EXPECT_TRUE(blue(png.at(int(ped_px.x()), int(ped_px.y())))) << "walked from 5 s on, x = " << x;
+  }
+}
+
 // Fig. 8 of six scenarios is 3,120 px wide and shown at a page's width (about 1,100 px):
 // its panel titles must be drawn large enough to read there (11 px), on two lines where a
 // long policy and scenario name would not fit the panel.
@@ -110,8 +134,8 @@ TEST(TrajectoryFigure, PanelTitlesOfAWideFigureReadAtAPagesWidth) {
   const auto [top, bottom] = ink_rows(0);
   ASSERT_GE(top, 0) << "no title drawn";
   // "bc: passing": ascender to descender is about 0.9 of the font size
-  EXPECT_GE((bottom - top) * on_page, 0.8 * 11.0) << "title " << bottom - top << " px tall in a " << png.width()
-                                                   << " px figure";
+  EXPECT_GE((bottom - top) * on_page, 0.8 * 11.0)
+      << "title " << bottom - top << " px tall in a " << png.width() << " px figure";
   const int panel = png.width() / 6;
   const auto [top2, bottom2] = ink_rows(panel);
   EXPECT_GT(bottom2 - top2, 1.6 * (bottom - top)) << "the long title takes two lines";
@@ -138,7 +162,9 @@ TEST(TrajectoryFigure, ObstaclesAreDrawnWhereTheyStand) {
   write_trajectory_figure(dir.file("fig.png"), panels);
   const Png png(dir.file("fig.png"));
   ASSERT_TRUE(png.ok());
-  const auto brown = [](const Rgb& c) { return std::abs(c.r - 156) < 20 && std::abs(c.g - 124) < 20 && std::abs(c.b - 88) < 20; };
+  const auto brown = [](const Rgb& c) {
+    return std::abs(c.r - 156) < 20 && std::abs(c.g - 124) < 20 && std::abs(c.b - 88) < 20;
+  };
   const auto pixel = [&](const Vec2& p) {
     const Vec2 px = trajectory_figure_pixel(panels, 1, 0, p);
     return png.at(int(px.x()), int(px.y()));

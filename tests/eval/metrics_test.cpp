@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "socnav/core/error.h"
+#include "socnav/eval/trajectory_io.h"
 #include "test_trajectories.h"
 
 namespace socnav::eval {
@@ -299,6 +300,71 @@ TEST(MetricsConfig, ForSimTakesTheSocialForceAndItsFactor) {
   const MetricsConfig c = MetricsConfig::for_sim(sim);
   EXPECT_EQ(c.k_soc, 3.5);
   EXPECT_EQ(c.social_force.gamma, 0.5);
+}
+
+// who hit whom: a contact at 1.6 s, where the bodies (0.25 m each) first overlap along a
+// 0.1 s step; the episode ends there as the simulator ends it
+EpisodeMetrics contact(const Vec2& robot_velocity, const Vec2& pedestrian_velocity, const Vec2& pedestrian_start) {
+  sim::Trajectory t =
+      straight_lines({Mover{Vec2::Zero(), robot_velocity, 0.0}, Mover{pedestrian_start, pedestrian_velocity, kPi}}, 16,
+                     0.1, sim::EpisodeOutcome::Collision);
+  t.summary.collisions = 1;
+  return compute_metrics(t, MetricsConfig{}, "bc");
+}
+
+TEST(WhoHitWhom, SomeoneWalkingIntoAStandingRobotCausedTheCollision) {
+  // 2 m apart, closing at 1 m/s: 0.5 m at 1.5 s, 0.4 m at 1.6 s
+  const EpisodeMetrics m = contact(Vec2::Zero(), Vec2(-1, 0), Vec2(2, 0));
+  EXPECT_EQ(m.outcome, Outcome::PedestrianCollision);
+  EXPECT_EQ(m.pedestrian_caused_collisions, 1);
+  EXPECT_EQ(m.robot_caused_collisions, 0);
+}
+
+TEST(WhoHitWhom, TheRobotDrivingIntoSomeoneCausedIt) {
+  const EpisodeMetrics m = contact(Vec2(1, 0), Vec2::Zero(), Vec2(2, 0));
+  EXPECT_EQ(m.robot_caused_collisions, 1);
+  EXPECT_EQ(m.pedestrian_caused_collisions, 0);
+  // creeping toward them at 0.05 m/s (under the 0.1 m/s threshold) while they walk in
+  const EpisodeMetrics creeping = contact(Vec2(0.05, 0), Vec2(-0.95, 0), Vec2(2, 0));
+  EXPECT_EQ(creeping.pedestrian_caused_collisions, 1);
+  // at 0.2 m/s it is the robot's doing, whoever else moved
+  const EpisodeMetrics driving = contact(Vec2(0.2, 0), Vec2(-0.8, 0), Vec2(2, 0));
+  EXPECT_EQ(driving.robot_caused_collisions, 1);
+}
+
+TEST(WhoHitWhom, AWallContactIsTheRobots) {
+  sim::Trajectory t = robot_pass({}, sim::EpisodeOutcome::Collision);
+  t.walls = {Segment{Vec2(10.1, -5), Vec2(10.1, 5)}};
+  t.summary.collisions = 1;
+  const EpisodeMetrics m = compute_metrics(t, MetricsConfig{}, "bc");
+  EXPECT_EQ(m.robot_caused_collisions, 1);
+  EXPECT_EQ(m.pedestrian_caused_collisions, 0);
+}
+
+TEST(Offstage, SomeoneOutOfTheSceneCountsInNoDistanceAndTheirEntranceIsNoPath) {
+  // someone stands at (5, 1) from 6 s on; the robot passes x = 5 at 5 s
+  sim::Trajectory t = robot_pass({standing({5.0, 1.0})});
+  for (std::size_t k = 0; k < 60; ++k) t.frames[k][1].position = sim::offstage_position(1);
+  const EpisodeMetrics m = compute_metrics(t, MetricsConfig{}, "bc");
+  ASSERT_TRUE(m.min_dist_m);
+  EXPECT_NEAR(*m.min_dist_m, std::sqrt(2.0), 1e-9) << "at 6 s, 1 m ahead and 1 m aside";
+  // body gap below 1.2 m: centre distance below 1.7 m, x - 5 below sqrt(1.7^2 - 1) = 1.375
+  EXPECT_NEAR(m.personal_time_s, 1.375 - 1.0, 1e-3);
+  // nobody ever on stage: no min-dist at all
+  for (auto& frame : t.frames) frame[1].position = sim::offstage_position(1);
+  EXPECT_FALSE(compute_metrics(t, MetricsConfig{}, "bc").min_dist_m);
+}
+
+TEST(Offstage, ATrajectoryFileKeepsSomeoneOffstageAndAnEpisodeWithNobodyNear) {
+  sim::Trajectory t = robot_pass({standing({5.0, 1.0})});
+  for (auto& frame : t.frames) frame[1].position = sim::offstage_position(1);
+  t.summary.min_dist_m = std::numeric_limits<double>::infinity();
+  const sim::Trajectory back = trajectory_from_json(trajectory_to_json(t), "t.json");
+  EXPECT_EQ(back.frames[3][1].position, sim::offstage_position(1));
+  EXPECT_EQ(back.summary.min_dist_m, std::numeric_limits<double>::infinity());
+  // anywhere else that far is no place a world can have
+  t.frames[3][1].position = sim::offstage_position(2);
+  EXPECT_THROW(trajectory_from_json(trajectory_to_json(t), "t.json"), Error);
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <filesystem>
 #include <fstream>
 
@@ -98,7 +97,7 @@ TEST(Rollout, TheExpertInClosedLoopReproducesSimulateOnEveryTestSeed) {
   options.threads = 2;
   const std::vector<EpisodeResult> results =
       run_rollouts(worlds, paper_sensors(), *make_policy("expert"), test_seeds(worlds), options);
-  ASSERT_EQ(results.size(), 90u);  // nine scenarios, ten test seeds each
+  ASSERT_EQ(results.size(), 170u);  // seventeen scenarios, ten test seeds each
   const expert::SocialForceExpert expert;
   for (const EpisodeResult& r : results) {
     sim::World world(worlds[r.request.world]);

@@ -16,10 +16,24 @@ namespace {
 
 const ConfigPaths kPaths{SOCNAV_CONFIGS_DIR};
 
-TEST(Scenarios, ThePapersSixInOrderThenTheObstacleScenariosWithTenTestSeeds) {
-  const std::vector<std::string> expected{"passing",        "overtaking",      "crossing",
-                                          "group_passing_out", "group_passing_between", "group_crossing",
-                                          "pillar_corridor", "doorway",         "hall_boxes"};
+TEST(Scenarios, ThePapersSixInOrderThenTheObstacleAndRealCrowdScenariosWithTenTestSeeds) {
+  const std::vector<std::string> expected{"passing",
+                                          "overtaking",
+                                          "crossing",
+                                          "group_passing_out",
+                                          "group_passing_between",
+                                          "group_crossing",
+                                          "pillar_corridor",
+                                          "doorway",
+                                          "hall_boxes",
+                                          "crowd_eth",
+                                          "crowd_hotel",
+                                          "crowd_zara1",
+                                          "crowd_univ",
+                                          "crowd_eth_replay",
+                                          "crowd_hotel_replay",
+                                          "crowd_zara1_replay",
+                                          "crowd_univ_replay"};
   ASSERT_EQ(kPaths.scenario_names(), expected);
   for (const auto& name : expected) {
     const ScenarioSpec s = load_scenario(kPaths.scenario(name));
@@ -138,7 +152,8 @@ TEST(Scenarios, UnknownScenarioNamesWhereItLooked) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("unknown scenario 'nope'"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("(known: crossing, doorway, group_crossing,"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(known: crossing, crowd_eth, crowd_eth_replay,"), std::string::npos)
+        << e.what();
   }
   try {
     kPaths.scenario("pasing");

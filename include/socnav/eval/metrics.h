@@ -40,6 +40,10 @@ struct MetricsConfig {
   double close_pass_m = 0.5;
   /// The robot counts as not moving below this speed, m/s.
   double still_speed_mps = 0.05;
+  /// A contact with a pedestrian is the robot's doing when the robot moved toward them
+  /// faster than this on average over the window before it, m/s and s.
+  double robot_caused_speed_mps = 0.1;
+  double robot_caused_window_s = 0.5;
   /// The pedestrians' social force model, for the force the robot exerts on them.
   sim::SocialForceParams social_force;
   /// Factor of the social force in the pedestrians' dynamics (`PedestrianDynamics::k_soc`).
@@ -119,14 +123,22 @@ struct EpisodeMetrics {
   /// centres grown by their radius), and how many times it entered one.
   double group_intrusion_time_s = 0.0;
   int group_intrusions = 0;
+  /// Who hit whom: `collisions` split into those with a pedestrian that the robot did not
+  /// cause (it moved toward them at no more than `robot_caused_speed_mps` on average over
+  /// the `robot_caused_window_s` before the contact: someone walked into it) and the rest
+  /// (the robot's: with a pedestrian it drove into, or a wall or obstacle).
+  int robot_caused_collisions = 0;
+  int pedestrian_caused_collisions = 0;
 
   /// The effect on the pedestrians, against the same scenario and seed run without the robot
   /// (`sim::run_without_robot`), frame by frame over the episode; absent without that run or
   /// without pedestrians. The mean over pedestrians of each one's mean distance from where
-  /// it walked without the robot, and the largest such distance.
+  /// it walked without the robot, and the largest such distance. A recorded person counts
+  /// over the frames where they are in the scene in both runs, and not at all without one.
   std::optional<double> ped_deviation_mean_m, ped_deviation_max_m;
-  /// The mean over walking pedestrians of how much later each reached its goal, or, when it
-  /// did not within the episode, would at its preferred speed from where the episode ended.
+  /// The mean over walking pedestrians of how much later each reached its goal (a recorded
+  /// person: their next waypoint, or where they left the scene), or, when it did not within
+  /// the episode, would at its preferred speed from where the episode ended.
   std::optional<double> ped_delay_s;
   /// The mean over pedestrians of the extra work of their social force, sum over steps of
   /// |k_soc F . displacement| with the robot less without it, J/kg (m^2/s^2).

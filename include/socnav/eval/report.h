@@ -75,7 +75,8 @@ struct PolicySummary {
   /// The guidelines' metrics over all episodes; min_ttc_s over those ever on a collision
   /// course, the path efficiencies over those that reached the goal (where present).
   Stats near_miss_time_s, close_pass_time_s, social_zone_time_s, min_ttc_s, path_efficiency, path_efficiency_obstacles,
-      path_irregularity_rad, time_not_moving_s, jerk_mps3, group_intrusion_time_s, group_intrusions;
+      path_irregularity_rad, time_not_moving_s, jerk_mps3, group_intrusion_time_s, group_intrusions,
+      robot_caused_collisions, pedestrian_caused_collisions;
   /// The effect on the pedestrians, over the episodes that had a run without the robot.
   Stats ped_deviation_mean_m, ped_deviation_max_m, ped_delay_s, ped_extra_work_jpkg;
   /// The paper's ratios: this policy's mean over the reference policy's mean on the same

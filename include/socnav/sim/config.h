@@ -5,11 +5,14 @@
 /// error names the file, the key and the allowed range.
 
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "socnav/core/config.h"
 #include "socnav/sim/obstacle.h"
+#include "socnav/sim/recording.h"
 #include "socnav/sim/social_force.h"
 
 namespace socnav::sim {
@@ -135,6 +138,40 @@ struct RobotSpawn {
   PointSampler goal;
 };
 
+/// How the people of a recording move around the robot.
+enum class CrowdMode {
+  /// Along their recorded paths, whatever the robot does (SocNavBench's replay).
+  Replay,
+  /// As social-force pedestrians from their recorded start, toward waypoints of their
+  /// recorded path at their recorded (median) speed: they react to the robot and to each
+  /// other.
+  Reactive,
+};
+
+const char* to_string(CrowdMode mode);
+
+/// People taken from a recording (`crowd:` in a scenario). An episode is a window of the
+/// recording: its start (recording time) is drawn per seed, its length is the episode's
+/// time limit. Whoever is annotated at the window's start stands where the recording has
+/// them; the others enter at their first annotation and leave after their last (replay) or
+/// at their last waypoint (reactive).
+struct RecordedCrowdSpec {
+  /// The recording file, as the scenario names it (relative paths resolved).
+  std::string recording_path;
+  CrowdMode mode = CrowdMode::Reactive;
+  /// Recording time of the episode's t = 0, seconds from its first frame, drawn per seed.
+  Interval window_start_s;
+  /// The recording's frame into the scenario's: rotated by rotate_deg about the origin,
+  /// then shifted by translate_m.
+  double rotate_deg = 0.0;
+  Vec2 translate_m = Vec2::Zero();
+  double radius_m = 0.25;
+  /// Reactive: a waypoint every this many metres along the recorded path (and its end).
+  double waypoint_spacing_m = 2.0;
+  /// The recording in the scenario's frame, read once when the scenario loads.
+  std::shared_ptr<const Recording> people;
+};
+
 struct ScenarioSpec {
   std::string name;
   std::string description;
@@ -144,6 +181,8 @@ struct ScenarioSpec {
   std::vector<GroupSpawn> groups;
   /// Drawn after the agents, in this order.
   std::vector<ObstacleSpawn> obstacles;
+  /// Recorded people, after the pedestrians and the groups' members.
+  std::optional<RecordedCrowdSpec> crowd;
   /// Time limit, seconds, for a robot whose top speed is `timeout_reference_speed_mps`;
   /// `episode_timeout_s` stretches it for slower platforms.
   double timeout_s = 30.0;

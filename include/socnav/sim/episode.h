@@ -70,8 +70,8 @@ const WorldState& advance_episode(World& world, const VelocityCommand& command, 
 EpisodeSummary summarise(const WorldState& state);
 
 /// The episode of `seed` with the robot taken out of the scene, recorded to the scenario's
-/// time limit: the start `reset(seed)` draws, then the robot is parked 10,000 km away (past
-/// any scenario's coordinates and any neighbour range) and stands still. The social force
+/// time limit: the start `reset(seed)` draws, then the robot stands still at its offstage
+/// position (`offstage_position(0)`, past any scenario's coordinates and neighbour range). The social force
 /// ends at the neighbour range and nothing in the pedestrians' motion is random after the
 /// start, so they walk exactly as if no robot were there: the reference against which the
 /// evaluation measures what the robot changed for them. The start is not checked.

@@ -17,15 +17,19 @@ Vec2 integrate_velocity(const Vec2& velocity, const Vec2& acceleration, double p
                         double velocity_retention, double dt_s);
 
 /// Turns `acceleration` into motion over `dt_s` (typically 0.1 s): `integrate_velocity`; the heading turns toward
-/// the velocity by at most max_turn_rate_dps; the position moves by v * dt; within
-/// target_switch_radius_m of its goal the pedestrian swaps goal and start. `facing` is
+/// the velocity by at most max_turn_rate_dps; the position moves by v * dt. `facing` is
 /// the heading's unit vector, kept in step with it.
 void move_pedestrian(AgentState& pedestrian, Vec2& facing, const Vec2& acceleration, const PedestrianDynamics& dynamics,
                      double dt_s);
 
+/// Within `switch_radius_m` of its goal a simulated pedestrian swaps goal and start and
+/// walks back (a recorded person walks on to their next waypoint instead).
+void turn_back_at_goal(AgentState& pedestrian, double switch_radius_m);
+
 /// One step of `pedestrian` among `neighbours`: the desired force toward its goal and the
 /// social force from the neighbours, with the dynamics' k_des and k_soc (no walls,
-/// obstacles or groups), then `move_pedestrian`. The neighbours do not move.
+/// obstacles or groups), then `move_pedestrian` and `turn_back_at_goal`. The neighbours do
+/// not move.
 void step_pedestrian(AgentState& pedestrian, Vec2& facing, const std::vector<Body>& neighbours,
                      const SocialForceModel& model, const PedestrianDynamics& dynamics, double dt_s);
 

@@ -38,7 +38,7 @@ struct Recording {
   /// Frame numbers between two annotations: the most common gap between one person's
   /// consecutive frames (6 in biwi_eth, 10 in the others), since the files do not say.
   long frame_step = 1;
-  std::vector<long> frames;             ///< the distinct frame numbers, ascending
+  std::vector<long> frames;                 ///< the distinct frame numbers, ascending
   std::vector<RecordedPerson> pedestrians;  ///< by id, ascending
   /// People annotated in each of `frames`, same order.
   std::vector<int> people_per_frame;
@@ -55,5 +55,9 @@ Recording parse_recording(std::istream& in, const std::string& source);
 
 /// parse_recording of the file at `path`; a missing or unreadable file is a socnav::Error.
 Recording load_recording(const std::string& path);
+
+/// `recording` with every position rotated by `rotate_rad` about the origin, then shifted
+/// by `translate_m` (paths and speeds do not change).
+Recording transformed(Recording recording, double rotate_rad, const Vec2& translate_m);
 
 }  // namespace socnav::sim

@@ -2,6 +2,7 @@
 /// @file
 /// The state the simulator exposes: agents, commands, episode outcomes.
 
+#include <cstddef>
 #include <string>
 
 #include "socnav/core/geometry.h"
@@ -26,6 +27,16 @@ struct AgentState {
   /// Group index, or -1 for an agent walking alone.
   int group = -1;
 };
+
+/// Where an agent waits while it is not in the scene: a recorded person before their first
+/// annotation or after they have left, the robot of a run without it. Past any scenario's
+/// coordinates (1e6 m) and any neighbour range, and each agent 1 km from the next, so that
+/// nothing there touches, sees or pushes anything.
+inline constexpr double kOffstageM = 1e7;
+inline Vec2 offstage_position(std::size_t agent_index) { return {kOffstageM + 1e3 * double(agent_index), kOffstageM}; }
+/// True for an agent at its offstage position (metrics, figures and the viewer leave it out).
+inline bool offstage(const Vec2& position) { return position.x() >= 0.5 * kOffstageM; }
+inline bool offstage(const AgentState& agent) { return offstage(agent.position); }
 
 /// The policy-facing command: a planar velocity in the robot's own frame, m/s
 /// (x forward, y left). The platform controller turns it into (v, omega).

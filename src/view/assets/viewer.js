@@ -177,6 +177,10 @@ class FrameLoader {
 // ---------- formatting helpers ----------
 
 const isNumber = (v) => typeof v === 'number' && Number.isFinite(v);
+// Where the simulator keeps a recorded person before they enter and after they leave
+// (sim::offstage: x at half of kOffstageM or beyond): nothing to draw there.
+const OFFSTAGE_M = 0.5e7;
+const onStage = (st) => st && isNumber(st.x) && isNumber(st.y) && st.x < OFFSTAGE_M;
 // Rounds tiny negatives to 0 so the readout never shows "-0.00".
 const fmt = (v, digits, unit = '') =>
   (isNumber(v) ? (Math.abs(v) < 0.5 * 10 ** -digits ? 0 : v).toFixed(digits) + unit : '—');
@@ -203,7 +207,9 @@ function worldBounds(ep) {
     for (const [x, y] of obstacleOutline(o)) grow(x, y, 0);
   }
   for (const s of ep.steps) {
-    s.states.forEach((st, i) => grow(st.x, st.y, ep.agents[i] ? ep.agents[i].radius_m : 0));
+    s.states.forEach((st, i) => {
+      if (onStage(st)) grow(st.x, st.y, ep.agents[i] ? ep.agents[i].radius_m : 0);
+    });
     const robot = s.states[0];
     if (robot) grow(robot.goal_x, robot.goal_y, 0.3);
   }
@@ -256,7 +262,9 @@ function drawMap(canvas, view, step) {
   drawGroupLinks(ctx, view.groups, states, px);
   if (robot) drawFieldOfView(ctx, robot, view.camera(), px);
   if (robot && isNumber(robot.goal_x) && isNumber(robot.goal_y)) drawGoal(ctx, robot.goal_x, robot.goal_y, px);
-  ep.agents.forEach((agent, i) => drawAgent(ctx, agent, states[i], agentColour(agent, i), px, i === 0));
+  ep.agents.forEach((agent, i) => {
+    if (onStage(states[i])) drawAgent(ctx, agent, states[i], agentColour(agent, i), px, i === 0);
+  });
   if (robot && view.collisionAt(step)) {
     ctx.strokeStyle = COLLISION_COLOUR;
     ctx.lineWidth = 3 * px;
@@ -317,9 +325,12 @@ function drawTrails(ctx, ep, step, px) {
   ep.agents.forEach((agent, i) => {
     ctx.strokeStyle = agentColour(agent, i);
     ctx.beginPath();
+    let penDown = false;
     for (let k = 0; k <= step; k++) {
       const st = ep.steps[k].states[i];
-      if (k === 0) ctx.moveTo(st.x, st.y); else ctx.lineTo(st.x, st.y);
+      if (!onStage(st)) { penDown = false; continue; }
+      if (penDown) ctx.lineTo(st.x, st.y); else ctx.moveTo(st.x, st.y);
+      penDown = true;
     }
     ctx.stroke();
   });
