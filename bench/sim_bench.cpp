@@ -36,6 +36,9 @@ void add_walker(WorldSpec& spec, const Vec2& from, const Vec2& to, double speed)
 WorldSpec crowd(int n) {
   WorldSpec spec;
   spec.sim = load_sim_config(kPaths.sim("paper"));
+  // someone walking into the robot must not end the episode: a restart every few steps
+  // would cost more in a larger crowd, where it comes sooner
+  spec.sim.episode.on_collision = CollisionPolicy::Count;
   spec.scenario.name = "crowd";
   spec.scenario.timeout_s = 1e9;
   spec.scenario.test_seeds = {1};
@@ -118,9 +121,36 @@ void BM_CorridorStepWithObstacles(benchmark::State& state) {
   step_world(state, world, int(state.range(0)));
 }
 
+std::size_t neighbour_pairs(const World& world) {
+  const std::vector<AgentState>& agents = world.state().agents;
+  std::size_t pairs = 0;
+  for (std::size_t i = 1; i < agents.size(); ++i) {
+    const Body self(agents[i].position, agents[i].velocity, agents[i].heading);
+    for (std::size_t j = 0; j < agents.size(); ++j) {
+      const Body other(agents[j].position, agents[j].velocity, agents[j].heading);
+      pairs += j != i && world.model().pair_force(self, other).norm() > 0.0;
+    }
+  }
+  return pairs;
+}
+
+// the mean number of others whose social force reaches a pedestrian, over the 20 s the
+// benchmark steps (every second): a pedestrian's cost is mostly one pair force per such
+// neighbour, and a small crowd's edge leaves each fewer
+double mean_neighbours(World& world) {
+  std::size_t pairs = 0, samples = 0;
+  world.reset(1);
+  for (int k = 0; k < 200; ++k) {
+    if (k % 10 == 0) pairs += neighbour_pairs(world), ++samples;
+    world.step({0.8, 0.0});
+  }
+  return double(pairs) / double(samples * (world.state().agents.size() - 1));
+}
+
 void BM_CrowdStep(benchmark::State& state) {
   World world(crowd(int(state.range(0))));
   step_world(state, world, int(state.range(0)));
+  state.counters["neighbours"] = mean_neighbours(world);
 }
 
 void BM_ExpertCommand(benchmark::State& state) {
