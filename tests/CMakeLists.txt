@@ -22,6 +22,7 @@ socnav_test(core_test SOURCES core/config_test.cpp core/geometry_test.cpp core/i
             LIBS socnav::core)
 socnav_test(sim_test SOURCES sim/social_force_test.cpp sim/world_test.cpp sim/pedestrian_test.cpp sim/obstacle_test.cpp
                              sim/scenario_test.cpp sim/recording_test.cpp sim/recorded_crowd_test.cpp
+                             sim/body_contact_test.cpp
             LIBS socnav::sim socnav::expert nlohmann_json::nlohmann_json Threads::Threads)
 # the recordings of data/eth_ucy, which the recording test reads
 target_compile_definitions(sim_test PRIVATE SOCNAV_ETH_UCY_DIR="${PROJECT_SOURCE_DIR}/data/eth_ucy")

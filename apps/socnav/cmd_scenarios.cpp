@@ -98,7 +98,9 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
   for (const std::uint64_t seed : spec.test_seeds) {
     sim::Trajectory trajectory;
     const sim::EpisodeOutcome outcome =
-        sim::run_episode(world, seed, [&](const sim::World& w) { return expert.command(w); }, &trajectory).outcome;
+        sim::run_episode(
+            world, seed, [&](const sim::World& w) { return expert.command(w); }, &trajectory)
+            .outcome;
     ++outcomes[outcome];
     // the first three in words, the count of the rest
     if (outcome != sim::EpisodeOutcome::ReachedGoal && ++failures <= 3) {
@@ -109,9 +111,10 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
   // the expert is the data set's teacher and the evaluation's reference: a scenario it
   // cannot finish teaches failure and measures nothing
   if (!failed.empty()) {
-    throw Error(fmt::format("{}: the social-force expert does not reach the goal in test {}; move the obstacles, "
-                            "starts or goals, or lengthen timeout_s",
-                            path, failed));
+    throw Error(
+        fmt::format("{}: the social-force expert does not reach the goal in test {}; move the obstacles, "
+                    "starts or goals, or lengthen timeout_s",
+                    path, failed));
   }
   std::cout << spec.name << " (" << path << "): valid: " << spec.test_seeds.size() << " test seeds and "
             << kRandomStarts << " random starts; expert on " << world.spec().platform.name << " (timeout " << std::fixed
@@ -123,9 +126,36 @@ void check_scenario(const sim::ConfigPaths& paths, const std::string& scenario, 
     std::cout << ", " << outcomes[sim::EpisodeOutcome::NumericalError] << " numerical error";
   }
   if (!spec.obstacles.empty()) {
-    std::cout << "; the scenario has " << spec.obstacles.size() << " obstacle" << (spec.obstacles.size() == 1 ? "" : "s");
+    std::cout << "; the scenario has " << spec.obstacles.size() << " obstacle"
+              << (spec.obstacles.size() == 1 ? "" : "s");
   }
   std::cout << std::endl;
+}
+
+// bodies are "apart" up to this overlap (the contact's tolerance)
+constexpr double kApartM = 0.02;
+
+/// The expert on `episodes` randomized starts: the deepest overlap between bodies the world
+/// moves (World::deepest_body_overlap_m) over every step of each.
+void report_overlaps(sim::World& world, int episodes) {
+  const expert::SocialForceExpert expert;
+  double deepest = 0.0;
+  int overlapping = 0;
+  std::uint64_t deepest_seed = 0;
+  for (int k = 0; k < episodes; ++k) {
+    const std::uint64_t seed = Rng::derive(kRandomBase, std::uint64_t(k));
+    double episode_deepest = world.reset(seed).done() ? 0.0 : world.deepest_body_overlap_m();
+    while (!world.state().done()) {
+      world.step(expert.command(world));
+      episode_deepest = std::max(episode_deepest, world.deepest_body_overlap_m());
+    }
+    overlapping += episode_deepest > kApartM;
+    if (episode_deepest > deepest) deepest = episode_deepest, deepest_seed = seed;
+  }
+  std::cout << fmt::format(
+      " bodies over {} random starts with the expert: {} with an overlap over {:g} m; the "
+      "deepest {:.3f} m{}\n",
+      episodes, overlapping, kApartM, deepest, deepest > 0.0 ? fmt::format(" (seed {})", deepest_seed) : "");
 }
 
 }  // namespace
@@ -134,6 +164,7 @@ void add_scenarios_command(CLI::App& app, const GlobalOptions& global) {
   struct Options {
     std::vector<std::string> check;
     std::string sim_config = "paper", platform;
+    int overlaps = 0;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd =
@@ -148,13 +179,26 @@ void add_scenarios_command(CLI::App& app, const GlobalOptions& global) {
                   "robot platform preset or YAML file for --check (default: the "
                   "scenario's)")
       ->needs(check);
+  cmd->add_option("--overlaps", opts->overlaps,
+                  "also run the expert on this many random starts and report the deepest overlap between bodies, 0 "
+                  "to 100000")
+      ->check(CLI::Range(0, 100000))
+      ->needs(check);
   cmd->callback([opts, &global] {
     const sim::ConfigPaths paths{global.configs_dir};
     if (opts->check.empty()) {
       list_scenarios(paths);
       return;
     }
-    for (const std::string& scenario : opts->check) check_scenario(paths, scenario, opts->sim_config, opts->platform);
+    for (const std::string& scenario : opts->check) {
+      // the overlaps first: they say something of a pedestrian model that fails the check
+      if (opts->overlaps > 0) {
+        sim::World world(sim::load_world_spec(paths, scenario, opts->sim_config, opts->platform));
+        std::cout << scenario << ":";
+        report_overlaps(world, opts->overlaps);
+      }
+      check_scenario(paths, scenario, opts->sim_config, opts->platform);
+    }
   });
 }
 

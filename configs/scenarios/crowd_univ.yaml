@@ -20,6 +20,6 @@ crowd:
   # of its frames, as 0.25 m bodies do in the other three scenes
   radius_m: 0.15
 # the first ten seeds from 24001 on where the social-force expert, reactive and replayed, reaches
-# the goal and meets someone within 3 m (research/real_crowds/select_test_seeds.sh): of 79
-# tried, it failed 48 reactive and 56 replayed, and met nobody in 0
-test_seeds: [24002, 24011, 24014, 24016, 24020, 24045, 24046, 24048, 24077, 24079]
+# the goal and meets someone within 3 m (research/real_crowds/select_test_seeds.sh): of 48
+# tried, it failed 21 reactive and 31 replayed, and met nobody in 0
+test_seeds: [24002, 24011, 24014, 24016, 24020, 24024, 24036, 24045, 24046, 24048]

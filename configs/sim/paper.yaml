@@ -36,6 +36,14 @@ dynamics:
   # The plugin turns the heading at most 0.1 degree per update at 1 kHz: 100 degrees/s.
   max_turn_rate_dps: 100.0
   target_switch_radius_m: 0.7
+  # Bodies kept apart (Helbing, Farkas and Vicsek 2000 give the physics; here each substep
+  # pushes overlapping pedestrians out of each other, walls and obstacles, 4 sweeps, and
+  # takes away the velocity that presses on). Without it people squeezed between boxes
+  # (hall_boxes, doorway) or started where a recording has them interpenetrate by up to
+  # 0.49 m; the six scenarios never overlap, so their episodes are the same with it.
+  contact:
+    enabled: true
+    sweeps: 4
 
 obstacles:
   # Static obstacles (pillars, boxes, door frames): the walls' exponential force from

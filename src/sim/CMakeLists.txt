@@ -1,3 +1,3 @@
 socnav_module(sim
-  SOURCES config_io.cpp episode.cpp obstacle.cpp pedestrian_step.cpp recorded_crowd.cpp recording.cpp social_force.cpp world.cpp
+  SOURCES body_contact.cpp config_io.cpp episode.cpp obstacle.cpp pedestrian_step.cpp recorded_crowd.cpp recording.cpp social_force.cpp world.cpp
   DEPENDS socnav::core)

@@ -38,6 +38,13 @@ PedestrianDynamics parse_dynamics(const ConfigNode& n) {
   d.velocity_retention = n.number("velocity_retention", 0.0, 1.0);
   d.max_turn_rate_dps = n.number("max_turn_rate_dps", 1.0, 100000.0);
   d.target_switch_radius_m = n.number("target_switch_radius_m", 0.0, 100.0);
+  // optional, so that sim configs written before it existed load as they ran
+  if (n.has("contact")) {
+    const ConfigNode c = n.child("contact");
+    d.contact.enabled = c.boolean("enabled");
+    d.contact.sweeps = static_cast<int>(c.integer("sweeps", 1, 100, d.contact.sweeps));
+    c.reject_unknown_keys();
+  }
   n.reject_unknown_keys();
   return d;
 }

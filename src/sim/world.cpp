@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 
+#include "body_contact.h"
 #include "neighbour_grid.h"
 #include "recorded_crowd.h"
 #include "socnav/core/error.h"
@@ -50,6 +51,9 @@ struct World::Impl {
   ObstacleField obstacle_field;
   // the scenario's recorded people, if it has any
   std::optional<RecordedCrowd> crowd;
+  // which agents the body contact may push, and its scratch space
+  std::vector<char> movable;
+  ContactScratch contact_scratch;
 
   // the scenario's limit stretched for the platform's speed
   double timeout_s;
@@ -76,6 +80,18 @@ struct World::Impl {
   }
 
   bool force_driven(std::size_t i) const { return !crowd || crowd->force_driven(i); }
+
+  /// Pedestrians pushed out of whatever they overlap, after the substep's contacts with the
+  /// robot were counted. Where a contact ends the episode, its last frame keeps the robot's
+  /// overlap as it happened.
+  void keep_bodies_apart() {
+    const BodyContact& contact = spec.sim.dynamics.contact;
+    if (!contact.enabled) return;
+    for (std::size_t i = 1; i < agent_count(); ++i) movable[i] = force_driven(i);
+    const bool robot_takes_part = spec.sim.episode.on_collision == CollisionPolicy::Count;
+    separate_bodies(state.agents, movable, robot_takes_part, spec.scenario.walls, obstacle_field, contact,
+                    contact_scratch);
+  }
 
   Vec2 social_force_on(std::size_t i) const {
     Vec2 sum = Vec2::Zero();
@@ -278,6 +294,7 @@ World::World(WorldSpec spec) : impl_(std::make_unique<Impl>(std::move(spec))) {
   impl_->state.obstacles.resize(sc.obstacles.size());
   impl_->bodies.resize(count);
   impl_->accelerations.resize(count);
+  impl_->movable.resize(count);
   reset(sc.test_seeds.empty() ? 0 : sc.test_seeds.front());
 }
 
@@ -291,6 +308,8 @@ const WorldState& World::reset(std::uint64_t seed) {
   impl_->place_obstacles(rng);
   if (impl_->crowd) impl_->crowd->reset(rng, impl_->state.robot(), impl_->state.agents);
   impl_->obstacle_field.assign(impl_->state.obstacles);
+  // recorded people may stand inside each other where the recording has them
+  impl_->keep_bodies_apart();
   impl_->refresh_bodies(true);
   impl_->initialise_episode();
   return impl_->state;
@@ -335,6 +354,7 @@ const WorldState& World::step_drive(const DriveCommand& drive) {
     s.t_s += dt;
     if (w.crowd) w.crowd->advance(s.t_s, cfg.dynamics.target_switch_radius_m, s.agents, w.bodies);
     w.check_episode();
+    w.keep_bodies_apart();
     w.refresh_bodies(false);
   }
   ++s.step;
@@ -362,6 +382,29 @@ Vec2 World::social_force_velocity(std::size_t index) const {
                            w.spec.sim.integration_dt_s());
   }
   return v;
+}
+
+double World::deepest_body_overlap_m() const {
+  const Impl& w = *impl_;
+  const std::vector<AgentState>& agents = w.state.agents;
+  const auto counts = [&](std::size_t i) { return i > 0 && !offstage(agents[i]) && w.force_driven(i); };
+  double deepest = 0.0;
+  for (std::size_t i = 1; i < agents.size(); ++i) {
+    if (offstage(agents[i])) continue;
+    for (std::size_t j = i + 1; j < agents.size(); ++j) {
+      if (offstage(agents[j]) || !(counts(i) || counts(j))) continue;
+      deepest =
+          std::max(deepest, agents[i].radius_m + agents[j].radius_m - (agents[i].position - agents[j].position).norm());
+    }
+    if (!counts(i)) continue;
+    for (const Segment& wall : w.spec.scenario.walls) {
+      deepest = std::max(deepest, agents[i].radius_m - distance_to(wall, agents[i].position));
+    }
+    if (const auto s = w.obstacle_field.nearest_within(agents[i].position, agents[i].radius_m)) {
+      deepest = std::max(deepest, agents[i].radius_m - s->distance_m);
+    }
+  }
+  return deepest;
 }
 
 void World::set_agents(const std::vector<AgentState>& agents) {

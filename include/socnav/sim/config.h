@@ -17,6 +17,15 @@
 
 namespace socnav::sim {
 
+/// Bodies kept apart (`sim::separate_bodies`): off, people may interpenetrate, as the
+/// social force model alone lets them where it is squeezed (a group between two boxes).
+struct BodyContact {
+  bool enabled = false;
+  /// Sweeps over every contact per substep; each sweep resolves a pair exactly, and a few
+  /// settle chains of touching bodies.
+  int sweeps = 4;
+};
+
 /// How pedestrians (and the social-force expert) turn forces into motion.
 struct PedestrianDynamics {
   double k_soc = 6.0;
@@ -33,6 +42,7 @@ struct PedestrianDynamics {
   double max_turn_rate_dps = 100.0;
   /// A pedestrian this close to its target swaps target and start and walks back.
   double target_switch_radius_m = 0.7;
+  BodyContact contact;
 };
 
 /// Group cohesion (Moussaid et al. 2010, as in pedsim): members farther from the group's

@@ -85,6 +85,12 @@ class World {
   /// model, with the rest of the scene frozen, clamped to its preferred speed.
   Vec2 social_force_velocity(std::size_t index) const;
 
+  /// The deepest overlap in the current state between two bodies of which the world moves at
+  /// least one (its pedestrians, reactive recorded people), or between one of those and a
+  /// wall or obstacle, metres; 0 when nothing overlaps. The robot's contacts are collisions
+  /// and replayed people's overlaps are the recording's: neither counts.
+  double deepest_body_overlap_m() const;
+
   /// Places agents by hand (tests, tools); sizes and kinds must match the scenario. The
   /// robot keeps |velocity| as its speed along its heading; the episode restarts with the
   /// obstacles where they stand.
