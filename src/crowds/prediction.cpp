@@ -1,6 +1,7 @@
 #include "socnav/crowds/prediction.h"
 
 #include <cassert>
+#include <thread>
 
 namespace socnav::crowds {
 
@@ -31,20 +32,48 @@ std::vector<Vec2> predict_constant_velocity(const Recording& r, const TrackWindo
   return predicted_m;
 }
 
-PredictionScore score_predictor(const Recording& r, const Predictor& predictor, const PredictionTest& test) {
-  PredictionScore score;
-  for (const TrackWindow& w : full_windows(r, test)) {
-    const std::vector<Vec2> predicted_m = predictor(r, w, test);
-    assert(predicted_m.size() == static_cast<std::size_t>(test.predicted_frames));
-    const TrackPoint* truth = &r.pedestrians[w.pedestrian].track[w.first + test.observed_frames];
-    double sum_m = 0, error_m = 0;
-    for (int k = 0; k < test.predicted_frames; ++k) {
-      error_m = (predicted_m[k] - truth[k].position_m).norm();
-      sum_m += error_m;
+namespace {
+
+struct WindowError {
+  double ade_m = 0, fde_m = 0;
+};
+
+WindowError window_error(const Recording& r, const TrackWindow& w, const std::vector<Vec2>& predicted_m,
+                         const PredictionTest& test) {
+  assert(predicted_m.size() == static_cast<std::size_t>(test.predicted_frames));
+  const TrackPoint* truth = &r.pedestrians[w.pedestrian].track[w.first + test.observed_frames];
+  WindowError e;
+  for (int k = 0; k < test.predicted_frames; ++k) {
+    e.fde_m = (predicted_m[k] - truth[k].position_m).norm();
+    e.ade_m += e.fde_m;
+  }
+  e.ade_m /= test.predicted_frames;
+  return e;
+}
+
+}  // namespace
+
+PredictionScore score_predictor(const Recording& r, const Predictor& predictor, const PredictionTest& test,
+                                int threads) {
+  assert(threads >= 1);
+  const std::vector<TrackWindow> windows = full_windows(r, test);
+  // each window's errors in its own slot, so that the sum's order does not depend on the threads
+  std::vector<WindowError> errors(windows.size());
+  const auto score_block = [&](std::size_t block) {
+    for (std::size_t w = block; w < windows.size(); w += static_cast<std::size_t>(threads)) {
+      errors[w] = window_error(r, windows[w], predictor(r, windows[w], test), test);
     }
-    score.ade_m += sum_m / test.predicted_frames;
-    score.fde_m += error_m;
-    ++score.windows;
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(score_block, static_cast<std::size_t>(t));
+  score_block(0);
+  for (std::thread& t : pool) t.join();
+
+  PredictionScore score;
+  score.windows = windows.size();
+  for (const WindowError& e : errors) {
+    score.ade_m += e.ade_m;
+    score.fde_m += e.fde_m;
   }
   if (score.windows > 0) {
     score.ade_m /= static_cast<double>(score.windows);

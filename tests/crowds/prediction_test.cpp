@@ -11,8 +11,8 @@
 
 namespace socnav::crowds {
 
-using sim::Recording;
 using sim::parse_recording;
+using sim::Recording;
 namespace {
 
 /// A recording of one person (id 1) at these positions, frames 0, 10, 20, ... except `skipped`.
@@ -67,6 +67,28 @@ TEST(Prediction, NoWindowsScoreZero) {
   EXPECT_EQ(s.windows, 0u);
   EXPECT_EQ(s.ade_m, 0);
   EXPECT_EQ(s.fde_m, 0);
+}
+
+TEST(Prediction, ScoreIsTheSameBitForBitOnAnyThreadCount) {
+  // five walkers in one another's way, each turning its own way after its 8th frame
+  std::ostringstream text;
+  for (int id = 1; id <= 5; ++id) {
+    for (int k = 0; k < 24; ++k) {
+      const double turn_m = k < 8 ? 0 : 0.05 * (id - 3) * (k - 7) * (k - 7);
+      text << 10 * k << " " << id << " " << 0.4 * k + 0.3 * id << " " << 0.5 * id + turn_m << "\n";
+    }
+  }
+  std::istringstream in(text.str());
+  const Recording r = parse_recording(in, "five.txt");
+  const Predictor predictor = social_force_predictor(sim::load_sim_config(SOCNAV_CONFIGS_DIR "/sim/paper.yaml"));
+  const PredictionScore one = score_predictor(r, predictor, {}, 1);
+  ASSERT_EQ(one.windows, 25u);
+  for (int threads : {2, 3, 8, 40}) {
+    const PredictionScore many = score_predictor(r, predictor, {}, threads);
+    EXPECT_EQ(many.windows, one.windows);
+    EXPECT_EQ(many.ade_m, one.ade_m) << threads << " threads";
+    EXPECT_EQ(many.fde_m, one.fde_m) << threads << " threads";
+  }
 }
 
 const Predictor& paper_social_force() {

@@ -44,8 +44,11 @@ struct PredictionScore {
   double fde_m = 0;  ///< mean over the windows of the displacement at the last predicted frame
 };
 
-/// `predictor` on every full window of `recording`; zero windows give zero errors.
+/// `predictor` on every full window of `recording`; zero windows give zero errors. With
+/// `threads` > 1 the windows are shared among that many threads (the predictor is called
+/// from all of them at once), and the errors are summed in window order: the same score,
+/// bit for bit, for every thread count.
 PredictionScore score_predictor(const sim::Recording& recording, const Predictor& predictor,
-                                const PredictionTest& test = {});
+                                const PredictionTest& test = {}, int threads = 1);
 
 }  // namespace socnav::crowds
