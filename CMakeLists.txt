@@ -39,6 +39,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Torch REQUIRED)
+# the crowds module's calibration: a derivative-free optimiser (libnlopt-cxx-dev)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 
 # our own code is warning-free; third-party headers are included as SYSTEM
 add_library(socnav_warnings INTERFACE)

@@ -29,7 +29,8 @@ socnav_test(sensors_test SOURCES sensors/camera_test.cpp sensors/scene_test.cpp
             LIBS socnav::sensors opencv_imgcodecs opencv_core)
 target_include_directories(sensors_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 socnav_test(expert_test SOURCES expert/labels_test.cpp LIBS socnav::expert)
-socnav_test(crowds_test SOURCES crowds/prediction_test.cpp crowds/sim_preset_test.cpp crowds/statistics_test.cpp
+socnav_test(crowds_test SOURCES crowds/calibration_test.cpp crowds/prediction_test.cpp crowds/sim_preset_test.cpp
+                               crowds/statistics_test.cpp
             LIBS socnav::crowds)
 socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect socnav::data)
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp

@@ -1,4 +1,4 @@
 socnav_module(crowds
-  SOURCES prediction.cpp sim_preset.cpp social_force_predictor.cpp statistics.cpp
+  SOURCES calibration.cpp prediction.cpp sim_preset.cpp social_force_predictor.cpp statistics.cpp
   DEPENDS socnav::core socnav::sim
-  PRIVATE_DEPENDS Threads::Threads)
+  PRIVATE_DEPENDS PkgConfig::NLOPT Threads::Threads)
