@@ -47,8 +47,9 @@ socnav_test(app_test SOURCES app/cli_test.cpp app/collect_cli_test.cpp app/pipel
 target_compile_definitions(app_test PRIVATE SOCNAV_LEARN_BINARY="$<TARGET_FILE:socnav-learn>"
                                             SOCNAV_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(app_test socnav socnav-learn)
-# socnav crowds through the binary, apart from app_test, whose own sources compile against LibTorch
-socnav_test(crowds_cli_test SOURCES app/crowds_cli_test.cpp LIBS)
+# socnav crowds through the binary, apart from app_test, whose own sources compile against LibTorch;
+# sim to load the presets it writes
+socnav_test(crowds_cli_test SOURCES app/crowds_cli_test.cpp LIBS socnav::sim)
 target_compile_definitions(crowds_cli_test PRIVATE SOCNAV_ETH_UCY_DIR="${PROJECT_SOURCE_DIR}/data/eth_ucy")
 add_dependencies(crowds_cli_test socnav)
 socnav_test(data_test SOURCES data/dataset_test.cpp LIBS socnav::data socnav::data_hdf5_for_tests)

@@ -8,7 +8,7 @@ target_include_directories(socnav_front_end PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(socnav_front_end PRIVATE SOCNAV_DEFAULT_CONFIGS="${PROJECT_SOURCE_DIR}/configs")
 target_link_libraries(socnav_front_end PUBLIC socnav::collect socnav::dist CLI11::CLI11 spdlog::spdlog PRIVATE socnav_warnings)
 
-add_executable(socnav main.cpp cmd_crowds.cpp cmd_dataset.cpp cmd_render.cpp cmd_scenarios.cpp cmd_simulate.cpp cmd_view.cpp
+add_executable(socnav main.cpp cmd_crowds.cpp cmd_crowds_calibrate.cpp cmd_dataset.cpp cmd_render.cpp cmd_scenarios.cpp cmd_simulate.cpp cmd_view.cpp
                       episode_ending.cpp)
 target_link_libraries(socnav PRIVATE socnav_front_end socnav::crowds socnav::data socnav::eval socnav::expert socnav::sensors
                                      socnav::sim socnav::view socnav_warnings)

@@ -80,6 +80,7 @@ void add_crowds_command(CLI::App& app, const GlobalOptions& global) {
   auto* predict = cmd->add_subcommand("predict", "ADE and FDE of constant velocity and social force, 12 frames (4.8 s) from 8 (3.2 s)");
   predict->add_option("file", *file, "recording: rows 'frame id x y'")->required();
   predict->callback([file, &global] { print_prediction(*file, global.configs_dir); });
+  add_crowds_calibrate_command(*cmd, global);
 }
 
 }  // namespace socnav::app

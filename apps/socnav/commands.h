@@ -98,6 +98,8 @@ void add_collect_command(CLI::App& app, const GlobalOptions& global);
 void add_dataset_command(CLI::App& app, const GlobalOptions& global);
 void add_view_command(CLI::App& app, const GlobalOptions& global);
 void add_crowds_command(CLI::App& app, const GlobalOptions& global);
+/// `socnav crowds calibrate`, a subcommand of `crowds`.
+void add_crowds_calibrate_command(CLI::App& crowds, const GlobalOptions& global);
 
 // the commands of socnav-learn (main_learn.cpp), which socnav hands them to; a new one
 // goes in learning_commands() (front_end.cpp) too
