@@ -29,6 +29,12 @@ const std::vector<FittedParameter>& fittable_parameters() {
   return parameters;
 }
 
+std::vector<std::string> fittable_parameter_keys() {
+  std::vector<std::string> keys;
+  for (const FittedParameter& p : fittable_parameters()) keys.emplace_back(p.key);
+  return keys;
+}
+
 namespace {
 
 const FittedParameter* find_parameter(const std::string& key) {
@@ -36,12 +42,6 @@ const FittedParameter* find_parameter(const std::string& key) {
     if (key == p.key) return &p;
   }
   return nullptr;
-}
-
-std::vector<std::string> parameter_keys() {
-  std::vector<std::string> keys;
-  for (const FittedParameter& p : fittable_parameters()) keys.emplace_back(p.key);
-  return keys;
 }
 
 /// `v` rounded to `digits` significant digits, as the nearest double to that decimal.
@@ -185,7 +185,7 @@ void CalibrationConfig::validate() const {
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     const std::string& key = parameters[i];
     if (!find_parameter(key)) {
-      const std::string near = nearest_word(key, parameter_keys());
+      const std::string near = nearest_word(key, fittable_parameter_keys());
       fail("unknown parameter " + key + (near.empty() ? "" : " (did you mean " + near + "?)"));
     }
     if (std::find(parameters.begin(), parameters.begin() + i, key) != parameters.begin() + i) {

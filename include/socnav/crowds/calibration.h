@@ -26,12 +26,12 @@ struct FittedParameter {
 /// Every parameter a calibration can fit, in the order of the preset's keys:
 /// social_force.lambda, gamma, n, n_prime; dynamics.k_soc, k_des, velocity_retention.
 const std::vector<FittedParameter>& fittable_parameters();
+/// Their keys, in the same order.
+std::vector<std::string> fittable_parameter_keys();
 
 struct CalibrationConfig {
-  /// Keys of fittable_parameters() to fit; the others keep the start's values.
-  std::vector<std::string> parameters = {"social_force.lambda",        "social_force.gamma", "social_force.n",
-                                         "social_force.n_prime",       "dynamics.k_soc",     "dynamics.k_des",
-                                         "dynamics.velocity_retention"};
+  /// Keys of fittable_parameters() to fit (all by default); the others keep the start's values.
+  std::vector<std::string> parameters = fittable_parameter_keys();
   /// NLopt stops after this many evaluations of the training ADE.
   int max_evaluations = 500;
   /// ... or when a step moves every parameter by less than this fraction of its value ...
