@@ -53,12 +53,12 @@ void print_info(const std::string& path) {
       v.median, v.p10, v.p90, s.walkers);
 }
 
-void print_prediction(const std::string& path, const std::string& configs_dir) {
+void print_prediction(const std::string& path, const std::string& configs_dir, const std::string& sim_config) {
   const sim::Recording r = sim::load_recording(path);
-  const sim::SimConfig paper = sim::load_sim_config(sim::ConfigPaths{configs_dir}.sim("paper"));
+  const sim::SimConfig model = sim::load_sim_config(sim::ConfigPaths{configs_dir}.sim(sim_config));
   const crowds::PredictionTest test;
   const crowds::PredictionScore cv = crowds::score_predictor(r, crowds::predict_constant_velocity, test);
-  const crowds::PredictionScore sf = crowds::score_predictor(r, crowds::social_force_predictor(paper), test);
+  const crowds::PredictionScore sf = crowds::score_predictor(r, crowds::social_force_predictor(model), test);
   std::cout << fmt::format(
       "{}: observe {} frames ({:g} s), predict {} ({:g} s), over {} windows of {} consecutive frames\n", path,
       test.observed_frames, test.observed_frames * sim::kFramePeriodS, test.predicted_frames,
@@ -79,7 +79,10 @@ void add_crowds_command(CLI::App& app, const GlobalOptions& global) {
   info->callback([file] { print_info(*file); });
   auto* predict = cmd->add_subcommand("predict", "ADE and FDE of constant velocity and social force, 12 frames (4.8 s) from 8 (3.2 s)");
   predict->add_option("file", *file, "recording: rows 'frame id x y'")->required();
-  predict->callback([file, &global] { print_prediction(*file, global.configs_dir); });
+  auto sim_config = std::make_shared<std::string>("paper");
+  predict->add_option("--sim-config", *sim_config, "the social force model's preset or YAML file, e.g. eth_ucy")
+      ->capture_default_str();
+  predict->callback([file, sim_config, &global] { print_prediction(*file, global.configs_dir, *sim_config); });
   add_crowds_calibrate_command(*cmd, global);
 }
 

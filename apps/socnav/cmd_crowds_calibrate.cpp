@@ -165,11 +165,11 @@ FoldRow run_fold(const Fold& fold, const CalibrateOptions& o, const sim::SimConf
 std::string ade_fde(const crowds::PredictionScore& s) { return fmt::format("{:.3f} / {:.3f}", s.ade_m, s.fde_m); }
 
 void print_test_table(const std::vector<FoldRow>& rows, const std::string& start_name) {
-  std::cout << fmt::format("{:<16} {:>8}  {:<17}  {:<17}  {:<17}\n", "held-out scene", "windows", "constant velocity",
+  std::cout << fmt::format("{:<16} {:>8}  {:<17}  {:<17}  {}\n", "held-out scene", "windows", "constant velocity",
                            start_name + " SFM", "calibrated SFM");
   crowds::PredictionScore mean[3];
   for (const FoldRow& r : rows) {
-    std::cout << fmt::format("{:<16} {:>8}  {:<17}  {:<17}  {:<17}\n", r.scene, r.windows, ade_fde(r.constant_velocity),
+    std::cout << fmt::format("{:<16} {:>8}  {:<17}  {:<17}  {}\n", r.scene, r.windows, ade_fde(r.constant_velocity),
                              ade_fde(r.start), ade_fde(r.calibrated));
     const crowds::PredictionScore* scores[3] = {&r.constant_velocity, &r.start, &r.calibrated};
     for (int k = 0; k < 3; ++k) {
@@ -178,7 +178,7 @@ void print_test_table(const std::vector<FoldRow>& rows, const std::string& start
     }
   }
   if (rows.size() > 1) {
-    std::cout << fmt::format("{:<16} {:>8}  {:<17}  {:<17}  {:<17}\n", "mean of scenes", "", ade_fde(mean[0]),
+    std::cout << fmt::format("{:<16} {:>8}  {:<17}  {:<17}  {}\n", "mean of scenes", "", ade_fde(mean[0]),
                              ade_fde(mean[1]), ade_fde(mean[2]));
   }
   std::cout << "(ADE / FDE in metres, observe 8 frames, predict 12)\n";

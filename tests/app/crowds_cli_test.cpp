@@ -35,6 +35,13 @@ TEST(CrowdsCli, PredictPrintsBothPredictorsErrors) {
   EXPECT_NE(r.output.find("social force            0.489    1.036"), std::string::npos) << r.output;
 }
 
+// the fold's preset, fitted without ZARA, scores on ZARA what docs/crowds.md reports
+TEST(CrowdsCli, PredictTakesACalibratedPreset) {
+  const CommandRun r = socnav("crowds predict " + kZara + " --sim-config eth_ucy_no_crowds_zara01");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("social force            0.470    0.997"), std::string::npos) << r.output;
+}
+
 TEST(CrowdsCli, MissingOrMalformedFileIsOneLine) {
   EXPECT_TRUE(failed_as_bad_input(socnav("crowds info /nonexistent/zara.txt"),
                                   "/nonexistent/zara.txt: cannot open the recording"));
