@@ -30,7 +30,8 @@ socnav_test(sensors_test SOURCES sensors/camera_test.cpp sensors/scene_test.cpp
             LIBS socnav::sensors opencv_imgcodecs opencv_core)
 target_include_directories(sensors_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 socnav_test(expert_test SOURCES expert/labels_test.cpp LIBS socnav::expert)
-socnav_test(crowds_test SOURCES crowds/free_run_test.cpp crowds/prediction_test.cpp crowds/statistics_test.cpp
+socnav_test(crowds_test SOURCES crowds/calibration_test.cpp crowds/free_run_test.cpp crowds/prediction_test.cpp
+                               crowds/sim_preset_test.cpp crowds/statistics_test.cpp
             LIBS socnav::crowds)
 socnav_test(collect_test SOURCES collect/collector_test.cpp LIBS socnav::collect socnav::data)
 socnav_test(learn_test SOURCES learn/generator_test.cpp learn/behavior_cloning_test.cpp learn/checkpoint_test.cpp
@@ -47,8 +48,9 @@ socnav_test(app_test SOURCES app/cli_test.cpp app/collect_cli_test.cpp app/pipel
 target_compile_definitions(app_test PRIVATE SOCNAV_LEARN_BINARY="$<TARGET_FILE:socnav-learn>"
                                             SOCNAV_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(app_test socnav socnav-learn)
-# socnav crowds through the binary, apart from app_test, whose own sources compile against LibTorch
-socnav_test(crowds_cli_test SOURCES app/crowds_cli_test.cpp LIBS)
+# socnav crowds through the binary, apart from app_test, whose own sources compile against LibTorch;
+# sim to load the presets it writes
+socnav_test(crowds_cli_test SOURCES app/crowds_cli_test.cpp LIBS socnav::sim)
 target_compile_definitions(crowds_cli_test PRIVATE SOCNAV_ETH_UCY_DIR="${PROJECT_SOURCE_DIR}/data/eth_ucy")
 add_dependencies(crowds_cli_test socnav)
 socnav_test(data_test SOURCES data/dataset_test.cpp LIBS socnav::data socnav::data_hdf5_for_tests)

@@ -1,3 +1,4 @@
 socnav_module(crowds
-  SOURCES free_run.cpp prediction.cpp social_force_predictor.cpp statistics.cpp
-  DEPENDS socnav::core socnav::sim)
+  SOURCES calibration.cpp free_run.cpp prediction.cpp sim_preset.cpp social_force_predictor.cpp statistics.cpp
+  DEPENDS socnav::core socnav::sim
+  PRIVATE_DEPENDS PkgConfig::NLOPT Threads::Threads)
