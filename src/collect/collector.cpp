@@ -125,7 +125,11 @@ class Recorder {
     for (int step = 0; !world.state().done(); ++step) {
       if (step % config_.record_every_steps == 0) {
         if (render) observer_.update(world);
-        for (std::size_t i = 0; i < who.size(); ++i) samples.push_back(frame(world, p, step, who[i], i, render));
+        for (std::size_t i = 0; i < who.size(); ++i) {
+          // a recorded person who has left the scene has no camera in it
+          if (sim::offstage(world.state().agents[who[i]])) continue;
+          samples.push_back(frame(world, p, step, who[i], i, render));
+        }
       }
       world.step(driven(world, noise));
     }
@@ -144,10 +148,12 @@ class Recorder {
     return c;
   }
 
-  // the robot, and a seeded choice of pedestrians
+  // the robot, and a seeded choice of the pedestrians in the scene at the start
   std::vector<std::size_t> recording_agents(const sim::World& world, std::uint64_t seed) const {
     std::vector<std::size_t> pedestrians;
-    for (std::size_t i = 1; i < world.state().agents.size(); ++i) pedestrians.push_back(i);
+    for (std::size_t i = 1; i < world.state().agents.size(); ++i) {
+      if (!sim::offstage(world.state().agents[i])) pedestrians.push_back(i);
+    }
     Rng rng(Rng::derive(seed, 7));
     const std::size_t m = std::min(pedestrians.size(), std::size_t(config_.pedestrian_perspectives));
     for (std::size_t i = 0; i < m; ++i) std::swap(pedestrians[i], pedestrians[i + rng.below(pedestrians.size() - i)]);

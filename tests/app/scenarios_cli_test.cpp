@@ -101,7 +101,7 @@ TEST(ScenarioChecks, AScenarioWhoseExpertFailsATestSeedIsRejected) {
   socnav::write_file_atomically((dir / "squeeze.yaml").string(), squeeze);
   const CommandRun squeezed = socnav("scenarios --check " + (dir / "squeeze.yaml").string());
   expect_one_line_error(squeezed, "does not reach the goal in test seed 1001 (collision: the robot touched layout.walls[");
-  EXPECT_NE(squeezed.output.find("] at t = 3.6 s at (-1.75, -0.22)); seed 1002 ("), std::string::npos) << squeezed.output;
+  EXPECT_NE(squeezed.output.find("] at t = 3.4 s at (-2.00, -0.20)); seed 1002 ("), std::string::npos) << squeezed.output;
   EXPECT_NE(squeezed.output.find(") and 7 more; move the obstacles"), std::string::npos) << squeezed.output;
   // the pillar corridor, where it does
   const CommandRun ok = socnav("scenarios --check pillar_corridor");

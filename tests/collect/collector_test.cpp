@@ -6,13 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 
-#include "socnav/core/error.h"
 #include "same_pairs.h"
+#include "socnav/core/error.h"
 #include "socnav/data/dataset.h"
 
 namespace socnav::collect {
@@ -245,6 +246,23 @@ TEST(Collect, ConfigErrorsNameFileAndKey) {
         << e.what();
   }
   EXPECT_NO_THROW(load_collect_config(std::string(SOCNAV_CONFIGS_DIR) + "/collect/paper.yaml"));
+}
+
+// a real crowd's people enter and leave: the pedestrian cameras are only theirs while they are
+// in the scene, never a slot waiting offstage
+TEST(Collect, ARealCrowdsPedestrianFramesAreOfPeopleInTheScene) {
+  CollectConfig c = small();
+  c.scenarios = {"crowd_zara1"};
+  c.pedestrian_perspectives = 3;
+  const std::string path = temp_path("real_crowd");
+  ASSERT_TRUE(collect(c, kPaths, path).complete);
+  const auto cols = data::DatasetReader(path).columns();
+  int pedestrian_frames = 0;
+  for (std::size_t i = 0; i < cols.position.size(); ++i) {
+    EXPECT_LT(std::abs(cols.position[i][0]), 1e5) << "row " << i << " is of someone offstage";
+    pedestrian_frames += cols.perspective[i] != 0;
+  }
+  EXPECT_GT(pedestrian_frames, 0);
 }
 
 }  // namespace
