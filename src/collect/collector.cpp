@@ -106,6 +106,11 @@ class Quotas {
 };
 
 /// A worker's own simulators and camera.
+// a label's action is a fraction of its agent's preferred speed: someone who stands still
+// (a recorded person waiting at a tram stop) or all but (0.02 m/s) has none to speak of,
+// and is never a perspective; the scenarios' own pedestrians walk at 0.5 m/s or more
+constexpr double kWalkingSpeedMps = 0.3;
+
 class Recorder {
  public:
   Recorder(const CollectConfig& c, const Setup& setup) : config_(c), setup_(setup), observer_(setup.sensor) {
@@ -148,11 +153,12 @@ class Recorder {
     return c;
   }
 
-  // the robot, and a seeded choice of the pedestrians in the scene at the start
+  // the robot, and a seeded choice of the pedestrians who walk in the scene at the start
   std::vector<std::size_t> recording_agents(const sim::World& world, std::uint64_t seed) const {
     std::vector<std::size_t> pedestrians;
     for (std::size_t i = 1; i < world.state().agents.size(); ++i) {
-      if (!sim::offstage(world.state().agents[i])) pedestrians.push_back(i);
+      const sim::AgentState& a = world.state().agents[i];
+      if (!sim::offstage(a) && a.preferred_speed_mps >= kWalkingSpeedMps) pedestrians.push_back(i);
     }
     Rng rng(Rng::derive(seed, 7));
     const std::size_t m = std::min(pedestrians.size(), std::size_t(config_.pedestrian_perspectives));

@@ -248,11 +248,12 @@ TEST(Collect, ConfigErrorsNameFileAndKey) {
   EXPECT_NO_THROW(load_collect_config(std::string(SOCNAV_CONFIGS_DIR) + "/collect/paper.yaml"));
 }
 
-// a real crowd's people enter and leave: the pedestrian cameras are only theirs while they are
-// in the scene, never a slot waiting offstage
-TEST(Collect, ARealCrowdsPedestrianFramesAreOfPeopleInTheScene) {
+// a real crowd's people enter and leave, and some stand: the pedestrian cameras are only those
+// of walkers while they are in the scene, never a slot waiting offstage, and every label is
+// a fraction of its walker's speed
+TEST(Collect, ARealCrowdsPedestrianFramesAreOfWalkersInTheScene) {
   CollectConfig c = small();
-  c.scenarios = {"crowd_zara1"};
+  c.scenarios = {"crowd_hotel"};
   c.pedestrian_perspectives = 3;
   const std::string path = temp_path("real_crowd");
   ASSERT_TRUE(collect(c, kPaths, path).complete);
@@ -260,6 +261,7 @@ TEST(Collect, ARealCrowdsPedestrianFramesAreOfPeopleInTheScene) {
   int pedestrian_frames = 0;
   for (std::size_t i = 0; i < cols.position.size(); ++i) {
     EXPECT_LT(std::abs(cols.position[i][0]), 1e5) << "row " << i << " is of someone offstage";
+    EXPECT_LE(std::hypot(cols.action[i][0], cols.action[i][1]), 1.0 + 1e-6) << "row " << i;
     pedestrian_frames += cols.perspective[i] != 0;
   }
   EXPECT_GT(pedestrian_frames, 0);
