@@ -39,9 +39,6 @@ class RecordedCrowd {
   /// nothing sweeps between offstage and the scene.
   void advance(double t_s, double switch_radius_m, std::vector<AgentState>& agents, std::vector<Body>& bodies);
 
-  /// Recording time of the episode's t = 0, seconds.
-  double window_start_s() const { return window_start_s_; }
-
  private:
   enum class Stage { Unused, Waiting, OnStage, Left };
   struct Slot {
