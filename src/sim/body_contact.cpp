@@ -6,8 +6,7 @@
 namespace socnav::sim {
 namespace {
 
-// below this many agents a plain double loop beats building the grid (as the world's)
-constexpr std::size_t kGridThreshold = 32;
+// contacts reach two radii, far less than the social force's 3 m: smaller cells
 constexpr double kGridCellM = 1.0;
 // how far a body may move within one call's sweeps before the grid misses a pair
 constexpr double kSweepSlackM = 0.2;
@@ -59,13 +58,13 @@ void separate_bodies(std::vector<AgentState>& agents, const std::vector<char>& m
                      ContactScratch& scratch) {
   if (!contact.enabled) return;
   const std::size_t n = agents.size();
-  const bool use_grid = n > kGridThreshold;
+  const bool use_grid = n > kPlainLoopAgents;
   double largest_radius_m = 0.0;
   for (const AgentState& a : agents) largest_radius_m = std::max(largest_radius_m, a.radius_m);
   if (use_grid) {
     scratch.bodies.resize(n);
     for (std::size_t i = 0; i < n; ++i) scratch.bodies[i].position = agents[i].position;
-    scratch.grid.build(scratch.bodies, kGridCellM, [](const Body& b) { return !offstage(b.position); });
+    scratch.grid.build(scratch.bodies, kGridCellM, in_scene);
   }
   for (int sweep = 0; sweep < contact.sweeps; ++sweep) {
     for (std::size_t i = with_robot ? 0 : 1; i < n; ++i) {

@@ -8,8 +8,15 @@
 #include <vector>
 
 #include "socnav/sim/social_force.h"
+#include "socnav/sim/types.h"
 
 namespace socnav::sim {
+
+/// Up to this many agents a plain double loop beats building the grid.
+inline constexpr std::size_t kPlainLoopAgents = 32;
+
+/// What the grid holds of a world's bodies: those in the scene (not waiting offstage).
+inline bool in_scene(const Body& b) { return !offstage(b.position); }
 
 class NeighbourGrid {
  public:

@@ -15,8 +15,6 @@
 namespace socnav::sim {
 namespace {
 
-// below this many agents a plain double loop beats building the grid
-constexpr std::size_t kGridThreshold = 32;
 constexpr double kGridCellM = 2.0;
 
 double sample(Rng& rng, const Interval& i) { return rng.uniform(i.lo, i.hi); }
@@ -74,8 +72,8 @@ struct World::Impl {
       b.heading = a.heading;
       if (recompute_facing) b.facing = unit_from_angle(a.heading);
     }
-    if (agent_count() > kGridThreshold) {
-      grid.build(bodies, kGridCellM, [](const Body& b) { return !offstage(b.position); });
+    if (agent_count() > kPlainLoopAgents) {
+      grid.build(bodies, kGridCellM, in_scene);
     }
   }
 
@@ -99,7 +97,7 @@ struct World::Impl {
     auto add = [&](int j, const Body& other) {
       if (std::size_t(j) != i) sum += model.pair_force(self, other);
     };
-    if (agent_count() > kGridThreshold) {
+    if (agent_count() > kPlainLoopAgents) {
       Vec2 lo, hi;
       model.perception_box(self, lo, hi);
       grid.for_each_in_box(lo, hi, add);
